@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(silofill VERSION 0.1.0 LANGUAGES CXX)
+
+# silofill: theory-versus-simulation of granular silo filling.
+# Modules: lattice (GMLG engine), continuum (closed forms, R_t solver, SUNDIALS PDEs),
+# compare (fits, plots, reports), app (the `silofill` command). app -> compare -> {lattice, continuum}.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SILOFILL_WERROR "Treat warnings as errors" ON)
+option(SILOFILL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SILOFILL_BUILD_TESTS "Build the test suite" ON)
+option(SILOFILL_BUILD_BENCH "Build the benchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(SilofillDependencies)
+include(SilofillWarnings)
+
+if(SILOFILL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Version and git commit, recorded in every output.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
+                OUTPUT_VARIABLE SILOFILL_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT SILOFILL_GIT_DESCRIBE)
+  set(SILOFILL_GIT_DESCRIBE "unknown")
+endif()
+
+add_subdirectory(lattice)
+add_subdirectory(continuum)
+add_subdirectory(compare)
+add_subdirectory(app)
+
+if(SILOFILL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SILOFILL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

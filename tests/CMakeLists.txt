@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+# silofill_add_test(NAME source... LIBS lib...): one GoogleTest executable per tested header.
+function(silofill_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main silofill_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SILOFILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SILOFILL_BINARY="$<TARGET_FILE:silofill>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(lattice)
+add_subdirectory(continuum)
+add_subdirectory(compare)
+add_subdirectory(app)
+add_subdirectory(cli)
