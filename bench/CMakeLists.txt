@@ -1,0 +1,4 @@
+# Benchmarks (Google Benchmark). Speed is measured here, never asserted in tests; figures go to
+# docs/performance.md with the command, the machine and the date.
+add_executable(rt_solver_bench rt_solver_bench.cpp)
+target_link_libraries(rt_solver_bench PRIVATE silofill::continuum benchmark::benchmark fmt::fmt GSL::gsl silofill_warnings)

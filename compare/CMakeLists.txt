@@ -1,0 +1,12 @@
+add_library(silofill_compare
+  src/linear_fit.cpp
+  src/atomic_file.cpp
+  src/profile_table.cpp
+  src/plot_profiles.cpp
+)
+add_library(silofill::compare ALIAS silofill_compare)
+target_include_directories(silofill_compare PUBLIC include PRIVATE ${GNUPLOT_IOSTREAM_INCLUDE_DIR})
+target_link_libraries(silofill_compare
+  PUBLIC silofill::lattice silofill::continuum Eigen3::Eigen
+  PRIVATE silofill_warnings Boost::iostreams Boost::filesystem fmt::fmt)
+target_compile_definitions(silofill_compare PRIVATE SILOFILL_GNUPLOT="${GNUPLOT_EXECUTABLE}")

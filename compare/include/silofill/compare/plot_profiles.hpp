@@ -1,0 +1,33 @@
+// Profile plots with gnuplot (through gnuplot-iostream): a grid of panels, each with one or more series,
+// written as PNG (pngcairo) atomically. Angles are converted to degrees by the caller (reports only).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace silofill::compare {
+
+struct Series {
+  std::string label;
+  std::vector<double> x, y;
+  std::string style = "lines lw 2";  // gnuplot "with" clause
+};
+
+struct Panel {
+  std::string title, xlabel, ylabel;
+  std::vector<Series> series;
+};
+
+struct Figure {
+  std::string title;
+  std::vector<Panel> panels;
+  int columns = 2;
+  int width = 1200, height = 900;
+};
+
+// Runs gnuplot; throws OutputError (atomic_file.hpp) if it fails or writes nothing. Non-finite points are
+// dropped (gnuplot would break the line there anyway).
+void plot_png(const std::filesystem::path& path, const Figure& figure);
+
+}  // namespace silofill::compare

@@ -1,0 +1,69 @@
+#include "silofill/compare/plot_profiles.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <gnuplot-iostream.h>
+#include <tuple>
+#include <utility>
+
+#include "silofill/compare/atomic_file.hpp"
+
+namespace silofill::compare {
+namespace {
+
+// gnuplot strings are single-quoted; a quote inside is doubled.
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+std::vector<std::pair<double, double>> finite_points(const Series& s) {
+  std::vector<std::pair<double, double>> points;
+  for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+    if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) points.emplace_back(s.x[i], s.y[i]);
+  return points;
+}
+
+}  // namespace
+
+void plot_png(const std::filesystem::path& path, const Figure& figure) {
+  produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
+    {
+      Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>" + (tmp.string() + ".log"));
+      const int rows = static_cast<int>((figure.panels.size() + figure.columns - 1) / figure.columns);
+      gp << fmt::format("set terminal pngcairo size {},{} enhanced font 'sans,10'\n", figure.width, figure.height);
+      gp << "set output " << quoted(tmp.string()) << "\n";
+      gp << "set grid\nset key top left\n";
+      gp << fmt::format("set multiplot layout {},{} title {}\n", rows, figure.columns, quoted(figure.title));
+      for (const Panel& panel : figure.panels) {
+        gp << "set title " << quoted(panel.title) << "\n";
+        gp << "set xlabel " << quoted(panel.xlabel) << "\nset ylabel " << quoted(panel.ylabel) << "\n";
+        std::vector<std::vector<std::pair<double, double>>> data;
+        std::string plot = "plot ";
+        for (std::size_t i = 0; i < panel.series.size(); ++i) {
+          data.push_back(finite_points(panel.series[i]));
+          if (data.back().empty()) data.back().emplace_back(std::nan(""), std::nan(""));
+          plot += fmt::format("{}'-' with {} title {}", i ? ", " : "", panel.series[i].style,
+                              quoted(panel.series[i].label));
+        }
+        gp << plot << "\n";
+        for (const auto& d : data) gp.send1d(d);
+      }
+      gp << "unset multiplot\nset output\n";
+    }  // closing the pipe waits for gnuplot to finish
+    std::ifstream log(tmp.string() + ".log");
+    std::string messages((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    std::filesystem::remove(tmp.string() + ".log");
+    std::error_code ec;
+    if (!std::filesystem::exists(tmp, ec) || std::filesystem::file_size(tmp, ec) == 0)
+      throw OutputError("gnuplot produced no plot for " + path.string() + (messages.empty() ? "" : ": " + messages));
+  });
+}
+
+}  // namespace silofill::compare
