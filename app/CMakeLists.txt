@@ -1,0 +1,29 @@
+file(READ "${PROJECT_SOURCE_DIR}/data/scenes/default.toml" SILOFILL_DEFAULT_SCENE_TEXT)
+configure_file(src/default_scene.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/data/scenes/default.toml")
+configure_file(src/build_info.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp" @ONLY)
+
+add_library(silofill_app
+  "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp"
+  "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp"
+  src/scene_schema.cpp
+  src/scene_loader.cpp
+  src/scene_overrides.cpp
+  src/scene_reference.cpp
+  src/diagnostic.cpp
+  src/output_header.cpp
+  src/command_check.cpp
+  src/command_theory.cpp
+  src/command_rt.cpp
+  src/command_version.cpp
+  src/cli.cpp
+)
+add_library(silofill::app ALIAS silofill_app)
+target_include_directories(silofill_app PUBLIC include)
+target_link_libraries(silofill_app
+  PUBLIC silofill::compare
+  PRIVATE silofill_warnings tomlplusplus::tomlplusplus fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(silofill src/main.cpp)
+target_link_libraries(silofill PRIVATE silofill::app silofill_warnings)
+set_target_properties(silofill PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -1,0 +1,54 @@
+// The subcommands of `silofill`, callable in-process (the CLI in cli.cpp only parses into these structs).
+// Exit codes: 0 success, 1 a failure while running (solver, output), 2 invalid input (scene, options).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "silofill/continuum/theory_params.hpp"
+
+namespace silofill::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+struct SceneSelection {
+  std::optional<std::filesystem::path> file;  // empty: the built-in default scene
+  std::vector<std::string> overrides;         // --set key=value
+};
+
+struct CheckOptions {
+  std::vector<std::filesystem::path> files;
+  std::vector<std::string> overrides;
+};
+int check_command(const CheckOptions& options, std::ostream& out, std::ostream& err);
+
+struct TheoryOptions {
+  SceneSelection scene;
+  std::optional<std::filesystem::path> out_dir;  // default out/<scene name>
+  bool plot = true;
+  std::string command_line;  // recorded in the outputs
+};
+int theory_command(const TheoryOptions& options, std::ostream& out, std::ostream& err);
+
+// `run`: the main job of a scene. For now the closed-form theory with its plot and a JSON summary.
+int run_command(const TheoryOptions& options, std::ostream& out, std::ostream& err);
+
+struct RtOptions {
+  double Q = 0, L = 0, v0 = 0, lambda = 0, gamma = 0;
+  continuum::RtForm form = continuum::RtForm::paper;
+  std::vector<double> x;          // --x
+  std::optional<std::string> range;     // --range a:b:n (linear)
+  std::optional<std::string> logrange;  // --logrange a:b:n (geometric)
+  bool comments = true;           // "# " lines with the parameters before the header
+  std::string command_line;       // recorded in the comments
+};
+int rt_command(const RtOptions& options, std::ostream& out, std::ostream& err);
+
+int version_command(std::ostream& out);
+
+}  // namespace silofill::app

@@ -1,0 +1,104 @@
+// The `silofill` command line. Parsing only: every subcommand's work is in commands.hpp.
+#include "silofill/app/cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "silofill/app/commands.hpp"
+#include "silofill/app/scene.hpp"
+
+namespace silofill::app {
+namespace {
+
+std::string joined_command_line(int argc, const char* const* argv) {
+  std::string line = "silofill";
+  for (int i = 1; i < argc; ++i) line += fmt::format(" {}", argv[i]);
+  return line;
+}
+
+void add_scene_options(CLI::App* sub, SceneSelection& scene) {
+  sub->add_option("scene", scene.file, "Scene file (TOML, see docs/scenes.md); default: the built-in default scene")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--set", scene.overrides, "Override a scene key, e.g. --set silo.L=300 (repeatable)")
+      ->type_name("KEY=VALUE");
+}
+
+}  // namespace
+
+int run_cli(int argc, const char* const* argv) {
+  CLI::App app{"silofill: theory-versus-simulation of granular silo filling (Karolyi et al. 1998)", "silofill"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("silofill version: see `silofill version`"));
+  const std::string command_line = joined_command_line(argc, argv);
+
+  CheckOptions check;
+  auto* check_cmd = app.add_subcommand("check", "Validate scene files; one message per problem, exit code 2 if any");
+  check_cmd->add_option("files", check.files, "Scene files (TOML)")->required();
+  check_cmd->add_option("--set", check.overrides, "Override a scene key before validating (repeatable)")
+      ->type_name("KEY=VALUE");
+
+  TheoryOptions theory;
+  theory.command_line = command_line;
+  auto* theory_cmd = app.add_subcommand("theory", "Write the closed-form steady-state profiles of a scene (DIR/profiles.csv)");
+  add_scene_options(theory_cmd, theory.scene);
+  theory_cmd->add_option("--out", theory.out_dir, "Output directory (default out/<scene name>)");
+  theory_cmd->add_flag("!--no-plot", theory.plot, "Do not write DIR/profiles.png");
+
+  TheoryOptions run;
+  run.command_line = command_line;
+  auto* run_cmd = app.add_subcommand("run", "Run the main job of a scene (for now: its closed-form theory, plot and summary)");
+  add_scene_options(run_cmd, run.scene);
+  run_cmd->add_option("--out", run.out_dir, "Output directory (default out/<scene name>)");
+  run_cmd->add_flag("!--no-plot", run.plot, "Do not write DIR/profiles.png");
+
+  RtOptions rt;
+  rt.command_line = command_line;
+  auto* rt_cmd = app.add_subcommand(
+      "rt", "Solve the implicit R_t(x) equation R + s A ln(R v0/Q) = Q x/(v0 L), A = lambda Q/(v0 L gamma); CSV x,R,status");
+  rt_cmd->add_option("--Q", rt.Q, "Feed, particles per step (> 0)")->required();
+  rt_cmd->add_option("--L", rt.L, "Silo width, lattice constants (> 0)")->required();
+  rt_cmd->add_option("--v0", rt.v0, "Rolling velocity at theta_rep (> 0)")->required();
+  rt_cmd->add_option("--lambda", rt.lambda, "Velocity correction dv/dtheta (any sign)")->required();
+  rt_cmd->add_option("--gamma", rt.gamma, "Exchange rate (> 0)")->required();
+  rt_cmd->add_option("--x", rt.x, "Comma-separated positions in (0, L]")->delimiter(',');
+  rt_cmd->add_option("--range", rt.range, "Linear range a:b:n (n points from a to b)");
+  rt_cmd->add_option("--logrange", rt.logrange, "Geometric range a:b:n (a, b > 0)");
+  std::string form_name = "paper";
+  rt_cmd->add_option("--form", form_name, "paper (s = +1, default) | minus (s = -1) | conservative (linear)")
+      ->check(CLI::IsMember({"paper", "minus", "conservative"}));
+  rt_cmd->add_flag("!--no-comments", rt.comments, "Omit the '# ' parameter lines before the header");
+
+  auto* version_cmd = app.add_subcommand("version", "Print the version, git commit and library versions");
+  auto* schema_cmd = app.add_subcommand("scene-doc", "Print the scene-format reference (docs/scenes.md)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+
+  if (check_cmd->parsed()) return check_command(check, std::cout, std::cerr);
+  if (theory_cmd->parsed()) return theory_command(theory, std::cout, std::cerr);
+  if (run_cmd->parsed()) return run_command(run, std::cout, std::cerr);
+  if (rt_cmd->parsed()) {
+    rt.form = *continuum::rt_form_from_string(form_name);
+    return rt_command(rt, std::cout, std::cerr);
+  }
+  if (version_cmd->parsed()) return version_command(std::cout);
+  if (schema_cmd->parsed()) {
+    std::cout << scene_reference_markdown();
+    return kExitOk;
+  }
+  return kExitBadInput;
+}
+
+}  // namespace silofill::app

@@ -1,0 +1,146 @@
+// `silofill theory` and `silofill run`: the closed-form steady state of a scene, as CSV (+ PNG, + JSON).
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "silofill/app/build_info.hpp"
+#include "silofill/app/commands.hpp"
+#include "silofill/app/output_header.hpp"
+#include "silofill/app/scene.hpp"
+#include "silofill/compare/atomic_file.hpp"
+#include "silofill/compare/profile_table.hpp"
+#include "silofill/compare/theory_figure.hpp"
+#include "silofill/continuum/theory_profiles.hpp"
+
+namespace silofill::app {
+namespace {
+
+namespace fs = std::filesystem;
+using continuum::RootStatus;
+
+std::optional<Scene> load(const SceneSelection& selection, std::ostream& err) {
+  const LoadResult result = selection.file ? load_scene_file(*selection.file, selection.overrides)
+                                           : load_default_scene(selection.overrides);
+  for (const Diagnostic& d : result.problems) fmt::print(err, "{}\n", d.format());
+  return result.scene;
+}
+
+std::string model_line(const continuum::TheoryParams& p) {
+  std::string line = fmt::format("model: flow = {}, slope = {}", continuum::to_string(p.flow),
+                                 continuum::to_string(p.slope));
+  if (p.lambda != 0.0) line += fmt::format(", velocity v0 + lambda (theta - theta_rep), R_t form = {}",
+                                           continuum::to_string(p.rt_form));
+  else line += ", constant velocity v0";
+  if (p.mixture) line += ", mixture: Eqs. 4-7 (closure A)";
+  return line;
+}
+
+compare::ProfileTable profile_table(const Scene& scene, const continuum::TheoryProfiles& t,
+                                    const std::string& command_line) {
+  compare::ProfileTable table;
+  table.comments = scene_header_lines(scene, command_line);
+  table.comments.push_back(model_line(scene.theory));
+  table.comments.push_back(
+      "columns: x, h (h(L) = 0), theta (radians), R (rolling particles per column), v (rolling velocity)" +
+      std::string(scene.is_mixture() ? ", R_up, R_dn, phi_up, phi_dn (deposit composition; phi_dn < 0: erosion)" : "") +
+      ", status (ok | no_solution below the turning point)");
+  if (t.turning_point_x > 0) table.comments.push_back(fmt::format("turning point x* = {:.17g}", t.turning_point_x));
+  if (scene.is_mixture()) table.comments.push_back(fmt::format("exponent r = {:.17g}", t.r));
+  table.add_column("x", t.x);
+  table.add_column("h", t.h);
+  table.add_column("theta", t.theta);
+  table.add_column("R", t.R);
+  table.add_column("v", t.v);
+  if (scene.is_mixture()) {
+    table.add_column("R_up", t.R_up);
+    table.add_column("R_dn", t.R_dn);
+    table.add_column("phi_up", t.phi_up);
+    table.add_column("phi_dn", t.phi_dn);
+  }
+  std::vector<std::string> status;
+  for (RootStatus s : t.status) status.push_back(s == RootStatus::ok ? "ok" : "no_solution");
+  table.add_text_column("status", std::move(status));
+  return table;
+}
+
+struct Written {
+  Scene scene;
+  continuum::TheoryProfiles profiles;
+  fs::path dir;
+  std::vector<fs::path> files;
+};
+
+std::optional<Written> write_theory(const TheoryOptions& options, std::ostream& err) {
+  std::optional<Scene> scene = load(options.scene, err);
+  if (!scene) return std::nullopt;
+  Written w{*scene, continuum::compute_theory_profiles(scene->theory), options.out_dir.value_or(fs::path("out") / scene->name), {}};
+  compare::write_csv(w.dir / "profiles.csv", profile_table(w.scene, w.profiles, options.command_line));
+  w.files.push_back(w.dir / "profiles.csv");
+  if (options.plot) {
+    compare::plot_png(w.dir / "profiles.png",
+                      compare::theory_figure(w.profiles, fmt::format("silofill theory: {}", w.scene.name)));
+    w.files.push_back(w.dir / "profiles.png");
+  }
+  return w;
+}
+
+double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
+}  // namespace
+
+int theory_command(const TheoryOptions& options, std::ostream& out, std::ostream& err) {
+  const std::optional<Written> w = write_theory(options, err);
+  if (!w) return kExitBadInput;
+  for (const fs::path& f : w->files) fmt::print(out, "wrote {}\n", f.string());
+  return kExitOk;
+}
+
+int run_command(const TheoryOptions& options, std::ostream& out, std::ostream& err) {
+  const std::optional<Written> w = write_theory(options, err);
+  if (!w) return kExitBadInput;
+  const continuum::TheoryParams& p = w->scene.theory;
+  const continuum::TheoryProfiles& t = w->profiles;
+
+  nlohmann::ordered_json summary;
+  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.command_line}};
+  summary["scene"] = {{"name", w->scene.name}, {"source", w->scene.source}};
+  nlohmann::ordered_json parameters;
+  for (const auto& [key, value] : resolved_parameters(w->scene)) parameters[key] = value;
+  summary["parameters"] = parameters;
+  summary["job"] = "closed-form theory (the lattice engine and the PDE integrator come with later issues)";
+  std::size_t first_ok = 0;
+  while (first_ok < t.status.size() && t.status[first_ok] != RootStatus::ok) ++first_ok;
+  nlohmann::ordered_json results = {{"R_at_L", t.R.back()}, {"theta_at_L_deg", degrees(t.theta.back())}};
+  if (first_ok < t.x.size()) {
+    results["x_first"] = t.x[first_ok];
+    results["R_at_x_first"] = t.R[first_ok];
+    results["theta_at_x_first_deg"] = degrees(t.theta[first_ok]);
+    results["h_at_x_first"] = t.h[first_ok];
+  }
+  results["turning_point_x"] = t.turning_point_x;
+  if (w->scene.is_mixture()) results["r"] = t.r;
+  summary["results"] = results;
+  std::vector<std::string> files;
+  for (const fs::path& f : w->files) files.push_back(f.string());
+  files.push_back((w->dir / "run.json").string());
+  summary["outputs"] = files;
+  compare::write_file_atomically(w->dir / "run.json", summary.dump(2) + "\n");
+
+  fmt::print(out, "silofill run: scene '{}' ({})\n", w->scene.name, w->scene.source);
+  fmt::print(out, "  L = {}, Q = {}, v0 = {}, gamma = {}, theta_rep = {:.4g} deg, lambda = {}\n", p.L, p.Q, p.v0,
+             p.gamma, degrees(p.theta_rep), p.lambda);
+  fmt::print(out, "  {}\n", model_line(p));
+  fmt::print(out, "  R(L) = {:.6g}, theta(L) = {:.4f} deg", t.R.back(), degrees(t.theta.back()));
+  if (first_ok < t.x.size())
+    fmt::print(out, ", R({}) = {:.6g}, theta({}) = {:.4f} deg", t.x[first_ok], t.R[first_ok], t.x[first_ok],
+               degrees(t.theta[first_ok]));
+  fmt::print(out, "\n");
+  if (t.turning_point_x > 0) fmt::print(out, "  no solution below the turning point x* = {:.6g}\n", t.turning_point_x);
+  if (w->scene.is_mixture()) fmt::print(out, "  segregation exponent r = {:.6g}\n", t.r);
+  for (const std::string& f : files) fmt::print(out, "  wrote {}\n", f);
+  return kExitOk;
+}
+
+}  // namespace silofill::app
