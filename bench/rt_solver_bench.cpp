@@ -60,7 +60,20 @@ void BM_RtMinus_Typical(benchmark::State& s) {
 }
 // The whole tested domain: kappa in [1e-12, 1e3], eta in [1e-300, 1], both signs.
 void BM_Rt_FullDomain(benchmark::State& s) { run(s, random_points(-12, 3, -300, 0, 4096, true)); }
+// Within 1e-3 of the turning point, where d = (eta - eta*)/k is formed in __float128: the slow path.
+void BM_RtMinus_NearTurningPoint(benchmark::State& s) {
+  std::vector<Point> p = random_points(-4, -1, 0, 0, 4096, false);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> offset(1e-9, 1e-3);
+  for (Point& q : p) {
+    const double k = q.c;
+    q.c = -k;
+    q.eta = k * (1 - std::log(k)) * (1 + offset(rng));
+  }
+  run(s, p);
+}
 BENCHMARK(BM_RtPlus_Typical);
+BENCHMARK(BM_RtMinus_NearTurningPoint);
 BENCHMARK(BM_RtMinus_Typical);
 BENCHMARK(BM_Rt_FullDomain);
 
