@@ -15,3 +15,5 @@ add_subdirectory(continuum)
 add_subdirectory(compare)
 add_subdirectory(app)
 add_subdirectory(cli)
+
+add_test(NAME layout_dependencies COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/check-layout")

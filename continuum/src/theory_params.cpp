@@ -21,25 +21,32 @@ std::string num(double x) {
 
 std::string_view to_string(RtForm f) {
   switch (f) {
-    case RtForm::paper: return "paper";
-    case RtForm::minus: return "minus";
-    case RtForm::conservative: return "conservative";
+    case RtForm::paper:
+      return "paper";
+    case RtForm::minus:
+      return "minus";
+    case RtForm::conservative:
+      return "conservative";
   }
   return "?";
 }
 
 std::string_view to_string(FlowModel f) {
   switch (f) {
-    case FlowModel::thin: return "thin";
-    case FlowModel::thick: return "thick";
+    case FlowModel::thin:
+      return "thin";
+    case FlowModel::thick:
+      return "thick";
   }
   return "?";
 }
 
 std::string_view to_string(SlopeModel s) {
   switch (s) {
-    case SlopeModel::linear: return "linear";
-    case SlopeModel::tangent: return "tan";  // the scene files' spelling
+    case SlopeModel::linear:
+      return "linear";
+    case SlopeModel::tangent:
+      return "tan";  // the scene files' spelling
   }
   return "?";
 }
@@ -73,20 +80,21 @@ std::vector<ParamProblem> check_theory_params(const TheoryParams& p) {
 
   if (thick && p.lambda != 0)
     out.push_back({"theory.lambda",
-                   "lambda = " + num(p.lambda) + " with flow = \"thick\": the velocity correction is defined for "
-                   "thin flow only",
+                   "lambda = " + num(p.lambda) +
+                       " with flow = \"thick\": the velocity correction is defined for "
+                       "thin flow only",
                    "lambda = 0 with thick flow"});
 
   if (!(p.x_min < p.L))
-    out.push_back({"theory.x_min", "x_min = " + num(p.x_min) + " is not less than L = " + num(p.L),
-                   "x_min < silo.L"});
+    out.push_back(
+        {"theory.x_min", "x_min = " + num(p.x_min) + " is not less than L = " + num(p.L), "x_min < silo.L"});
 
   if (p.mixture) {
     const MixtureParams& m = *p.mixture;
     if (!(m.theta_up > m.theta_dn))
       out.push_back({"mixture.theta_up",
-                     "theta_up = " + num(m.theta_up) + " rad is not greater than theta_dn = " + num(m.theta_dn) +
-                         " rad",
+                     "theta_up = " + num(m.theta_up) +
+                         " rad is not greater than theta_dn = " + num(m.theta_dn) + " rad",
                      "theta_up > theta_dn: 'up' is the stickier species"});
     const double total = m.Q_up + m.Q_dn;
     if (!(std::abs(p.Q - total) <= 1e-12 * std::abs(total)))
@@ -101,12 +109,13 @@ std::vector<ParamProblem> check_theory_params(const TheoryParams& p) {
     const double angle = p.theta_rep - p.v0 / (p.gamma * p.x_min + (shifted ? p.lambda : 0.0));
     if (!(angle > -std::numbers::pi / 2)) {
       const double reach = p.v0 / (p.theta_rep + std::numbers::pi / 2);
-      const std::string bound = shifted ? "x_min > (v0/(theta_rep + pi/2) - lambda)/gamma = " +
-                                              num((reach - p.lambda) / p.gamma)
-                                        : "x_min > v0/(gamma (theta_rep + pi/2)) = " + num(reach / p.gamma);
+      const std::string bound =
+          shifted ? "x_min > (v0/(theta_rep + pi/2) - lambda)/gamma = " + num((reach - p.lambda) / p.gamma)
+                  : "x_min > v0/(gamma (theta_rep + pi/2)) = " + num(reach / p.gamma);
       out.push_back({"theory.x_min",
                      "with slope = \"tan\" the angle at x_min, " +
-                         std::string(shifted ? "theta_rep - v0/(gamma x_min + lambda)" : "theta_rep - v0/(gamma x_min)") +
+                         std::string(shifted ? "theta_rep - v0/(gamma x_min + lambda)"
+                                             : "theta_rep - v0/(gamma x_min)") +
                          " = " + num(angle) + " rad, is not above -pi/2",
                      bound});
     }
