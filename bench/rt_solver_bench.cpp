@@ -29,8 +29,8 @@ struct Point {
   double c, eta;
 };
 
-std::vector<Point> random_points(double log_kappa_lo, double log_kappa_hi, double log_eta_lo, double log_eta_hi,
-                                 int n, bool both_signs) {
+std::vector<Point> random_points(double log_kappa_lo, double log_kappa_hi, double log_eta_lo,
+                                 double log_eta_hi, int n, bool both_signs) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> lk(log_kappa_lo, log_kappa_hi), le(log_eta_lo, log_eta_hi);
   std::vector<Point> points;
@@ -52,7 +52,9 @@ void run(benchmark::State& state, const std::vector<Point>& points) {
 }
 
 // The typical lattice range: kappa = lambda/(L gamma) in [1e-4, 1e-1], eta = x/L in [5e-3, 1].
-void BM_RtPlus_Typical(benchmark::State& s) { run(s, random_points(-4, -1, std::log10(5e-3), 0, 4096, false)); }
+void BM_RtPlus_Typical(benchmark::State& s) {
+  run(s, random_points(-4, -1, std::log10(5e-3), 0, 4096, false));
+}
 void BM_RtMinus_Typical(benchmark::State& s) {
   std::vector<Point> p = random_points(-4, -1, std::log10(5e-3), 0, 4096, false);
   for (Point& q : p) q.c = -q.c;
@@ -132,7 +134,8 @@ void print_table() {
                  r.note);
       continue;
     }
-    fmt::print("{:>8.0e} {:>22.17g} {:>10.2e} {:>28}  {}\n", r.c, r.eta, std::abs(got.value - ref.value) / ref.value,
+    fmt::print("{:>8.0e} {:>22.17g} {:>10.2e} {:>28}  {}\n", r.c, r.eta,
+               std::abs(got.value - ref.value) / ref.value,
                describe_naive(argument, naive, status, ref.value), r.note);
   }
   fmt::print("\n");

@@ -1,9 +1,9 @@
 // The `silofill` command line. Parsing only: every subcommand's work is in commands.hpp.
 #include "silofill/app/cli.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "silofill/app/commands.hpp"
@@ -19,7 +19,8 @@ std::string joined_command_line(int argc, const char* const* argv) {
 }
 
 void add_scene_options(CLI::App* sub, SceneSelection& scene) {
-  sub->add_option("scene", scene.file, "Scene file (TOML, see docs/scenes.md); default: the built-in default scene")
+  sub->add_option("scene", scene.file,
+                  "Scene file (TOML, see docs/scenes.md); default: the built-in default scene")
       ->check(CLI::ExistingFile);
   sub->add_option("--set", scene.overrides, "Override a scene key, e.g. --set silo.L=300 (repeatable)")
       ->type_name("KEY=VALUE");
@@ -28,35 +29,40 @@ void add_scene_options(CLI::App* sub, SceneSelection& scene) {
 }  // namespace
 
 int run_cli(int argc, const char* const* argv) {
-  CLI::App app{"silofill: theory-versus-simulation of granular silo filling (Karolyi et al. 1998)", "silofill"};
+  CLI::App app{"silofill: theory-versus-simulation of granular silo filling (Karolyi et al. 1998)",
+               "silofill"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("silofill version: see `silofill version`"));
   const std::string command_line = joined_command_line(argc, argv);
 
   CheckOptions check;
-  auto* check_cmd = app.add_subcommand("check", "Validate scene files; one message per problem, exit code 2 if any");
+  auto* check_cmd =
+      app.add_subcommand("check", "Validate scene files; one message per problem, exit code 2 if any");
   check_cmd->add_option("files", check.files, "Scene files (TOML)")->required();
   check_cmd->add_option("--set", check.overrides, "Override a scene key before validating (repeatable)")
       ->type_name("KEY=VALUE");
 
   TheoryOptions theory;
   theory.command_line = command_line;
-  auto* theory_cmd = app.add_subcommand("theory", "Write the closed-form steady-state profiles of a scene (DIR/profiles.csv)");
+  auto* theory_cmd = app.add_subcommand(
+      "theory", "Write the closed-form steady-state profiles of a scene (DIR/profiles.csv)");
   add_scene_options(theory_cmd, theory.scene);
   theory_cmd->add_option("--out", theory.out_dir, "Output directory (default out/<scene name>)");
   theory_cmd->add_flag("!--no-plot", theory.plot, "Do not write DIR/profiles.png");
 
   TheoryOptions run;
   run.command_line = command_line;
-  auto* run_cmd = app.add_subcommand("run", "Run the main job of a scene (for now: its closed-form theory, plot and summary)");
+  auto* run_cmd = app.add_subcommand(
+      "run", "Run the main job of a scene (for now: its closed-form theory, plot and summary)");
   add_scene_options(run_cmd, run.scene);
   run_cmd->add_option("--out", run.out_dir, "Output directory (default out/<scene name>)");
   run_cmd->add_flag("!--no-plot", run.plot, "Do not write DIR/profiles.png");
 
   RtOptions rt;
   rt.command_line = command_line;
-  auto* rt_cmd = app.add_subcommand(
-      "rt", "Solve the implicit R_t(x) equation R + s A ln(R v0/Q) = Q x/(v0 L), A = lambda Q/(v0 L gamma); CSV x,R,status");
+  auto* rt_cmd = app.add_subcommand("rt",
+                                    "Solve the implicit R_t(x) equation R + s A ln(R v0/Q) = Q x/(v0 L), A = "
+                                    "lambda Q/(v0 L gamma); CSV x,R,status");
   rt_cmd->add_option("--Q", rt.Q, "Feed, particles per step (> 0)")->required();
   rt_cmd->add_option("--L", rt.L, "Silo width, lattice constants (> 0)")->required();
   rt_cmd->add_option("--v0", rt.v0, "Rolling velocity at theta_rep (> 0)")->required();

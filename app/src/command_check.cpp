@@ -17,7 +17,8 @@ int check_command(const CheckOptions& options, std::ostream& out, std::ostream& 
       continue;
     }
     fmt::print(out, "{}: ok ({}, {} parameters resolved)\n", file.string(),
-               result.scene->is_mixture() ? "mixture" : "one species", resolved_parameters(*result.scene).size());
+               result.scene->is_mixture() ? "mixture" : "one species",
+               resolved_parameters(*result.scene).size());
   }
   return status;
 }

@@ -54,17 +54,22 @@ void require(bool ok, const std::string& option, const std::string& message) {
 int rt_command(const RtOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<double> xs;
   try {
-    require(std::isfinite(o.Q) && o.Q > 0, "--Q", fmt::format("{} must be > 0 (the feed, particles per step)", o.Q));
+    require(std::isfinite(o.Q) && o.Q > 0, "--Q",
+            fmt::format("{} must be > 0 (the feed, particles per step)", o.Q));
     require(std::isfinite(o.L) && o.L > 0, "--L", fmt::format("{} must be > 0 (the silo width)", o.L));
-    require(std::isfinite(o.v0) && o.v0 > 0, "--v0", fmt::format("{} must be > 0 (the rolling velocity)", o.v0));
+    require(std::isfinite(o.v0) && o.v0 > 0, "--v0",
+            fmt::format("{} must be > 0 (the rolling velocity)", o.v0));
     require(std::isfinite(o.gamma) && o.gamma > 0, "--gamma", fmt::format("{} must be > 0", o.gamma));
     require(std::isfinite(o.lambda), "--lambda", fmt::format("{} must be finite", o.lambda));
     const int sources = !o.x.empty() + o.range.has_value() + o.logrange.has_value();
     require(sources == 1, "--x", "give exactly one of --x, --range, --logrange");
-    xs = !o.x.empty() ? o.x : o.range ? parse_range(*o.range, "--range", false) : parse_range(*o.logrange, "--logrange", true);
+    xs = !o.x.empty() ? o.x
+         : o.range    ? parse_range(*o.range, "--range", false)
+                      : parse_range(*o.logrange, "--logrange", true);
     for (double x : xs)
-      require(std::isfinite(x) && x > 0 && x <= o.L, "--x",
-              fmt::format("x = {} is outside (0, L] = (0, {}] (x = 0 is the far wall, never evaluated)", x, o.L));
+      require(
+          std::isfinite(x) && x > 0 && x <= o.L, "--x",
+          fmt::format("x = {} is outside (0, L] = (0, {}] (x = 0 is the far wall, never evaluated)", x, o.L));
   } catch (const BadOption& bad) {
     fmt::print(err, "silofill rt: {}: {}\n", bad.option, bad.message);
     return kExitBadInput;
@@ -73,8 +78,8 @@ int rt_command(const RtOptions& o, std::ostream& out, std::ostream& err) {
   const continuum::RtProblem problem{o.Q, o.L, o.v0, o.lambda, o.gamma, o.form};
   if (o.comments) {
     for (const std::string& line : provenance_lines(o.command_line)) fmt::print(out, "# {}\n", line);
-    fmt::print(out, "# Q = {:.17g}\n# L = {:.17g}\n# v0 = {:.17g}\n# lambda = {:.17g}\n# gamma = {:.17g}\n", o.Q, o.L,
-               o.v0, o.lambda, o.gamma);
+    fmt::print(out, "# Q = {:.17g}\n# L = {:.17g}\n# v0 = {:.17g}\n# lambda = {:.17g}\n# gamma = {:.17g}\n",
+               o.Q, o.L, o.v0, o.lambda, o.gamma);
     fmt::print(out, "# form = {}\n# kappa = lambda/(L gamma) = {:.17g}\n# turning point x* = {:.17g}\n",
                continuum::to_string(o.form), problem.kappa(), continuum::rt_turning_point_x(problem));
   }

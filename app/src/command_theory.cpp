@@ -30,9 +30,11 @@ std::optional<Scene> load(const SceneSelection& selection, std::ostream& err) {
 std::string model_line(const continuum::TheoryParams& p) {
   std::string line = fmt::format("model: flow = {}, slope = {}", continuum::to_string(p.flow),
                                  continuum::to_string(p.slope));
-  if (p.lambda != 0.0) line += fmt::format(", velocity v0 + lambda (theta - theta_rep), R_t form = {}",
-                                           continuum::to_string(p.rt_form));
-  else line += ", constant velocity v0";
+  if (p.lambda != 0.0)
+    line += fmt::format(", velocity v0 + lambda (theta - theta_rep), R_t form = {}",
+                        continuum::to_string(p.rt_form));
+  else
+    line += ", constant velocity v0";
   if (p.mixture) line += ", mixture: Eqs. 4-7 (closure A)";
   return line;
 }
@@ -44,9 +46,12 @@ compare::ProfileTable profile_table(const Scene& scene, const continuum::TheoryP
   table.comments.push_back(model_line(scene.theory));
   table.comments.push_back(
       "columns: x, h (h(L) = 0), theta (radians), R (rolling particles per column), v (rolling velocity)" +
-      std::string(scene.is_mixture() ? ", R_up, R_dn, phi_up, phi_dn (deposit composition; phi_dn < 0: erosion)" : "") +
+      std::string(scene.is_mixture()
+                      ? ", R_up, R_dn, phi_up, phi_dn (deposit composition; phi_dn < 0: erosion)"
+                      : "") +
       ", status (ok | no_solution below the turning point)");
-  if (t.turning_point_x > 0) table.comments.push_back(fmt::format("turning point x* = {:.17g}", t.turning_point_x));
+  if (t.turning_point_x > 0)
+    table.comments.push_back(fmt::format("turning point x* = {:.17g}", t.turning_point_x));
   if (scene.is_mixture()) table.comments.push_back(fmt::format("exponent r = {:.17g}", t.r));
   table.add_column("x", t.x);
   table.add_column("h", t.h);
@@ -75,7 +80,10 @@ struct Written {
 std::optional<Written> write_theory(const TheoryOptions& options, std::ostream& err) {
   std::optional<Scene> scene = load(options.scene, err);
   if (!scene) return std::nullopt;
-  Written w{*scene, continuum::compute_theory_profiles(scene->theory), options.out_dir.value_or(fs::path("out") / scene->name), {}};
+  Written w{*scene,
+            continuum::compute_theory_profiles(scene->theory),
+            options.out_dir.value_or(fs::path("out") / scene->name),
+            {}};
   compare::write_csv(w.dir / "profiles.csv", profile_table(w.scene, w.profiles, options.command_line));
   w.files.push_back(w.dir / "profiles.csv");
   if (options.plot) {
@@ -129,15 +137,16 @@ int run_command(const TheoryOptions& options, std::ostream& out, std::ostream& e
   compare::write_file_atomically(w->dir / "run.json", summary.dump(2) + "\n");
 
   fmt::print(out, "silofill run: scene '{}' ({})\n", w->scene.name, w->scene.source);
-  fmt::print(out, "  L = {}, Q = {}, v0 = {}, gamma = {}, theta_rep = {:.4g} deg, lambda = {}\n", p.L, p.Q, p.v0,
-             p.gamma, degrees(p.theta_rep), p.lambda);
+  fmt::print(out, "  L = {}, Q = {}, v0 = {}, gamma = {}, theta_rep = {:.4g} deg, lambda = {}\n", p.L, p.Q,
+             p.v0, p.gamma, degrees(p.theta_rep), p.lambda);
   fmt::print(out, "  {}\n", model_line(p));
   fmt::print(out, "  R(L) = {:.6g}, theta(L) = {:.4f} deg", t.R.back(), degrees(t.theta.back()));
   if (first_ok < t.x.size())
     fmt::print(out, ", R({}) = {:.6g}, theta({}) = {:.4f} deg", t.x[first_ok], t.R[first_ok], t.x[first_ok],
                degrees(t.theta[first_ok]));
   fmt::print(out, "\n");
-  if (t.turning_point_x > 0) fmt::print(out, "  no solution below the turning point x* = {:.6g}\n", t.turning_point_x);
+  if (t.turning_point_x > 0)
+    fmt::print(out, "  no solution below the turning point x* = {:.6g}\n", t.turning_point_x);
   if (w->scene.is_mixture()) fmt::print(out, "  segregation exponent r = {:.6g}\n", t.r);
   for (const std::string& f : files) fmt::print(out, "  wrote {}\n", f);
   return kExitOk;

@@ -7,10 +7,12 @@ namespace silofill::compare {
 LinearFit fit_linear(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& sigma) {
   const Eigen::Index n = X.rows(), p = X.cols();
   if (y.size() != n) throw std::invalid_argument("fit_linear: X and y differ in length");
-  if (sigma.size() != 0 && sigma.size() != n) throw std::invalid_argument("fit_linear: sigma has the wrong length");
+  if (sigma.size() != 0 && sigma.size() != n)
+    throw std::invalid_argument("fit_linear: sigma has the wrong length");
   if (n < p) throw std::invalid_argument("fit_linear: fewer data points than parameters");
   const bool weighted = sigma.size() != 0;
-  if (weighted && !(sigma.array() > 0.0).all()) throw std::invalid_argument("fit_linear: sigma must be positive");
+  if (weighted && !(sigma.array() > 0.0).all())
+    throw std::invalid_argument("fit_linear: sigma must be positive");
 
   const Eigen::VectorXd w = weighted ? Eigen::VectorXd(sigma.cwiseInverse()) : Eigen::VectorXd::Ones(n);
   const Eigen::MatrixXd A = w.asDiagonal() * X;
@@ -40,7 +42,8 @@ Eigen::VectorXd to_vector(const std::vector<double>& v) {
 
 }  // namespace
 
-LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma) {
+LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
+                   const std::vector<double>& sigma) {
   Eigen::MatrixXd X(static_cast<Eigen::Index>(x.size()), 2);
   X.col(0).setOnes();
   X.col(1) = to_vector(x);

@@ -1,10 +1,10 @@
 #include "silofill/compare/plot_profiles.hpp"
 
 #include <fmt/format.h>
+#include <gnuplot-iostream.h>
 
 #include <cmath>
 #include <fstream>
-#include <gnuplot-iostream.h>
 #include <tuple>
 #include <utility>
 
@@ -17,8 +17,10 @@ namespace {
 std::string quoted(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "''";
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -37,7 +39,8 @@ void plot_png(const std::filesystem::path& path, const Figure& figure) {
     {
       Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>" + (tmp.string() + ".log"));
       const int rows = static_cast<int>((figure.panels.size() + figure.columns - 1) / figure.columns);
-      gp << fmt::format("set terminal pngcairo size {},{} enhanced font 'sans,10'\n", figure.width, figure.height);
+      gp << fmt::format("set terminal pngcairo size {},{} enhanced font 'sans,10'\n", figure.width,
+                        figure.height);
       gp << "set output " << quoted(tmp.string()) << "\n";
       gp << "set grid\nset key top left\n";
       gp << fmt::format("set multiplot layout {},{} title {}\n", rows, figure.columns, quoted(figure.title));
@@ -62,7 +65,8 @@ void plot_png(const std::filesystem::path& path, const Figure& figure) {
     std::filesystem::remove(tmp.string() + ".log");
     std::error_code ec;
     if (!std::filesystem::exists(tmp, ec) || std::filesystem::file_size(tmp, ec) == 0)
-      throw OutputError("gnuplot produced no plot for " + path.string() + (messages.empty() ? "" : ": " + messages));
+      throw OutputError("gnuplot produced no plot for " + path.string() +
+                        (messages.empty() ? "" : ": " + messages));
   });
 }
 

@@ -20,13 +20,15 @@ std::size_t ProfileTable::rows() const {
 
 void ProfileTable::add_column(std::string name, std::vector<double> values) {
   if (!text.empty()) throw std::logic_error("numeric columns come before text columns");
-  if (rows() != 0 && values.size() != rows()) throw std::logic_error("column " + name + " has the wrong length");
+  if (rows() != 0 && values.size() != rows())
+    throw std::logic_error("column " + name + " has the wrong length");
   columns.push_back(std::move(name));
   numeric.push_back(std::move(values));
 }
 
 void ProfileTable::add_text_column(std::string name, std::vector<std::string> values) {
-  if (rows() != 0 && values.size() != rows()) throw std::logic_error("column " + name + " has the wrong length");
+  if (rows() != 0 && values.size() != rows())
+    throw std::logic_error("column " + name + " has the wrong length");
   text_column_names.push_back(name);
   columns.push_back(std::move(name));
   text.push_back(std::move(values));

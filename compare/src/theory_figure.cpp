@@ -17,13 +17,18 @@ Figure theory_figure(const continuum::TheoryProfiles& t, const std::string& titl
     R.series.push_back({"R_dn(x)", t.x, t.R_dn, "lines lw 2 dt 3"});
   }
   f.panels.push_back(R);
-  f.panels.push_back({"surface angle", "x (lattice constants)", "theta (degrees)", {{"theta(x)", t.x, theta_deg}}});
-  f.panels.push_back({"static height, h(L) = 0", "x (lattice constants)", "h (lattice constants)", {{"h(x)", t.x, t.h}}});
+  f.panels.push_back(
+      {"surface angle", "x (lattice constants)", "theta (degrees)", {{"theta(x)", t.x, theta_deg}}});
+  f.panels.push_back(
+      {"static height, h(L) = 0", "x (lattice constants)", "h (lattice constants)", {{"h(x)", t.x, t.h}}});
   if (mixture) {
-    f.panels.push_back({"deposit composition", "x (lattice constants)", "Phi",
+    f.panels.push_back({"deposit composition",
+                        "x (lattice constants)",
+                        "Phi",
                         {{"Phi_up(x)", t.x, t.phi_up}, {"Phi_dn(x)", t.x, t.phi_dn, "lines lw 2 dt 2"}}});
   } else {
-    f.panels.push_back({"rolling velocity", "x (lattice constants)", "v (lattice units per step)", {{"v(x)", t.x, t.v}}});
+    f.panels.push_back(
+        {"rolling velocity", "x (lattice constants)", "v (lattice units per step)", {{"v(x)", t.x, t.v}}});
   }
   return f;
 }

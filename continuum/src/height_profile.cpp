@@ -33,8 +33,9 @@ double slope_of(double x, void* data) {
 
 }  // namespace
 
-std::vector<double> height_from_angle(const std::function<double(double)>& theta, const std::vector<double>& xs,
-                                      double L, SlopeModel slope, double x_defined) {
+std::vector<double> height_from_angle(const std::function<double(double)>& theta,
+                                      const std::vector<double>& xs, double L, SlopeModel slope,
+                                      double x_defined) {
   disable_gsl_abort();
   std::unique_ptr<gsl_integration_cquad_workspace, decltype(&gsl_integration_cquad_workspace_free)> workspace(
       gsl_integration_cquad_workspace_alloc(200), &gsl_integration_cquad_workspace_free);
@@ -45,7 +46,8 @@ std::vector<double> height_from_angle(const std::function<double(double)>& theta
   auto integrate = [&](double a, double b) {
     double result = 0.0, abserr = 0.0;
     std::size_t evaluations = 0;
-    const int status = gsl_integration_cquad(&f, a, b, 0.0, 1e-12, workspace.get(), &result, &abserr, &evaluations);
+    const int status =
+        gsl_integration_cquad(&f, a, b, 0.0, 1e-12, workspace.get(), &result, &abserr, &evaluations);
     if (status != GSL_SUCCESS || !std::isfinite(result))
       throw GslError("gsl_integration_cquad on [" + std::to_string(a) + ", " + std::to_string(b) +
                      "] failed: " + gsl_strerror(status));

@@ -26,7 +26,7 @@ double u_minus_log1p(double u) {
   if (u > 1.0) return u - std::log1p(u);
   const double y = u / (2.0 + u);  // y <= 1/3
   const double y2 = y * y;
-  double term = y * y2;            // y^(2n+1)
+  double term = y * y2;  // y^(2n+1)
   double tail = 0.0;
   for (int n = 1; n < 40; ++n) {
     const double add = term / (2 * n + 1);
@@ -46,8 +46,8 @@ double turning_distance(double k, double eta) {
   // negligible against d (the threshold leaves a factor of 1e3 of margin for the 1e-13 target).
   const double scale = std::max({std::abs(a), std::abs(b), 1.0});
   if (std::abs(d) > 1e-2 * scale) return d;
-  const __float128 q = static_cast<__float128>(eta) / static_cast<__float128>(k) +
-                       logq(static_cast<__float128>(k)) - 1;
+  const __float128 q =
+      static_cast<__float128>(eta) / static_cast<__float128>(k) + logq(static_cast<__float128>(k)) - 1;
   return static_cast<double>(q);
 }
 

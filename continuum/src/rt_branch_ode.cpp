@@ -46,9 +46,11 @@ int jacobian(sunrealtype tau, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* us
 std::vector<double> integrate_log_equation_branch(double c, const std::vector<double>& etas,
                                                   const BranchOdeOptions& options) {
   for (double eta : etas)
-    if (!(eta > 0.0 && eta <= 1.0)) throw std::invalid_argument("integrate_log_equation_branch: eta outside (0, 1]");
+    if (!(eta > 0.0 && eta <= 1.0))
+      throw std::invalid_argument("integrate_log_equation_branch: eta outside (0, 1]");
   if (!(c > -1.0))
-    throw std::invalid_argument("integrate_log_equation_branch: for c <= -1, rho(1) = 1 is not on the physical branch");
+    throw std::invalid_argument(
+        "integrate_log_equation_branch: for c <= -1, rho(1) = 1 is not on the physical branch");
   if (etas.empty()) return {};
 
   // Integrate from eta = 1 downward, visiting the requested points in decreasing order.
@@ -58,7 +60,8 @@ std::vector<double> integrate_log_equation_branch(double c, const std::vector<do
   const double eta_min = etas[order.back()];
 
   SundialsContext context;
-  std::unique_ptr<std::remove_pointer_t<N_Vector>, decltype(&N_VDestroy)> y(N_VNew_Serial(1, context), &N_VDestroy);
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, decltype(&N_VDestroy)> y(N_VNew_Serial(1, context),
+                                                                            &N_VDestroy);
   check_allocation(y.get(), "N_VNew_Serial");
   NV_Ith_S(y.get(), 0) = 0.0;  // ln rho(1) = 0
 
@@ -69,7 +72,7 @@ std::vector<double> integrate_log_equation_branch(double c, const std::vector<do
     delete m;
   });
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, decltype(&SUNMatDestroy)> A(SUNDenseMatrix(1, 1, context),
-                                                                               &SUNMatDestroy);
+                                                                                &SUNMatDestroy);
   check_allocation(A.get(), "SUNDenseMatrix");
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, decltype(&SUNLinSolFree)> solver(
       SUNLinSol_Dense(y.get(), A.get(), context), &SUNLinSolFree);
@@ -88,7 +91,8 @@ std::vector<double> integrate_log_equation_branch(double c, const std::vector<do
   std::vector<double> rho(etas.size());
   for (std::size_t index : order) {
     sunrealtype reached = 0.0;
-    if (etas[index] < 1.0) check_cvode(CVode(raw, std::log(etas[index]), y.get(), &reached, CV_NORMAL), "CVode");
+    if (etas[index] < 1.0)
+      check_cvode(CVode(raw, std::log(etas[index]), y.get(), &reached, CV_NORMAL), "CVode");
     rho[index] = std::exp(NV_Ith_S(y.get(), 0));
     if (!std::isfinite(rho[index]) || reached != std::log(etas[index]))
       throw SundialsError("CVode did not reach eta = " + std::to_string(etas[index]) +

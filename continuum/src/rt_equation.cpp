@@ -8,9 +8,12 @@ namespace silofill::continuum {
 
 double RtProblem::reduced_coefficient() const {
   switch (form) {
-    case RtForm::paper: return kappa();
-    case RtForm::minus: return -kappa();
-    case RtForm::conservative: return 0.0;
+    case RtForm::paper:
+      return kappa();
+    case RtForm::minus:
+      return -kappa();
+    case RtForm::conservative:
+      return 0.0;
   }
   return 0.0;
 }
@@ -20,7 +23,8 @@ Root solve_rt(const RtProblem& p, double x) {
   const double scale = p.Q / p.v0;  // R = rho Q / v0
   if (p.form == RtForm::conservative) {
     const double rho = eta + p.kappa();
-    if (!(rho > 0.0) || !std::isfinite(rho)) return {std::numeric_limits<double>::quiet_NaN(), RootStatus::no_solution};
+    if (!(rho > 0.0) || !std::isfinite(rho))
+      return {std::numeric_limits<double>::quiet_NaN(), RootStatus::no_solution};
     return {rho * scale, RootStatus::ok};
   }
   Root root = solve_log_equation(p.reduced_coefficient(), eta);

@@ -15,7 +15,8 @@ using Real = boost::multiprecision::cpp_bin_float_50;
 
 Root solve_log_equation_reference(double c_in, double eta_in) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  if (!std::isfinite(c_in) || !std::isfinite(eta_in) || !(eta_in > 0.0)) return {kNaN, RootStatus::no_solution};
+  if (!std::isfinite(c_in) || !std::isfinite(eta_in) || !(eta_in > 0.0))
+    return {kNaN, RootStatus::no_solution};
   if (c_in == 0.0) return {eta_in, RootStatus::ok};
 
   const Real c = c_in;

@@ -18,7 +18,8 @@ double initial_guess(double z) {
   }
   if (z <= 3.0) {
     const double t = z - 1.0;  // Taylor series of omega about z = 1, where omega = 1
-    return 1.0 + t * (0.5 + t * (1.0 / 16.0 + t * (-1.0 / 192.0 + t * (-1.0 / 3072.0 + t * (13.0 / 61440.0)))));
+    return 1.0 +
+           t * (0.5 + t * (1.0 / 16.0 + t * (-1.0 / 192.0 + t * (-1.0 / 3072.0 + t * (13.0 / 61440.0)))));
   }
   const double l = std::log(z);  // asymptotic series for large z
   return z - l + l / z + l * (l - 2.0) / (2.0 * z * z);
@@ -29,7 +30,7 @@ double initial_guess(double z) {
 double wright_omega(double z) {
   if (std::isnan(z)) return z;
   if (z == std::numeric_limits<double>::infinity()) return z;
-  if (z < -745.2) return 0.0;  // e^z is below the smallest subnormal
+  if (z < -745.2) return 0.0;            // e^z is below the smallest subnormal
   if (z > 1e18) return z - std::log(z);  // ln w / w is below half an ulp of w
 
   double w = initial_guess(z);

@@ -6,8 +6,12 @@ namespace silofill::lattice {
 
 Vec2 unit_vector(Direction d) {
   // exact values rather than cos/sin, so that sums over directions cancel exactly
-  constexpr std::array<Vec2, 6> c{{{1.0, 0.0}, {0.5, kRowHeight}, {-0.5, kRowHeight}, {-1.0, 0.0},
-                                   {-0.5, -kRowHeight}, {0.5, -kRowHeight}}};
+  constexpr std::array<Vec2, 6> c{{{1.0, 0.0},
+                                   {0.5, kRowHeight},
+                                   {-0.5, kRowHeight},
+                                   {-1.0, 0.0},
+                                   {-0.5, -kRowHeight},
+                                   {0.5, -kRowHeight}}};
   return c[static_cast<int>(d)];
 }
 

@@ -53,7 +53,8 @@ TEST(Cli, VersionNamesTheLibraries) {
 }
 
 TEST(Cli, RtPrintsFullPrecisionCsv) {
-  const auto r = run_silofill("rt --Q 0.3 --L 200 --v0 0.9 --lambda 0.2 --gamma 1 --x 1e-300,0.5,100,200 --form minus");
+  const auto r =
+      run_silofill("rt --Q 0.3 --L 200 --v0 0.9 --lambda 0.2 --gamma 1 --x 1e-300,0.5,100,200 --form minus");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = data_lines(r.out);
   ASSERT_EQ(rows.size(), 5u);
@@ -67,7 +68,8 @@ TEST(Cli, RtPrintsFullPrecisionCsv) {
 TEST(Cli, RtHardCaseSevenThroughTheCommandLine) {
   // kappa = 1e-3 with L = 1, gamma = 1, lambda = 1e-3, Q = v0 = 1: R = rho at eta = x = 0.8
   const auto plus = run_silofill("rt --no-comments --Q 1 --L 1 --v0 1 --lambda 1e-3 --gamma 1 --x 0.8");
-  const auto minus = run_silofill("rt --no-comments --Q 1 --L 1 --v0 1 --lambda 1e-3 --gamma 1 --x 0.8 --form minus");
+  const auto minus =
+      run_silofill("rt --no-comments --Q 1 --L 1 --v0 1 --lambda 1e-3 --gamma 1 --x 0.8 --form minus");
   ASSERT_EQ(plus.exit_code, 0);
   const auto p = lines_of(plus.out), m = lines_of(minus.out);
   ASSERT_EQ(p.size(), 2u);
@@ -82,7 +84,8 @@ TEST(Cli, RtRanges) {
   const auto rows = lines_of(lin.out);
   ASSERT_EQ(rows.size(), 11u);
   EXPECT_EQ(rows[3], "3,0.29999999999999999,ok");
-  const auto geo = run_silofill("rt --no-comments --Q 1 --L 1 --v0 1 --lambda 0.01 --gamma 1 --logrange 1e-300:1:7");
+  const auto geo =
+      run_silofill("rt --no-comments --Q 1 --L 1 --v0 1 --lambda 0.01 --gamma 1 --logrange 1e-300:1:7");
   ASSERT_EQ(geo.exit_code, 0) << geo.err;
   EXPECT_EQ(lines_of(geo.out).size(), 8u);
   EXPECT_EQ(lines_of(geo.out)[1].substr(0, 7), "1e-300,");
@@ -111,7 +114,8 @@ TEST(Cli, RtBadInputIsExitTwoWithMessage) {
 
 TEST(Cli, TheoryWritesProfilesWithEveryParameter) {
   const fs::path dir = scratch_dir("theory");
-  const auto r = run_silofill("theory " + kSource + "/data/scenes/default.toml --out " + dir.string() + " --no-plot");
+  const auto r =
+      run_silofill("theory " + kSource + "/data/scenes/default.toml --out " + dir.string() + " --no-plot");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(dir / "profiles.csv");
   for (const char* key : {"silo.L = 200", "silo.Q = 0.29999999999999999", "theory.v0", "theory.gamma",
@@ -127,7 +131,8 @@ TEST(Cli, TheoryWritesProfilesWithEveryParameter) {
 
 TEST(Cli, TheoryOfAMixtureHasSpeciesColumns) {
   const fs::path dir = scratch_dir("mixture");
-  const auto r = run_silofill("theory " + kSource + "/data/scenes/paper-mixture-B.toml --out " + dir.string());
+  const auto r =
+      run_silofill("theory " + kSource + "/data/scenes/paper-mixture-B.toml --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = data_lines(read_file(dir / "profiles.csv"));
   EXPECT_EQ(rows[0], "x,h,theta,R,v,R_up,R_dn,phi_up,phi_dn,status");
@@ -137,7 +142,8 @@ TEST(Cli, TheoryOfAMixtureHasSpeciesColumns) {
 
 TEST(Cli, OverridesReachTheOutputAndAreValidated) {
   const fs::path dir = scratch_dir("override");
-  const auto ok = run_silofill("theory --set silo.L=50 --set theory.points=11 --out " + dir.string() + " --no-plot");
+  const auto ok =
+      run_silofill("theory --set silo.L=50 --set theory.points=11 --out " + dir.string() + " --no-plot");
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   const std::string csv = read_file(dir / "profiles.csv");
   EXPECT_NE(csv.find("silo.L = 50"), std::string::npos);

@@ -25,7 +25,8 @@ inline std::string read_file(const std::filesystem::path& p) {
 }
 
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("silofill-cli-" + name + "-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("silofill-cli-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -36,8 +37,8 @@ inline Invocation run_silofill(const std::string& arguments) {
   static int counter = 0;
   const auto base = std::filesystem::temp_directory_path() /
                     ("silofill-cli-capture-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  const std::string command = std::string(SILOFILL_BINARY) + " " + arguments + " >" + base.string() + ".out 2>" +
-                              base.string() + ".err </dev/null";
+  const std::string command = std::string(SILOFILL_BINARY) + " " + arguments + " >" + base.string() +
+                              ".out 2>" + base.string() + ".err </dev/null";
   const int status = std::system(command.c_str());
   Invocation r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -1,7 +1,6 @@
 #include "silofill/compare/atomic_file.hpp"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -15,7 +14,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("silofill-test-" + name + "-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("silofill-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -31,7 +31,8 @@ TEST(AtomicFile, WritesAndCreatesDirectories) {
   const fs::path dir = scratch("write");
   write_file_atomically(dir / "a" / "b.txt", "hello\n");
   EXPECT_EQ(slurp(dir / "a" / "b.txt"), "hello\n");
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "a"), fs::directory_iterator{}), 1);  // no temporary left
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "a"), fs::directory_iterator{}),
+            1);  // no temporary left
   fs::remove_all(dir);
 }
 

@@ -1,7 +1,6 @@
 #include "silofill/compare/plot_profiles.hpp"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>

@@ -155,7 +155,8 @@ TEST(LogEquation, HardCaseSeven) {
 TEST(LogEquation, NonFiniteAndNonPositiveInputsAreNoSolution) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  for (auto [c, eta] : std::vector<std::pair<double, double>>{{nan, 0.5}, {0.1, nan}, {inf, 0.5}, {0.1, 0.0}, {0.1, -1.0}})
+  for (auto [c, eta] :
+       std::vector<std::pair<double, double>>{{nan, 0.5}, {0.1, nan}, {inf, 0.5}, {0.1, 0.0}, {0.1, -1.0}})
     EXPECT_EQ(solve_log_equation(c, eta).status, RootStatus::no_solution);
   EXPECT_EQ(solve_log_equation(0.0, 0.25).value, 0.25);
 }

@@ -13,7 +13,8 @@ namespace {
 struct Case {
   double Q_up, Q_dn, r;
 };
-const Case kCases[] = {{0.15, 0.15, 0.19}, {0.15, 0.15, 0.51}, {0.05, 0.25, 0.3}, {0.25, 0.05, 1.7}, {0.1, 0.2, 50.0}};
+const Case kCases[] = {
+    {0.15, 0.15, 0.19}, {0.15, 0.15, 0.51}, {0.05, 0.25, 0.3}, {0.25, 0.05, 1.7}, {0.1, 0.2, 50.0}};
 constexpr double L = 200.0;
 
 TEST(Mixture, FractionsSumToOneAndPhiSumsToOne) {

@@ -39,7 +39,8 @@ TEST(RtEquation, ConservativeIsLinear) {
   const RtProblem p = problem(0.1, RtForm::conservative);
   for (double x : {1e-300, 1.0, 77.0, 200.0})
     EXPECT_DOUBLE_EQ(solve_rt(p, x).value, p.Q * (x + p.lambda / p.gamma) / (p.v0 * p.L));
-  const RtProblem negative = problem(-2.0, RtForm::conservative);  // v0 x/(x + lambda/gamma) diverges at x = 2
+  const RtProblem negative =
+      problem(-2.0, RtForm::conservative);  // v0 x/(x + lambda/gamma) diverges at x = 2
   EXPECT_EQ(solve_rt(negative, 1.0).status, RootStatus::no_solution);
   EXPECT_EQ(solve_rt(negative, 2.0).status, RootStatus::no_solution);
   EXPECT_EQ(solve_rt(negative, 2.5).status, RootStatus::ok);

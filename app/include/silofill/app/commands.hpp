@@ -41,11 +41,11 @@ int run_command(const TheoryOptions& options, std::ostream& out, std::ostream& e
 struct RtOptions {
   double Q = 0, L = 0, v0 = 0, lambda = 0, gamma = 0;
   continuum::RtForm form = continuum::RtForm::paper;
-  std::vector<double> x;          // --x
+  std::vector<double> x;                // --x
   std::optional<std::string> range;     // --range a:b:n (linear)
   std::optional<std::string> logrange;  // --logrange a:b:n (geometric)
-  bool comments = true;           // "# " lines with the parameters before the header
-  std::string command_line;       // recorded in the comments
+  bool comments = true;                 // "# " lines with the parameters before the header
+  std::string command_line;             // recorded in the comments
 };
 int rt_command(const RtOptions& options, std::ostream& out, std::ostream& err);
 

@@ -24,7 +24,8 @@ struct LinearFit {
 LinearFit fit_linear(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& sigma = {});
 
 // y = a + b x
-LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
+LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
+                   const std::vector<double>& sigma = {});
 // y = b x (through the origin)
 LinearFit fit_proportional(const std::vector<double>& x, const std::vector<double>& y,
                            const std::vector<double>& sigma = {});

@@ -13,9 +13,9 @@ namespace silofill::compare {
 struct ProfileTable {
   std::vector<std::string> comments;  // written as "# <line>"
   std::vector<std::string> columns;
-  std::vector<std::vector<double>> numeric;     // numeric[c][row] for each numeric column, in column order
-  std::vector<std::string> text_column_names;   // extra text columns appended after the numeric ones
-  std::vector<std::vector<std::string>> text;   // text[c][row]
+  std::vector<std::vector<double>> numeric;    // numeric[c][row] for each numeric column, in column order
+  std::vector<std::string> text_column_names;  // extra text columns appended after the numeric ones
+  std::vector<std::vector<std::string>> text;  // text[c][row]
 
   std::size_t rows() const;
   void add_column(std::string name, std::vector<double> values);

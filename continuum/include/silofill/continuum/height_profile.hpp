@@ -20,8 +20,9 @@ class GslError : public std::runtime_error {
 
 // xs ascending in (0, L]; theta must be finite on [xs.front(), L] (and > -pi/2 for the tangent slope).
 // Entries of xs below `x_defined` get NaN (no profile there, e.g. below a turning point).
-std::vector<double> height_from_angle(const std::function<double(double)>& theta, const std::vector<double>& xs,
-                                      double L, SlopeModel slope, double x_defined = 0.0);
+std::vector<double> height_from_angle(const std::function<double(double)>& theta,
+                                      const std::vector<double>& xs, double L, SlopeModel slope,
+                                      double x_defined = 0.0);
 
 // Closed form for thin flow with constant v and the linear slope: h = (v/gamma) ln(L/x) - theta_rep (L - x).
 double thin_flow_height_linear(double x, double L, double theta_rep, double v, double gamma);

@@ -5,8 +5,8 @@
 namespace silofill::continuum {
 
 // Thin flow with constant velocity v (paper Eq. 1).
-double thin_flow_R(double x, double Q, double v, double L);                    // R = Q x/(v L)
-double thin_flow_theta(double x, double theta_rep, double v, double gamma);    // theta_rep - v/(gamma x)
+double thin_flow_R(double x, double Q, double v, double L);                  // R = Q x/(v L)
+double thin_flow_theta(double x, double theta_rep, double v, double gamma);  // theta_rep - v/(gamma x)
 
 // Thin flow with v(theta) = v0 + lambda (theta - theta_rep), conservative advection d(vR)/dx = Q/L.
 double conservative_R(double x, double Q, double v0, double L, double lambda, double gamma);

@@ -15,8 +15,8 @@ struct BranchOdeOptions {
 };
 
 // rho at each eta in `etas` (each in (0, 1], in any order); c > -1 (for c <= -1 the boundary value rho(1) = 1
-// lies on the unphysical branch rho < -c, and std::invalid_argument is thrown). Throws SundialsError if CVODE fails (for example
-// when the integration runs into the turning point, where d rho/d eta diverges).
+// lies on the unphysical branch rho < -c, and std::invalid_argument is thrown). Throws SundialsError if CVODE
+// fails (for example when the integration runs into the turning point, where d rho/d eta diverges).
 std::vector<double> integrate_log_equation_branch(double c, const std::vector<double>& etas,
                                                   const BranchOdeOptions& options = {});
 

@@ -46,18 +46,18 @@ struct MixtureParams {
 };
 
 struct TheoryParams {
-  double L = 200.0;       // silo width
-  double Q = 0.3;         // total feed (Q_up + Q_dn for a mixture)
-  double v0 = 0.9;        // rolling velocity at theta = theta_rep
-  double gamma = 1.0;     // exchange rate (per radian per step for thin flow)
-  double theta_rep = 0.0; // angle of repose
-  double lambda = 0.0;    // velocity correction dv/dtheta (lattice units per step per radian); 0: constant v
+  double L = 200.0;        // silo width
+  double Q = 0.3;          // total feed (Q_up + Q_dn for a mixture)
+  double v0 = 0.9;         // rolling velocity at theta = theta_rep
+  double gamma = 1.0;      // exchange rate (per radian per step for thin flow)
+  double theta_rep = 0.0;  // angle of repose
+  double lambda = 0.0;     // velocity correction dv/dtheta (lattice units per step per radian); 0: constant v
   RtForm rt_form = RtForm::paper;
   FlowModel flow = FlowModel::thin;
-  double theta_n = 0.0;   // neutral angle of thick flow
+  double theta_n = 0.0;  // neutral angle of thick flow
   SlopeModel slope = SlopeModel::linear;
-  double x_min = 1.0;     // first grid point of the profiles (the grain-size cutoff near the far wall)
-  int points = 200;       // number of profile points in [x_min, L]
+  double x_min = 1.0;  // first grid point of the profiles (the grain-size cutoff near the far wall)
+  int points = 200;    // number of profile points in [x_min, L]
   std::optional<MixtureParams> mixture;
 };
 
