@@ -18,12 +18,19 @@ std::string joined_command_line(int argc, const char* const* argv) {
   return line;
 }
 
-void add_scene_options(CLI::App* sub, SceneSelection& scene) {
-  sub->add_option("scene", scene.file,
+// `theory` and `run` take the same options: a scene, overrides, an output directory, --no-plot.
+CLI::App* add_scene_subcommand(CLI::App& app, const std::string& name, const std::string& description,
+                               TheoryOptions& options) {
+  CLI::App* sub = app.add_subcommand(name, description);
+  sub->add_option("scene", options.scene.file,
                   "Scene file (TOML, see docs/scenes.md); default: the built-in default scene")
       ->check(CLI::ExistingFile);
-  sub->add_option("--set", scene.overrides, "Override a scene key, e.g. --set silo.L=300 (repeatable)")
+  sub->add_option("--set", options.scene.overrides,
+                  "Override a scene key, e.g. --set silo.L=300 (repeatable)")
       ->type_name("KEY=VALUE");
+  sub->add_option("--out", options.out_dir, "Output directory (default out/<scene name>)");
+  sub->add_flag("!--no-plot", options.plot, "Do not write DIR/profiles.png");
+  return sub;
 }
 
 }  // namespace
@@ -42,21 +49,12 @@ int run_cli(int argc, const char* const* argv) {
   check_cmd->add_option("--set", check.overrides, "Override a scene key before validating (repeatable)")
       ->type_name("KEY=VALUE");
 
-  TheoryOptions theory;
-  theory.command_line = command_line;
-  auto* theory_cmd = app.add_subcommand(
-      "theory", "Write the closed-form steady-state profiles of a scene (DIR/profiles.csv)");
-  add_scene_options(theory_cmd, theory.scene);
-  theory_cmd->add_option("--out", theory.out_dir, "Output directory (default out/<scene name>)");
-  theory_cmd->add_flag("!--no-plot", theory.plot, "Do not write DIR/profiles.png");
-
-  TheoryOptions run;
-  run.command_line = command_line;
-  auto* run_cmd = app.add_subcommand(
-      "run", "Run the main job of a scene (for now: its closed-form theory, plot and summary)");
-  add_scene_options(run_cmd, run.scene);
-  run_cmd->add_option("--out", run.out_dir, "Output directory (default out/<scene name>)");
-  run_cmd->add_flag("!--no-plot", run.plot, "Do not write DIR/profiles.png");
+  TheoryOptions theory, run;
+  theory.command_line = run.command_line = command_line;
+  auto* theory_cmd = add_scene_subcommand(
+      app, "theory", "Write the closed-form steady-state profiles of a scene (DIR/profiles.csv)", theory);
+  auto* run_cmd = add_scene_subcommand(
+      app, "run", "Run the main job of a scene (for now: its closed-form theory, plot and summary)", run);
 
   RtOptions rt;
   rt.command_line = command_line;
