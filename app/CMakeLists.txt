@@ -16,6 +16,8 @@ add_library(silofill_app
   src/command_theory.cpp
   src/command_rt.cpp
   src/command_version.cpp
+  src/command_continuum.cpp
+  src/command_lattice.cpp
   src/cli.cpp
 )
 add_library(silofill::app ALIAS silofill_app)

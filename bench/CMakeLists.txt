@@ -2,3 +2,4 @@
 # docs/performance.md with the command, the machine and the date.
 add_executable(rt_solver_bench rt_solver_bench.cpp)
 target_link_libraries(rt_solver_bench PRIVATE silofill::continuum benchmark::benchmark fmt::fmt GSL::gsl silofill_warnings)
+add_subdirectory(continuum)

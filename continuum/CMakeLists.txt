@@ -16,3 +16,4 @@ target_include_directories(silofill_continuum PUBLIC include)
 target_link_libraries(silofill_continuum
   PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared GSL::gsl
   PRIVATE silofill_warnings Boost::headers ${QUADMATH_LIBRARY})
+add_subdirectory(pde)

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "silofill/app/command_continuum.hpp"
+#include "silofill/app/command_lattice.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/scene.hpp"
 
@@ -18,16 +20,20 @@ std::string joined_command_line(int argc, const char* const* argv) {
   return line;
 }
 
+// The scene positional and its --set overrides, shared by every subcommand that runs a scene.
+void add_scene_arguments(CLI::App* sub, SceneSelection& scene) {
+  sub->add_option("scene", scene.file,
+                  "Scene file (TOML, see docs/scenes.md); default: the built-in default scene")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--set", scene.overrides, "Override a scene key, e.g. --set silo.L=300 (repeatable)")
+      ->type_name("KEY=VALUE");
+}
+
 // `theory` and `run` take the same options: a scene, overrides, an output directory, --no-plot.
 CLI::App* add_scene_subcommand(CLI::App& app, const std::string& name, const std::string& description,
                                TheoryOptions& options) {
   CLI::App* sub = app.add_subcommand(name, description);
-  sub->add_option("scene", options.scene.file,
-                  "Scene file (TOML, see docs/scenes.md); default: the built-in default scene")
-      ->check(CLI::ExistingFile);
-  sub->add_option("--set", options.scene.overrides,
-                  "Override a scene key, e.g. --set silo.L=300 (repeatable)")
-      ->type_name("KEY=VALUE");
+  add_scene_arguments(sub, options.scene);
   sub->add_option("--out", options.out_dir, "Output directory (default out/<scene name>)");
   sub->add_flag("!--no-plot", options.plot, "Do not write DIR/profiles.png");
   return sub;
@@ -74,6 +80,52 @@ int run_cli(int argc, const char* const* argv) {
       ->check(CLI::IsMember({"paper", "minus", "conservative"}));
   rt_cmd->add_flag("!--no-comments", rt.comments, "Omit the '# ' parameter lines before the header");
 
+  LatticeOptions lattice;
+  lattice.command_line = command_line;
+  auto* lattice_cmd = app.add_subcommand(
+      "lattice", "Fill a silo with the granular lattice gas; ensemble profiles, summary and snapshot");
+  add_scene_arguments(lattice_cmd, lattice.scene);
+  lattice_cmd->add_option("--out", lattice.out_dir, "Output directory (default out/<scene name>)");
+  lattice_cmd->add_option("--members", lattice.members, "Ensemble size (overrides lattice.members)")
+      ->check(CLI::Range(1, 100000));
+  lattice_cmd->add_option("--threads", lattice.threads, "Worker threads (results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  lattice_cmd->add_option("--seed", lattice.seed, "Random seed (overrides lattice.seed)");
+  lattice_cmd->add_flag("!--no-plot", lattice.plot, "Do not write DIR/snapshot.png and DIR/profiles.png");
+
+  CalibrateOptions calibrate;
+  calibrate.command_line = command_line;
+  auto* calibrate_cmd = app.add_subcommand(
+      "calibrate", "Sweep the friction mu of a one-species scene and measure the angle of repose");
+  add_scene_arguments(calibrate_cmd, calibrate.scene);
+  calibrate_cmd->add_option("--mu", calibrate.mu, "Comma-separated friction values (default 0.05..0.5)")
+      ->delimiter(',');
+  calibrate_cmd->add_option("--members", calibrate.members, "Ensemble size per mu")
+      ->check(CLI::Range(1, 100000));
+  calibrate_cmd->add_option("--threads", calibrate.threads, "Worker threads")->check(CLI::Range(1, 1024));
+  calibrate_cmd->add_option("--out", calibrate.out_dir, "Output directory (default out/calibration)");
+
+  ContinuumOptions continuum;
+  continuum.command_line = command_line;
+  auto* continuum_cmd = app.add_subcommand(
+      "continuum", "Integrate the surface-flow equations of a scene to the steady state (SUNDIALS)");
+  add_scene_arguments(continuum_cmd, continuum.scene);
+  continuum_cmd->add_option("--out", continuum.out_dir, "Output directory (default out/<scene name>)");
+  continuum_cmd->add_flag("!--no-plot", continuum.plot, "Do not write DIR/profiles.png");
+
+  auto* bench_cmd = app.add_subcommand("bench", "What accuracy costs in time");
+  bench_cmd->require_subcommand(1);
+  ContinuumBenchOptions continuum_bench;
+  continuum_bench.command_line = command_line;
+  auto* bench_continuum_cmd =
+      bench_cmd->add_subcommand("continuum", "Work-precision study of the continuum integrators (CSV + PNG)");
+  add_scene_arguments(bench_continuum_cmd, continuum_bench.scene);
+  bench_continuum_cmd->add_option("--out", continuum_bench.out_dir,
+                                  "Output directory (default out/bench-continuum)");
+  bench_continuum_cmd->add_option("--repeats", continuum_bench.repeats, "Runs per point (median wall time)")
+      ->check(CLI::Range(1, 100));
+  bench_continuum_cmd->add_flag("--quick", continuum_bench.quick, "A reduced grid (for tests)");
+
   auto* version_cmd = app.add_subcommand("version", "Print the version, git commit and library versions");
   auto* schema_cmd = app.add_subcommand("scene-doc", "Print the scene-format reference (docs/scenes.md)");
 
@@ -97,6 +149,10 @@ int run_cli(int argc, const char* const* argv) {
     rt.form = *continuum::rt_form_from_string(form_name);
     return rt_command(rt, std::cout, std::cerr);
   }
+  if (lattice_cmd->parsed()) return lattice_command(lattice, std::cout, std::cerr);
+  if (calibrate_cmd->parsed()) return calibrate_command(calibrate, std::cout, std::cerr);
+  if (continuum_cmd->parsed()) return continuum_command(continuum, std::cout, std::cerr);
+  if (bench_continuum_cmd->parsed()) return continuum_bench_command(continuum_bench, std::cout, std::cerr);
   if (version_cmd->parsed()) return version_command(std::cout);
   if (schema_cmd->parsed()) {
     std::cout << scene_reference_markdown();

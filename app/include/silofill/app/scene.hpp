@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "silofill/continuum/pde/pde_params.hpp"
 #include "silofill/continuum/theory_params.hpp"
 #include "silofill/lattice/lattice_params.hpp"
 
@@ -22,6 +23,7 @@ struct Scene {
   std::string source;  // the file it was read from, or "<built-in default>"
   continuum::TheoryParams theory;
   lattice::LatticeParams lattice;
+  continuum::pde::PdeParams pde;  // [continuum]: the time-dependent integration
 
   bool is_mixture() const { return theory.mixture.has_value(); }
 };

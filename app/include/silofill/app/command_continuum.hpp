@@ -1,0 +1,31 @@
+// `silofill continuum` (integrate a scene's surface-flow equations to the steady state) and
+// `silofill bench continuum` (the work-precision study).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "silofill/app/commands.hpp"
+
+namespace silofill::app {
+
+struct ContinuumOptions {
+  SceneSelection scene;
+  std::optional<std::filesystem::path> out_dir;  // default out/<scene name>
+  bool plot = true;
+  std::string command_line;
+};
+int continuum_command(const ContinuumOptions& options, std::ostream& out, std::ostream& err);
+
+struct ContinuumBenchOptions {
+  SceneSelection scene;                          // the problem benchmarked (default: built-in default scene)
+  std::optional<std::filesystem::path> out_dir;  // default out/bench-continuum
+  int repeats = 3;                               // wall time = median of this many runs
+  bool quick = false;                            // a reduced grid of tolerances and N (for tests)
+  std::string command_line;
+};
+int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace silofill::app

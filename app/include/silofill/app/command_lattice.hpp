@@ -1,0 +1,37 @@
+// `silofill lattice` (fill a silo with the GMLG and measure its profiles), `silofill calibrate` (the
+// angle of repose against friction) and `silofill bench lattice`.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "silofill/app/commands.hpp"
+
+namespace silofill::app {
+
+struct LatticeOptions {
+  SceneSelection scene;
+  std::optional<std::filesystem::path> out_dir;  // default out/<scene name>
+  std::optional<int> members;                    // overrides lattice.members
+  std::optional<int> threads;                    // default: hardware concurrency
+  std::optional<std::uint64_t> seed;             // overrides lattice.seed
+  bool plot = true;
+  std::string command_line;
+};
+int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostream& err);
+
+struct CalibrateOptions {
+  SceneSelection scene;  // the base scene whose lattice.mu is swept (default: built-in default scene)
+  std::vector<double> mu;  // default 0.05, 0.10, ..., 0.50
+  std::optional<int> members;
+  std::optional<int> threads;
+  std::optional<std::filesystem::path> out_dir;  // default out/calibration
+  std::string command_line;
+};
+int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace silofill::app

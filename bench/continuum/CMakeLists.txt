@@ -1,0 +1,1 @@
+# continuum work-precision benchmarks (issue 4)

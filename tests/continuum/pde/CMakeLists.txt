@@ -1,0 +1,1 @@
+# tests of the PDE integration (issue 4)
