@@ -1,18 +1,269 @@
-// `silofill continuum` and `silofill bench continuum`: not yet implemented (issue 4).
+// `silofill continuum` (integrate a scene's surface-flow equations from an empty silo to the detected
+// steady state) and `silofill bench continuum` (the work-precision study). Outputs: profiles.csv (the
+// theory's column names), approach.csv (the time series), summary.json, profiles.png; bench: bench.csv and
+// bench.png. Every CSV starts with the provenance and every resolved parameter.
 #include "silofill/app/command_continuum.hpp"
 
+#include <fmt/format.h>
 #include <fmt/ostream.h>
 
-namespace silofill::app {
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
 
-int continuum_command(const ContinuumOptions&, std::ostream&, std::ostream& err) {
-  fmt::print(err, "silofill continuum: not implemented yet (issue 4)\n");
-  return kExitFailure;
+#include "silofill/app/build_info.hpp"
+#include "silofill/app/output_header.hpp"
+#include "silofill/app/scene.hpp"
+#include "silofill/compare/atomic_file.hpp"
+#include "silofill/compare/plot_profiles.hpp"
+#include "silofill/compare/profile_table.hpp"
+#include "silofill/continuum/mixture.hpp"
+#include "silofill/continuum/monodisperse.hpp"
+#include "silofill/continuum/pde/profiles.hpp"
+#include "silofill/continuum/pde/run.hpp"
+
+namespace silofill::app {
+namespace {
+
+namespace fs = std::filesystem;
+namespace pde = continuum::pde;
+
+std::optional<Scene> load(const SceneSelection& selection, std::ostream& err) {
+  const LoadResult result = selection.file ? load_scene_file(*selection.file, selection.overrides)
+                                           : load_default_scene(selection.overrides);
+  for (const Diagnostic& d : result.problems) fmt::print(err, "{}\n", d.format());
+  return result.scene;
 }
 
-int continuum_bench_command(const ContinuumBenchOptions&, std::ostream&, std::ostream& err) {
-  fmt::print(err, "silofill bench continuum: not implemented yet (issue 4)\n");
-  return kExitFailure;
+double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
+// Least-squares slope of logit(R_up/R) against ln x for 10 <= x <= 0.9 L: the exponent r of Eqs. 4-5.
+double fit_r(const pde::PdeProfiles& pr, double L) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    const double f = pr.R_up[k] / pr.R[k];
+    if (pr.x[k] < 10.0 || pr.x[k] > 0.9 * L || !(f > 0 && f < 1)) continue;
+    const double X = std::log(pr.x[k]), Y = std::log(f / (1 - f));
+    n += 1, sx += X, sy += Y, sxx += X * X, sxy += X * Y;
+  }
+  return n > 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : std::nan("");
+}
+
+nlohmann::ordered_json stats_json(const pde::SolverStats& s) {
+  return {{"method", s.method},
+          {"steps", s.steps},
+          {"rhs_evals", s.rhs_evals},
+          {"rhs_evals_implicit", s.rhs_evals_implicit},
+          {"jacobian_evals", s.jacobian_evals},
+          {"linear_setups", s.linear_setups},
+          {"error_test_fails", s.error_test_fails},
+          {"nonlinear_iters", s.nonlinear_iters},
+          {"nonlinear_conv_fails", s.nonlinear_conv_fails}};
+}
+
+// Largest relative error of R against the one-species thin-flow closed form (constant v or conservative
+// v(theta)) at the faces with x >= x_min; NaN when the scene has no closed form the PDE must reach.
+double closed_form_error(const Scene& scene, const pde::RunResult& r) {
+  const continuum::TheoryParams& t = scene.theory;
+  if (scene.is_mixture() || t.flow != continuum::FlowModel::thin ||
+      scene.pde.advection != pde::Advection::conservative || scene.pde.exchange != pde::Exchange::dynamic)
+    return std::nan("");
+  const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
+  double e = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < t.x_min) continue;
+    const double exact = continuum::conservative_R(pr.x[k], t.Q, t.v0, t.L, t.lambda, t.gamma);
+    e = std::max(e, std::abs(pr.R[k] / exact - 1));
+  }
+  return e;
+}
+
+}  // namespace
+
+int continuum_command(const ContinuumOptions& options, std::ostream& out, std::ostream& err) {
+  const std::optional<Scene> scene = load(options.scene, err);
+  if (!scene) return kExitBadInput;
+  const fs::path dir = options.out_dir.value_or(fs::path("out") / scene->name);
+  pde::RunResult r;
+  try {
+    r = pde::run(scene->theory, scene->pde);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(err, "silofill continuum: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(err, "silofill continuum: the integration failed: {}\n", e.what());
+    return kExitFailure;
+  }
+  const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
+  const std::vector<std::string> header = scene_header_lines(*scene, options.command_line);
+
+  compare::ProfileTable table;
+  table.comments = header;
+  table.comments.push_back(
+      fmt::format("PDE state at t = {:.17g} ({}); rows at the cell {} where the scheme's R and slope live",
+                  r.t, r.steady ? "steady" : "NOT steady", pr.located));
+  table.comments.push_back(
+      "columns: x, h (h(L) = 0, co-moving), theta (radians), R, v" +
+      std::string(scene->is_mixture() ? ", R_up, R_dn, phi_up, phi_dn (Gamma_s/sum Gamma)" : ""));
+  table.add_column("x", pr.x);
+  table.add_column("h", pr.h);
+  table.add_column("theta", pr.theta);
+  table.add_column("R", pr.R);
+  table.add_column("v", pr.v);
+  if (scene->is_mixture()) {
+    table.add_column("R_up", pr.R_up);
+    table.add_column("R_dn", pr.R_dn);
+    table.add_column("phi_up", pr.phi_up);
+    table.add_column("phi_dn", pr.phi_dn);
+  }
+  compare::write_csv(dir / "profiles.csv", table);
+
+  compare::ProfileTable approach;
+  approach.comments = header;
+  approach.comments.push_back(
+      "approach to the steady state: rise_residual = max|dh/dt - Q/L|/(Q/L), roll_residual = "
+      "max|dR/dt|/(Q/L), "
+      "front_x = the toe");
+  std::vector<double> cols[8];
+  for (const pde::Sample& s : r.samples) {
+    const double v[8] = {s.t,     s.mass_rel_err, s.rise_residual, s.roll_residual,
+                         s.R_min, s.front_x,      s.R_at_L,        static_cast<double>(s.steps)};
+    for (int k = 0; k < 8; ++k) cols[k].push_back(v[k]);
+  }
+  const char* names[8] = {"t",     "mass_rel_err", "rise_residual", "roll_residual",
+                          "R_min", "front_x",      "R_at_L",        "steps"};
+  for (int k = 0; k < 8; ++k) approach.add_column(names[k], cols[k]);
+  compare::write_csv(dir / "approach.csv", approach);
+
+  nlohmann::ordered_json summary;
+  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.command_line}};
+  summary["scene"] = {{"name", scene->name}, {"source", scene->source}};
+  nlohmann::ordered_json parameters;
+  for (const auto& [key, value] : resolved_parameters(*scene)) parameters[key] = value;
+  summary["parameters"] = parameters;
+  summary["steady"] = r.steady;
+  summary["t_final"] = r.t;
+  summary["t_steady"] = r.t_steady;
+  summary["mass_balance_rel_err"] = r.mass_balance_rel_err;
+  summary["R_min"] = r.R_min;
+  summary["finite"] = r.finite;
+  summary["wall_seconds"] = r.wall_seconds;
+  summary["solver"] = stats_json(r.stats);
+  const double e = closed_form_error(*scene, r);
+  if (std::isfinite(e)) summary["closed_form_R_max_rel_err"] = e;
+  if (scene->is_mixture() && scene->pde.closure == pde::Closure::A) {
+    const auto& m = *scene->theory.mixture;
+    summary["r_fit"] = fit_r(pr, scene->theory.L);
+    summary["r_theory"] = continuum::closure_a_exponent(scene->theory.gamma, m.theta_up - m.theta_dn,
+                                                        scene->theory.L, scene->theory.Q);
+  }
+  std::vector<std::string> files = {(dir / "profiles.csv").string(), (dir / "approach.csv").string()};
+  if (options.plot) {
+    compare::Figure fig;
+    fig.title = fmt::format("silofill continuum: {}", scene->name);
+    std::vector<double> theta_deg;
+    for (double th : pr.theta) theta_deg.push_back(degrees(th));
+    fig.panels.push_back({"rolling layer", "x", "R", {{"R (PDE)", pr.x, pr.R}}});
+    fig.panels.push_back({"angle", "x", "theta (deg)", {{"theta (PDE)", pr.x, theta_deg}}});
+    fig.panels.push_back({"height", "x", "h", {{"h (PDE)", pr.x, pr.h}}});
+    fig.panels.push_back({"approach", "t", "rise residual", {{"max|dh/dt - Q/L|/(Q/L)", cols[0], cols[2]}}});
+    compare::plot_png(dir / "profiles.png", fig);
+    files.push_back((dir / "profiles.png").string());
+  }
+  files.push_back((dir / "summary.json").string());
+  summary["outputs"] = files;
+  compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+
+  fmt::print(out, "silofill continuum: scene '{}': {} at t = {:.6g} after {} steps ({:.3f} s)\n", scene->name,
+             r.steady ? "steady" : "NOT steady", r.t, r.stats.steps, r.wall_seconds);
+  fmt::print(out, "  mass balance error {:.3g} (largest relative over the run)\n", r.mass_balance_rel_err);
+  if (summary.contains("r_fit"))
+    fmt::print(out, "  r_fit = {:.6g}, r_theory = {:.6g}\n", summary["r_fit"].get<double>(),
+               summary["r_theory"].get<double>());
+  for (const std::string& f : files) fmt::print(out, "  wrote {}\n", f);
+  return r.steady ? kExitOk : kExitFailure;
+}
+
+int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& out, std::ostream& err) {
+  std::optional<Scene> scene = load(options.scene, err);
+  if (!scene) return kExitBadInput;
+  const fs::path dir = options.out_dir.value_or(fs::path("out") / "bench-continuum");
+  const std::vector<double> tols =
+      options.quick ? std::vector<double>{1e-4, 1e-6} : std::vector<double>{1e-3, 1e-4, 1e-6, 1e-8, 1e-10};
+  const std::vector<int> grids =
+      options.quick ? std::vector<int>{50, 100} : std::vector<int>{50, 100, 200, 400, 800};
+  const pde::Integrator integrators[] = {pde::Integrator::cvode_bdf, pde::Integrator::arkode_imex,
+                                         pde::Integrator::arkode_erk};
+  std::vector<double> c_N, c_tol, c_int, c_wall, c_rhs, c_jac, c_steps, c_err, c_steady, c_default;
+  std::vector<std::string> c_name;
+  for (pde::Integrator integ : integrators)
+    for (int N : grids)
+      for (double tol : tols) {
+        // Explicit advection is CFL-limited (dt ~ dx/v over ~1e5 steps of filling): only small grids.
+        if (integ != pde::Integrator::cvode_bdf && (N > 50 || tol < 1e-6)) continue;
+        Scene s = *scene;
+        s.pde.N = N;
+        s.pde.rtol = tol;
+        s.pde.integrator = integ;
+        s.pde.steady_tol = std::max(10 * tol, 1e-9);
+        std::vector<double> walls;
+        pde::RunResult r;
+        for (int k = 0; k < std::max(1, options.repeats); ++k) {
+          r = pde::run(s.theory, s.pde);
+          walls.push_back(r.wall_seconds);
+        }
+        std::sort(walls.begin(), walls.end());
+        const bool is_default = integ == scene->pde.integrator && N == scene->pde.N && tol == scene->pde.rtol;
+        c_name.push_back(std::string(pde::to_string(integ)));
+        c_N.push_back(N), c_tol.push_back(tol), c_int.push_back(static_cast<double>(integ));
+        c_wall.push_back(walls[walls.size() / 2]);
+        c_rhs.push_back(static_cast<double>(r.stats.rhs_evals + r.stats.rhs_evals_implicit));
+        c_jac.push_back(static_cast<double>(r.stats.jacobian_evals));
+        c_steps.push_back(static_cast<double>(r.stats.steps));
+        c_err.push_back(closed_form_error(s, r));
+        c_steady.push_back(r.steady ? 1 : 0);
+        c_default.push_back(is_default ? 1 : 0);
+        fmt::print(out, "  {} N={} rtol={:g}: {:.4f} s, error {:.3g}{}\n", c_name.back(), N, tol,
+                   c_wall.back(), c_err.back(), r.steady ? "" : " (not steady)");
+      }
+  compare::ProfileTable t;
+  t.comments = scene_header_lines(*scene, options.command_line);
+  t.comments.push_back(
+      fmt::format("work-precision: wall = median of {} runs from an empty silo to the steady "
+                  "state (steady_tol = max(10 rtol, 1e-9)); error = max relative error of R at the "
+                  "faces vs the closed form",
+                  options.repeats));
+  t.add_column("N", c_N);
+  t.add_column("rtol", c_tol);
+  t.add_column("wall_seconds", c_wall);
+  t.add_column("rhs_evals", c_rhs);
+  t.add_column("jacobian_evals", c_jac);
+  t.add_column("steps", c_steps);
+  t.add_column("error", c_err);
+  t.add_column("steady", c_steady);
+  t.add_column("scene_default", c_default);
+  t.add_text_column("integrator", c_name);
+  compare::write_csv(dir / "bench.csv", t);
+  compare::Figure fig;
+  fig.title = "silofill bench continuum: work-precision";
+  fig.columns = 1;
+  compare::Panel panel{"error vs wall time", "wall time (s)", "max relative error of R", {}};
+  for (std::size_t k = 0; k < c_N.size(); ++k) {
+    const std::string label = fmt::format("{} N={}", c_name[k], c_N[k]);
+    auto it = std::find_if(panel.series.begin(), panel.series.end(),
+                           [&](const compare::Series& s) { return s.label == label; });
+    if (it == panel.series.end())
+      it = panel.series.insert(panel.series.end(), {label, {}, {}, "linespoints"});
+    it->x.push_back(c_wall[k]);
+    it->y.push_back(c_err[k]);
+    if (c_default[k] == 1)
+      panel.series.push_back({"scene default", {c_wall[k]}, {c_err[k]}, "points pt 7 ps 3"});
+  }
+  fig.panels.push_back(panel);
+  compare::plot_png(dir / "bench.png", fig);
+  fmt::print(out, "  wrote {}\n  wrote {}\n", (dir / "bench.csv").string(), (dir / "bench.png").string());
+  return kExitOk;
 }
 
 }  // namespace silofill::app

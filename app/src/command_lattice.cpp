@@ -1,18 +1,208 @@
-// `silofill lattice` and `silofill calibrate`: being written (issue 3).
+// `silofill lattice` and `silofill calibrate`: fill silos with the GMLG and write what they measure.
 #include "silofill/app/command_lattice.hpp"
 
+#include <fmt/format.h>
 #include <fmt/ostream.h>
 
-namespace silofill::app {
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <thread>
 
-int lattice_command(const LatticeOptions&, std::ostream&, std::ostream& err) {
-  fmt::print(err, "silofill lattice: not implemented yet (issue 3)\n");
-  return kExitFailure;
+#include "lattice_setup.hpp"
+#include "silofill/app/build_info.hpp"
+#include "silofill/app/output_header.hpp"
+#include "silofill/compare/atomic_file.hpp"
+#include "silofill/compare/plot_profiles.hpp"
+#include "silofill/compare/profile_table.hpp"
+#include "silofill/compare/snapshot_image.hpp"
+#include "silofill/lattice/ensemble.hpp"
+
+namespace silofill::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
+std::optional<Scene> load(const SceneSelection& selection, std::ostream& err) {
+  const LoadResult result = selection.file ? load_scene_file(*selection.file, selection.overrides)
+                                           : load_default_scene(selection.overrides);
+  for (const Diagnostic& d : result.problems) fmt::print(err, "{}\n", d.format());
+  return result.scene;
 }
 
-int calibrate_command(const CalibrateOptions&, std::ostream&, std::ostream& err) {
-  fmt::print(err, "silofill calibrate: not implemented yet (issue 3)\n");
-  return kExitFailure;
+int thread_count(const std::optional<int>& requested) {
+  if (requested) return *requested;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+ordered_json parameters_json(const Scene& scene) {
+  ordered_json parameters;
+  for (const auto& [key, value] : resolved_parameters(scene)) parameters[key] = value;
+  return parameters;
+}
+
+compare::ProfileTable profiles_table(const Scene& scene, const lattice::EnsembleProfiles& e,
+                                     const std::string& command_line) {
+  compare::ProfileTable t;
+  t.comments = scene_header_lines(scene, command_line);
+  t.comments.push_back(fmt::format(
+      "observables (physics.md 1.5): column b at x = b + 1/2; h = column top (highest bulk row x sqrt(3)/2) minus "
+      "the mean over columns, sampled every {} rows of growth; theta = atan of the least-squares dh/dx over {} "
+      "columns; R = non-bulk particles per column and J = their leftward velocity sum, averaged over every step "
+      "of the steady window; v = J/R per member; *_err = standard error over {} members",
+      scene.lattice.sample_rows, scene.lattice.slope_window, e.members.size()));
+  t.comments.push_back(fmt::format("theta_rep = {:.17g} +- {:.17g} rad: slope of h over columns [{}, {})",
+                                   e.theta_rep, e.theta_rep_err, e.outer_first, e.outer_last));
+  t.add_column("x", e.x);
+  t.add_column("h", e.h);
+  t.add_column("h_err", e.h_err);
+  t.add_column("theta", e.theta);
+  t.add_column("theta_err", e.theta_err);
+  t.add_column("R", e.R);
+  t.add_column("R_err", e.R_err);
+  t.add_column("J", e.J);
+  t.add_column("J_err", e.J_err);
+  t.add_column("v", e.v);
+  t.add_column("v_err", e.v_err);
+  return t;
+}
+
+compare::Figure profiles_figure(const lattice::EnsembleProfiles& e, const std::string& title) {
+  std::vector<double> theta_deg;
+  for (double t : e.theta) theta_deg.push_back(degrees(t));
+  compare::Figure f;
+  f.title = title;
+  f.panels.push_back({"height (co-moving, mean subtracted)", "x (lattice constants)", "h (lattice constants)",
+                      {{"h(x)", e.x, e.h}}});
+  f.panels.push_back({"surface angle", "x (lattice constants)", "theta (degrees)", {{"theta(x)", e.x, theta_deg}}});
+  f.panels.push_back({"rolling particles", "x (lattice constants)", "R (particles per column)", {{"R(x)", e.x, e.R}}});
+  f.panels.push_back({"rolling velocity (leftward)", "x (lattice constants)", "v = J/R", {{"v(x)", e.x, e.v}}});
+  return f;
+}
+
+}  // namespace
+
+int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostream& err) {
+  std::optional<Scene> scene = load(options.scene, err);
+  if (!scene) return kExitBadInput;
+  if (options.members) scene->lattice.members = *options.members;
+  if (options.seed) scene->lattice.seed = *options.seed;
+  const std::optional<lattice::LatticeParams> params = lattice_params_of(*scene, err);
+  if (!params) return kExitBadInput;
+  const fs::path dir = options.out_dir.value_or(fs::path("out") / scene->name);
+  const std::string command_line = result_relevant_command_line(options.command_line);
+
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress("silofill lattice");
+  const lattice::EnsembleProfiles e = lattice::run_ensemble(*params, thread_count(options.threads), std::ref(progress));
+  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::int64_t injected = 0, present = 0, lost = 0, blocked = 0, steady_members = 0, samples = 0;
+  std::uint32_t window_start = 0, window_end = 0;
+  for (const lattice::MemberProfiles& m : e.members) {
+    injected += m.counters.injected;
+    present += m.present;
+    lost += m.counters.lost;
+    blocked += m.counters.injection_blocked;
+    steady_members += m.steady;
+    samples += m.samples;
+    window_start = std::max(window_start, m.steady_step);
+    window_end = std::max(window_end, m.end_step);
+  }
+  compare::write_csv(dir / "profiles.csv", profiles_table(*scene, e, command_line));
+
+  ordered_json summary;
+  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", command_line}};
+  summary["seed"] = scene->lattice.seed;
+  summary["members"] = scene->lattice.members;
+  summary["particles_injected"] = injected;
+  summary["particles_present"] = present;
+  summary["particles_lost"] = lost;
+  summary["injection_blocked"] = blocked;
+  summary["theta_rep_deg"] = degrees(e.theta_rep);
+  summary["theta_rep_deg_err"] = degrees(e.theta_rep_err);
+  summary["outer_region_columns"] = {e.outer_first, e.outer_last};
+  summary["steady_window"] = {{"members_steady", steady_members},
+                              {"latest_start_step", window_start},
+                              {"latest_end_step", window_end},
+                              {"height_samples", samples},
+                              {"rule", "pile reached the far wall at t_reach; window from 2 t_reach to the end"}};
+  summary["wall_seconds"] = wall_seconds;
+  summary["scene"] = {{"name", scene->name}, {"source", scene->source}, {"parameters", parameters_json(*scene)}};
+  compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+
+  std::vector<fs::path> written{dir / "profiles.csv", dir / "summary.json"};
+  if (options.plot) {
+    compare::plot_snapshot(dir / "snapshot.png", e.members.front().snapshot, params->columns,
+                           fmt::format("{}: member 0 after {} particles", scene->name, params->particles));
+    compare::plot_png(dir / "profiles.png", profiles_figure(e, fmt::format("silofill lattice: {}", scene->name)));
+    written.push_back(dir / "snapshot.png");
+    written.push_back(dir / "profiles.png");
+  }
+
+  fmt::print(out, "silofill lattice: scene '{}' ({}), {} members x {} particles, seed {}\n", scene->name,
+             scene->source, scene->lattice.members, params->particles, scene->lattice.seed);
+  fmt::print(out, "  theta_rep = {:.2f} +- {:.2f} deg (outer region), {} of {} members steady, {} lost\n",
+             degrees(e.theta_rep), degrees(e.theta_rep_err), steady_members, e.members.size(), lost);
+  fmt::print(out, "  {:.2f} s wall\n", wall_seconds);
+  for (const fs::path& f : written) fmt::print(out, "  wrote {}\n", f.string());
+  if (steady_members < static_cast<std::int64_t>(e.members.size()))
+    fmt::print(err, "silofill lattice: warning: {} members never reached the steady state; feed more particles "
+                    "(lattice.particles)\n", e.members.size() - static_cast<std::size_t>(steady_members));
+  return kExitOk;
+}
+
+int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::ostream& err) {
+  std::optional<Scene> scene = load(options.scene, err);
+  if (!scene) return kExitBadInput;
+  if (options.members) scene->lattice.members = *options.members;
+  std::vector<double> mus = options.mu;
+  if (mus.empty())
+    for (int i = 1; i <= 10; ++i) mus.push_back(0.05 * i);
+  for (double mu : mus)
+    if (!(mu >= 0 && mu <= 1)) {
+      fmt::print(err, "silofill calibrate: --mu: {} is not a probability (expected 0 <= mu <= 1)\n", mu);
+      return kExitBadInput;
+    }
+  std::optional<lattice::LatticeParams> params = lattice_params_of(*scene, err);
+  if (!params) return kExitBadInput;
+  const fs::path dir = options.out_dir.value_or(fs::path("out") / "calibration");
+
+  compare::ProfileTable table;
+  table.comments = scene_header_lines(*scene, result_relevant_command_line(options.command_line));
+  table.comments.push_back("theta_deg: slope angle of the outer region (columns [0.3 L, 0.9 L)), mean and standard "
+                           "error over the members; lattice.mu is replaced by each mu in turn");
+  std::vector<double> theta_deg, theta_err;
+  for (double mu : mus) {
+    params->mu = mu;
+    params->friction_on = params->mu > 0 || params->mu_wall > 0;
+    Progress progress(fmt::format("silofill calibrate: mu = {}", mu));
+    const lattice::EnsembleProfiles e = lattice::run_ensemble(*params, thread_count(options.threads), std::ref(progress));
+    theta_deg.push_back(degrees(e.theta_rep));
+    theta_err.push_back(degrees(e.theta_rep_err));
+    fmt::print(out, "mu = {:.4g}: theta = {:.2f} +- {:.2f} deg\n", mu, theta_deg.back(), theta_err.back());
+  }
+  table.add_column("mu", mus);
+  table.add_column("theta_deg", theta_deg);
+  table.add_column("theta_deg_err", theta_err);
+  compare::write_csv(dir / "calibration.csv", table);
+
+  compare::Figure f;
+  f.title = fmt::format("silofill calibrate: {} ({} members per mu)", scene->name, scene->lattice.members);
+  f.columns = 1;
+  f.width = 900;
+  f.height = 650;
+  compare::Panel panel{"angle of repose against friction", "mu", "theta_rep (degrees)",
+                       {{"lattice", mus, theta_deg, "linespoints lw 2 pt 7"},
+                        {"paper (Karolyi et al. 1998)", {0.152, 0.25}, {48.0, 57.0}, "points pt 5 ps 2"}}};
+  f.panels.push_back(panel);
+  compare::plot_png(dir / "calibration.png", f);
+  fmt::print(out, "wrote {}\nwrote {}\n", (dir / "calibration.csv").string(), (dir / "calibration.png").string());
+  return kExitOk;
 }
 
 }  // namespace silofill::app

@@ -20,6 +20,10 @@ struct ShippedScene {
 
 // The scene files under data/scenes; a test checks this list against the directory.
 constexpr ShippedScene kShipped[] = {
+    {"continuum-closureA.toml",
+     "Mixture, closure A, psi = 0.15 rad, r = gamma psi L/Q = 0.3: the PDE to the steady state"},
+    {"continuum-mono.toml",
+     "Monodisperse silo, thin flow, constant v: the PDE from an empty silo to the steady state"},
     {"default.toml",
      "Monodisperse silo, mu = 0.25 (theta_rep = 57 deg), velocity correction lambda = 0.1 (paper Fig. 3)"},
     {"paper-mixture-A.toml",

@@ -150,8 +150,9 @@ std::vector<TableSpec> build_tables() {
      .show = [](const Scene& s) { return mix(s).r ? show_double(*mix(s).r) : std::string("auto"); }},
   }});
   t.push_back({"lattice", false,
-               "Parameters of the granular-media lattice gas. They are validated and recorded now; the "
-               "lattice engine (a later issue) consumes them.", {
+               "The granular-media lattice gas (`silofill lattice`, physics.md §1). silo.L is the number of node "
+               "columns and silo.Q the probability per step that a particle is fed. Every [CHOICE] of the model "
+               "is a named variant; the defaults are the calibrated ones (docs/calibration.md).", {
     {.table = "lattice", .name = "epsilon", .type = Type::floating, .bound = Bound::probability,
      .default_value = Value{0.25}, .default_doc = "0.25",
      .description = "Restitution: probability that a collision conserves energy.",
@@ -159,9 +160,209 @@ std::vector<TableSpec> build_tables() {
      .show = [](const Scene& s) { return show_double(s.lattice.epsilon); }},
     {.table = "lattice", .name = "mu", .type = Type::floating, .bound = Bound::probability,
      .default_value = Value{0.25}, .default_doc = "0.25",
-     .description = "Friction: probability that a mover arriving at a bulk node stops.",
+     .description = "Friction: probability that a mover arriving at a bulk or wall-connected node stops.",
      .apply = [](Scene& s, const Value& v) { s.lattice.mu = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.mu); }},
+    {.table = "lattice", .name = "mu_wall", .type = Type::floating, .bound = Bound::probability,
+     .default_value = Value{lattice::LatticeParams{}.mu_wall}, .default_doc = "see docs/calibration.md",
+     .description = "Wall friction: the same at the side walls and the floor. mu = mu_wall = 0 switches the "
+                    "friction effect off.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_wall = num(v); },
+     .show = [](const Scene& s) { return show_double(s.lattice.mu_wall); }},
+    {.table = "lattice", .name = "g", .type = Type::floating, .bound = Bound::probability,
+     .default_value = Value{lattice::LatticeParams{}.g}, .default_doc = "see docs/calibration.md",
+     .description = "Gravity: probability per step that a non-bulk particle turns toward down (or starts "
+                    "falling, for a rest particle). g = 0 switches gravity off.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.g = num(v); },
+     .show = [](const Scene& s) { return show_double(s.lattice.g); }},
+    {.table = "lattice", .name = "gravity", .type = Type::choice, .default_value = Value{std::string("rotate")},
+     .default_doc = "\"rotate\"", .choices = {"rotate", "reflect", "off"},
+     .description = "Gravity rule: \"rotate\" turns a mover 60 deg toward down (NE->E->SE, NW->W->SW); "
+                    "\"reflect\" flips its vertical component (NE->SE, NW->SW, E->SE, W->SW); \"off\".",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.gravity_on = str(v) != "off";
+       if (str(v) == "reflect") s.lattice.gravity_rule = lattice::GravityRule::reflect;
+       if (str(v) == "rotate") s.lattice.gravity_rule = lattice::GravityRule::rotate;
+     },
+     .show = [](const Scene& s) {
+       return s.lattice.gravity_on ? std::string(lattice::to_string(s.lattice.gravity_rule)) : std::string("off");
+     }},
+    {.table = "lattice", .name = "collisions", .type = Type::choice, .default_value = Value{std::string("fhp1")},
+     .default_doc = "\"fhp1\"", .choices = {"fhp1", "all", "off"},
+     .description = "Mover-mover collisions: \"fhp1\" head-on pairs and symmetric triples; \"all\" every "
+                    "configuration with another of the same size and momentum; \"off\".",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.collisions_on = str(v) != "off";
+       if (str(v) == "all") s.lattice.collision_set = lattice::CollisionSet::all;
+       if (str(v) == "fhp1") s.lattice.collision_set = lattice::CollisionSet::fhp1;
+     },
+     .show = [](const Scene& s) {
+       return s.lattice.collisions_on ? std::string(lattice::to_string(s.lattice.collision_set)) : std::string("off");
+     }},
+    {.table = "lattice", .name = "reflection", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.reflection))},
+     .default_doc = "see docs/calibration.md", .choices = {"bounce_back", "specular"},
+     .description = "A mover that does not stop at an obstacle: \"bounce_back\" reverses; \"specular\" flips "
+                    "the vertical component of a diagonal move (E/W bounce back).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.reflection = str(v) == "specular" ? lattice::Reflection::specular : lattice::Reflection::bounce_back;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.reflection)); }},
+    {.table = "lattice", .name = "stop_site", .type = Type::choice, .default_value = Value{std::string("in_place")},
+     .default_doc = "\"in_place\"", .choices = {"in_place", "on_obstacle"},
+     .description = "Where a mover stopped by friction comes to rest: its own node, or the bulk node it hit "
+                    "(when that has room).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.stop_site = str(v) == "on_obstacle" ? lattice::StopSite::on_obstacle : lattice::StopSite::in_place;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.stop_site)); }},
+    {.table = "lattice", .name = "support", .type = Type::choice, .default_value = Value{std::string("one")},
+     .default_doc = "\"one\"", .choices = {"one", "both"},
+     .description = "A rest node is bulk when one of its lower neighbours (SW, SE) is bulk, or only when both are.",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.support = str(v) == "both" ? lattice::Support::both : lattice::Support::one;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.support)); }},
+    {.table = "lattice", .name = "wall_support", .type = Type::choice, .default_value = Value{std::string("floor")},
+     .default_doc = "\"floor\"", .choices = {"floor", "sides"},
+     .description = "\"sides\": a rest node next to a side wall is bulk and wall nodes support from below "
+                    "(physics.md as written); \"floor\": only the floor supports (no one-grain towers along "
+                    "the walls).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.wall_support = str(v) == "sides" ? lattice::WallSupport::sides : lattice::WallSupport::floor;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.wall_support)); }},
+    {.table = "lattice", .name = "injection", .type = Type::choice, .default_value = Value{std::string("sw_mover")},
+     .default_doc = "\"sw_mover\"", .choices = {"sw_mover", "rest"},
+     .description = "What a fed particle is when it enters drop_height rows above the pile next to the pouring wall.",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.injection = str(v) == "rest" ? lattice::InjectionState::rest : lattice::InjectionState::sw_mover;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.injection)); }},
+    {.table = "lattice", .name = "rest_rule", .type = Type::choice, .default_value = Value{std::string("pass")},
+     .default_doc = "\"pass\"", .choices = {"pass", "exchange"},
+     .description = "A mover at a node with free (not wall-connected) rest particles passes, or hands its "
+                    "momentum to one of them (only species change hands).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.rest_rule = str(v) == "exchange" ? lattice::RestRule::exchange : lattice::RestRule::pass;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.rest_rule)); }},
+    {.table = "lattice", .name = "drop_height", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{lattice::LatticeParams{}.drop_height}}, .default_doc = "4", .unit = "rows",
+     .min_int = 1, .max_int = 1000, .description = "Rows above the local pile top where fed particles enter.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.drop_height = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.drop_height); }},
+    {.table = "lattice", .name = "rest_capacity", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{6}}, .default_doc = "6", .unit = "particles", .min_int = 3, .max_int = 6,
+     .description = "Rest particles a dissipative collision or a friction stop may pile onto one node.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.rest_capacity = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.rest_capacity); }},
+    {.table = "lattice", .name = "particles", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{20000}}, .default_doc = "20000", .unit = "particles", .min_int = 1,
+     .max_int = 1'000'000'000, .description = "Particles fed per member: the length of a run.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.particles = std::get<std::int64_t>(v); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.particles); }},
+    {.table = "lattice", .name = "members", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{4}}, .default_doc = "4", .min_int = 1, .max_int = 100000,
+     .description = "Ensemble size (independent silos; profiles are averaged with standard errors).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.members = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.members); }},
+    {.table = "lattice", .name = "seed", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{1}}, .default_doc = "1", .min_int = 0,
+     .max_int = 9'007'199'254'740'992, .description = "Random seed; with the member index it keys every random number.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.seed = static_cast<std::uint64_t>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.seed); }},
+    {.table = "lattice", .name = "sample_rows", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{2}}, .default_doc = "2", .unit = "rows", .min_int = 1, .max_int = 1000,
+     .description = "The height profile is sampled each time the mean pile height grows this much (paper: about two).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.sample_rows = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.sample_rows); }},
+    {.table = "lattice", .name = "slope_window", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{5}}, .default_doc = "5", .unit = "columns", .min_int = 2, .max_int = 1000,
+     .description = "Columns in the windowed least-squares fit of dh/dx that gives theta(x).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.slope_window = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.slope_window); }},
+  }});
+  t.push_back({"continuum", false,
+               "Numerics of the time-dependent surface-flow integration (`silofill continuum`); the physics "
+               "comes from [silo], [theory] and [mixture].", {
+    {.table = "continuum", .name = "N", .type = Type::integer, .bound = Bound::count,
+     .default_value = Value{std::int64_t{400}}, .default_doc = "400", .cross_rule = "N >= 4",
+     .description = "Number of finite-volume cells on [0, L].",
+     .apply = [](Scene& s, const Value& v) { s.pde.N = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.pde.N); }},
+    {.table = "continuum", .name = "grid", .type = Type::choice, .default_value = Value{std::string("uniform")},
+     .default_doc = "\"uniform\"", .choices = {"uniform", "geometric"},
+     .description = "\"uniform\" N equal cells; \"geometric\" a first cell dx_wall at the far wall, widths growing "
+                    "geometrically.",
+     .apply = [](Scene& s, const Value& v) { s.pde.grid = *continuum::pde::grid_from_string(str(v)); },
+     .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.grid)); }},
+    {.table = "continuum", .name = "dx_wall", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1e-3}, .default_doc = "0.001", .unit = "lattice constants",
+     .cross_rule = "dx_wall N < silo.L (geometric grid)", .description = "Width of the wall cell of the geometric grid.",
+     .apply = [](Scene& s, const Value& v) { s.pde.dx_wall = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.dx_wall); }},
+    {.table = "continuum", .name = "scheme", .type = Type::choice, .default_value = Value{std::string("upwind")},
+     .default_doc = "\"upwind\"", .choices = {"upwind", "muscl"},
+     .description = "\"upwind\" first order; \"muscl\" second order with minmod-limited reconstructions.",
+     .apply = [](Scene& s, const Value& v) { s.pde.scheme = *continuum::pde::scheme_from_string(str(v)); },
+     .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.scheme)); }},
+    {.table = "continuum", .name = "integrator", .type = Type::choice,
+     .default_value = Value{std::string("cvode-bdf")}, .default_doc = "\"cvode-bdf\"",
+     .choices = {"cvode-bdf", "arkode-imex", "arkode-erk"},
+     .description = "CVODE BDF with the banded Jacobian; ARKODE IMEX (advection explicit, exchange implicit); "
+                    "ARKODE explicit Runge-Kutta.",
+     .apply = [](Scene& s, const Value& v) { s.pde.integrator = *continuum::pde::integrator_from_string(str(v)); },
+     .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.integrator)); }},
+    {.table = "continuum", .name = "rtol", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1e-8}, .default_doc = "1e-8", .description = "Relative tolerance of the integrator.",
+     .apply = [](Scene& s, const Value& v) { s.pde.rtol = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.rtol); }},
+    {.table = "continuum", .name = "atol", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1e-12}, .default_doc = "1e-12",
+     .description = "Absolute tolerance, relative to Q/v0 for R and to L for h.",
+     .apply = [](Scene& s, const Value& v) { s.pde.atol = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.atol); }},
+    {.table = "continuum", .name = "advection", .type = Type::choice,
+     .default_value = Value{std::string("conservative")}, .default_doc = "\"conservative\"",
+     .choices = {"conservative", "nonconservative"},
+     .description = "\"conservative\" d(v R)/dx (conserves mass); \"nonconservative\" v(theta) dR/dx.",
+     .apply = [](Scene& s, const Value& v) { s.pde.advection = *continuum::pde::advection_from_string(str(v)); },
+     .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.advection)); }},
+    {.table = "continuum", .name = "exchange", .type = Type::choice, .default_value = Value{std::string("dynamic")},
+     .default_doc = "\"dynamic\"", .choices = {"dynamic", "pinned"},
+     .cross_rule = "\"pinned\": one species only",
+     .description = "\"dynamic\" Gamma from theory.flow or the closure; \"pinned\" Gamma = Q/L and theta from R "
+                    "(the setting of the implicit R_t equation).",
+     .apply = [](Scene& s, const Value& v) { s.pde.exchange = *continuum::pde::exchange_from_string(str(v)); },
+     .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.exchange)); }},
+    {.table = "continuum", .name = "R_c", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1e-3}, .default_doc = "0.001", .unit = "particles per column",
+     .description = "Crossover of thick flow and closure A: the exchange is proportional to R below R_c.",
+     .apply = [](Scene& s, const Value& v) { s.pde.R_c = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.R_c); }},
+    {.table = "continuum", .name = "closure", .type = Type::choice, .default_value = Value{std::string("A")},
+     .default_doc = "\"A\"", .choices = {"A", "B"},
+     .description = "Mixtures: \"A\" gamma (theta_a - theta) R_a / max(R, R_c) (thick); \"B\" gamma (theta_a - "
+                    "theta) R_a (thin).",
+     .apply = [](Scene& s, const Value& v) { s.pde.closure = *continuum::pde::closure_from_string(str(v)); },
+     .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.closure)); }},
+    {.table = "continuum", .name = "t_max", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1e8}, .default_doc = "1e8", .unit = "update steps",
+     .description = "Give up (steady = false) after this time.",
+     .apply = [](Scene& s, const Value& v) { s.pde.t_max = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.t_max); }},
+    {.table = "continuum", .name = "steady_tol", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1e-9}, .default_doc = "1e-9",
+     .description = "Steady when max |dh/dt - Q/L| and max |dR/dt| are below steady_tol Q/L.",
+     .apply = [](Scene& s, const Value& v) { s.pde.steady_tol = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.steady_tol); }},
+    {.table = "continuum", .name = "sample_interval", .type = Type::floating, .bound = Bound::flux,
+     .default_value = Value{0.0}, .default_doc = "0 (L/v0)", .unit = "update steps",
+     .description = "Spacing of the samples of the approach to the steady state while the pile forms "
+                    "(later at least 5% of the time).",
+     .apply = [](Scene& s, const Value& v) { s.pde.sample_interval = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.sample_interval); }},
   }});
   // clang-format on
   for (auto& table : t)
@@ -221,6 +422,9 @@ std::optional<ValueProblem> check_range(const KeySpec& spec, bool degrees, doubl
     }
     case Bound::count:
       if (x >= 2 && x <= 10'000'000) return std::nullopt;
+      return ValueProblem{shown + " is out of range", range};
+    case Bound::int_range:
+      if (x >= static_cast<double>(spec.min_int) && x <= static_cast<double>(spec.max_int)) return std::nullopt;
       return ValueProblem{shown + " is out of range", range};
   }
   return std::nullopt;
@@ -305,6 +509,8 @@ std::string range_text(const KeySpec& spec, bool degrees) {
       return degrees ? fmt::format("-90 < {} < 90", n) : fmt::format("-pi/2 < {} < pi/2", n);
     case Bound::count:
       return fmt::format("2 <= {} <= 10000000", n);
+    case Bound::int_range:
+      return fmt::format("{} <= {} <= {}", spec.min_int, n, spec.max_int);
   }
   return "";
 }

@@ -32,6 +32,7 @@ enum class Bound {
   probability,    // in [0, 1]
   angle,          // in (-pi/2, pi/2), open
   count,          // integer in [2, 10000000]
+  int_range,      // integer in [KeySpec::min_int, KeySpec::max_int]
 };
 
 enum class Need {
@@ -54,6 +55,7 @@ struct KeySpec {
   std::string_view unit{};
   std::vector<std::string_view> choices{};  // Type::choice only
   std::string_view cross_rule{};            // a documented constraint involving other keys
+  std::int64_t min_int = 0, max_int = 0;    // Bound::int_range only
   std::string_view description{};
   void (*apply)(Scene&, const Value&){};  // store a checked value into the scene
   std::string (*show)(const Scene&){};    // the resolved value as written into output headers

@@ -1,2 +1,15 @@
 # The method-of-lines integration of the BCRE/Boutreux equations (issue 4), part of silofill_continuum.
-# target_sources(silofill_continuum PRIVATE src/....cpp)
+target_sources(silofill_continuum PRIVATE
+  src/pde_params.cpp
+  src/problem.cpp
+  src/advection.cpp
+  src/exchange.cpp
+  src/rhs.cpp
+  src/integrators.cpp
+  src/run.cpp
+  src/profiles.cpp
+)
+# ARKODE for the IMEX and explicit integrators; sundials_check.cpp names ARKODE's flags. The band matrix
+# and solver are linked explicitly although CVODE's library also carries them.
+target_link_libraries(silofill_continuum PUBLIC
+  SUNDIALS::arkode_shared SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared)

@@ -1,5 +1,7 @@
 #include "silofill/continuum/sundials_check.hpp"
 
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 
 #include <cstdlib>
@@ -15,6 +17,13 @@ void check_cvode(int flag, std::string_view function) {
                       std::to_string(flag) + ")");
 }
 
+void check_arkode(int flag, std::string_view function) {
+  if (flag >= 0) return;
+  std::unique_ptr<char, decltype(&std::free)> name(ARKStepGetReturnFlagName(flag), &std::free);
+  throw SundialsError(std::string(function) + " failed: " + (name ? name.get() : "unknown flag") + " (" +
+                      std::to_string(flag) + ")");
+}
+
 void check_allocation(const void* pointer, std::string_view function) {
   if (pointer == nullptr) throw SundialsError(std::string(function) + " returned null (out of memory?)");
 }
@@ -25,5 +34,36 @@ SundialsContext::SundialsContext() {
 }
 
 SundialsContext::~SundialsContext() { SUNContext_Free(&context_); }
+
+void NVectorDestroy::operator()(N_Vector v) const { N_VDestroy(v); }
+void MatrixDestroy::operator()(SUNMatrix m) const { SUNMatDestroy(m); }
+void LinearSolverFree::operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
+
+SolverMemory::SolverMemory(SolverKind kind, void* memory) : kind_(kind), memory_(memory) {
+  check_allocation(memory, kind == SolverKind::cvode     ? "CVodeCreate"
+                           : kind == SolverKind::arkstep ? "ARKStepCreate"
+                                                         : "ERKStepCreate");
+}
+
+SolverMemory::~SolverMemory() {
+  switch (kind_) {
+    case SolverKind::cvode:
+      CVodeFree(&memory_);
+      break;
+    case SolverKind::arkstep:
+      ARKStepFree(&memory_);
+      break;
+    case SolverKind::erkstep:
+      ERKStepFree(&memory_);
+      break;
+  }
+}
+
+void SolverMemory::check(int flag, std::string_view function) const {
+  if (kind_ == SolverKind::cvode)
+    check_cvode(flag, function);
+  else
+    check_arkode(flag, function);
+}
 
 }  // namespace silofill::continuum

@@ -155,8 +155,15 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
       "scene.name",      "scene.description", "scene.source",     "silo.L",        "silo.Q",
       "theory.v0",       "theory.gamma",      "theory.theta_rep", "theory.lambda", "theory.rt_form",
       "theory.flow",     "theory.theta_n",    "theory.slope",     "theory.x_min",  "theory.points",
-      "lattice.epsilon", "lattice.mu"};
-  EXPECT_EQ(keys_of(params), want);
+      "lattice.epsilon", "lattice.mu",        "lattice.mu_wall",  "lattice.g",     "lattice.gravity",
+      "lattice.collisions", "lattice.reflection", "lattice.stop_site", "lattice.support", "lattice.wall_support",
+      "lattice.injection", "lattice.rest_rule", "lattice.drop_height", "lattice.rest_capacity",
+      "lattice.particles", "lattice.members", "lattice.seed", "lattice.sample_rows", "lattice.slope_window"};
+  // The tables before [continuum] exactly, in schema order; [continuum] (the PDE integration) comes last.
+  const std::vector<std::string> keys = keys_of(params);
+  ASSERT_GE(keys.size(), want.size());
+  EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(want.size())), want);
+  for (std::size_t i = want.size(); i < keys.size(); ++i) EXPECT_EQ(keys[i].rfind("continuum.", 0), 0u) << keys[i];
   auto value = [&](const std::string& key) {
     for (const auto& [k, v] : params)
       if (k == key) return v;

@@ -1,1 +1,5 @@
 # tests of the PDE integration (issue 4)
+silofill_add_test(pde_terms_test terms_test.cpp LIBS silofill::continuum)
+silofill_add_test(pde_run_test run_test.cpp LIBS silofill::continuum)
+silofill_add_test(pde_mixture_run_test mixture_run_test.cpp LIBS silofill::continuum)
+silofill_add_test(pde_hard_cases_test hard_cases_test.cpp LIBS silofill::continuum)

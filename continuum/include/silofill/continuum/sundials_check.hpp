@@ -3,10 +3,15 @@
 #pragma once
 
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nvector.h>
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace silofill::continuum {
 
@@ -17,6 +22,8 @@ class SundialsError : public std::runtime_error {
 
 // Throws SundialsError when flag < 0 (CVODE/ARKODE convention), naming the CVODE flag.
 void check_cvode(int flag, std::string_view function);
+// The same for ARKODE's ARKStep and ERKStep (their flags share one name table).
+void check_arkode(int flag, std::string_view function);
 // Throws SundialsError when a constructor returned null.
 void check_allocation(const void* pointer, std::string_view function);
 
@@ -31,6 +38,37 @@ class SundialsContext {
 
  private:
   SUNContext context_ = nullptr;
+};
+
+// Owners of the SUNDIALS objects the PDE integrators create (each frees with its own destroy call).
+struct NVectorDestroy {
+  void operator()(N_Vector v) const;
+};
+struct MatrixDestroy {
+  void operator()(SUNMatrix m) const;
+};
+struct LinearSolverFree {
+  void operator()(SUNLinearSolver s) const;
+};
+using NVectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDestroy>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDestroy>;
+using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverFree>;
+
+// Owns the memory block of one CVODE, ARKStep or ERKStep integrator.
+enum class SolverKind { cvode, arkstep, erkstep };
+class SolverMemory {
+ public:
+  SolverMemory(SolverKind kind, void* memory);  // throws SundialsError on null
+  ~SolverMemory();
+  SolverMemory(const SolverMemory&) = delete;
+  SolverMemory& operator=(const SolverMemory&) = delete;
+  void* get() const { return memory_; }
+  // check_cvode or check_arkode, as the kind requires.
+  void check(int flag, std::string_view function) const;
+
+ private:
+  SolverKind kind_;
+  void* memory_;
 };
 
 }  // namespace silofill::continuum

@@ -1,12 +1,80 @@
-// Parameters of the granular-media lattice gas (GMLG) that the paper fixes. The engine itself and its
-// [CHOICE] parameters arrive with the lattice engine (issue 3); until then these are validated and recorded.
+// Parameters of the granular-media lattice gas (GMLG, physics.md §1). Every [CHOICE] of the model is a named
+// variant here; the names are what scenes say and what outputs record (variants.cpp holds the name tables).
 #pragma once
+
+#include <cstdint>
+#include <string_view>
 
 namespace silofill::lattice {
 
+// What a fed particle is when it enters next to the pouring wall.
+enum class InjectionState { sw_mover, rest };
+// Gravity on a non-bulk mover: rotate 60 deg toward down (NE->E->SE, NW->W->SW) or reflect vertically
+// (NE->SE, NW->SW, E->SE, W->SW).
+enum class GravityRule { rotate, reflect };
+// Which mover-mover configurations collide: FHP-I (head-on pairs, symmetric triples) or every configuration
+// that has another one with the same number of movers and the same momentum (FHP-III-like, movers only).
+enum class CollisionSet { fhp1, all };
+// A mover that does not stop at an obstacle (bulk, wall-connected or wall node): bounce back, or reflect
+// specularly (vertical component for diagonal moves, bounce-back for horizontal ones).
+enum class Reflection { bounce_back, specular };
+// Where a mover that stops at an obstacle comes to rest: on its own node, or on the obstacle's node when
+// that node is bulk and has room (otherwise on its own).
+enum class StopSite { in_place, on_obstacle };
+// Support of a rest node from below: one of SW/SE bulk suffices, or both are required.
+enum class Support { one, both };
+// What the vessel supports: `sides` — a rest node next to a side wall is bulk and wall nodes count as
+// support below (physics.md §1.4.2 as written); `floor` — only the floor supports, side walls are obstacles
+// but hold nothing up (no one-grain towers along the walls).
+enum class WallSupport { sides, floor };
+// A mover arriving at a node with rest particles that are not wall-connected passes through, or hands its
+// momentum to one of them (exchange: the mover rests, a rest particle moves on; identical for one species).
+enum class RestRule { pass, exchange };
+
 struct LatticeParams {
-  double epsilon = 0.25;  // restitution: probability that a collision conserves energy
-  double mu = 0.25;       // friction: probability that a mover arriving at a bulk node stops
+  // The silo (from [silo]).
+  int columns = 200;       // L in lattice constants = number of node columns
+  double Q = 0.3;          // feed: probability per step of one particle entering
+
+  // The paper's material parameters.
+  double epsilon = 0.25;   // restitution: probability that a collision conserves energy
+  double mu = 0.25;        // friction: probability that a mover arriving at an obstacle stops
+  double mu_wall = 0.25;   // the same at the vessel's walls and floor
+
+  // Calibrated [CHOICE] parameters.
+  double g = 0.5;          // gravity: probability per step that a non-bulk particle feels it
+  int drop_height = 4;     // rows above the local pile top where fed particles enter
+  int rest_capacity = 6;   // rest particles per node (3..6); a node never holds more than 6 in all
+
+  InjectionState injection = InjectionState::sw_mover;
+  GravityRule gravity_rule = GravityRule::rotate;
+  CollisionSet collision_set = CollisionSet::fhp1;
+  Reflection reflection = Reflection::bounce_back;
+  StopSite stop_site = StopSite::in_place;
+  Support support = Support::one;
+  WallSupport wall_support = WallSupport::floor;
+  RestRule rest_rule = RestRule::pass;
+
+  // Effects a scene can switch off (each off costs nothing: it selects another compiled stepper).
+  bool gravity_on = true;
+  bool collisions_on = true;
+  bool friction_on = true;
+
+  // The run.
+  std::int64_t particles = 20000;  // particles fed per member (the run's length)
+  int members = 4;                 // ensemble size
+  std::uint64_t seed = 1;
+  int sample_rows = 2;             // sample the profiles each time the mean height grows this many rows
+  int slope_window = 5;            // columns in the windowed fit of dh/dx for theta(x)
 };
+
+std::string_view to_string(InjectionState);
+std::string_view to_string(GravityRule);
+std::string_view to_string(CollisionSet);
+std::string_view to_string(Reflection);
+std::string_view to_string(StopSite);
+std::string_view to_string(Support);
+std::string_view to_string(RestRule);
+std::string_view to_string(WallSupport);
 
 }  // namespace silofill::lattice

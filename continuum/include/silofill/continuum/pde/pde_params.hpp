@@ -1,9 +1,73 @@
 // Parameters of the time-dependent surface-flow integration (issue 4): grid, scheme, integrator,
-// tolerances, exchange model. Filled from the scene's [continuum] table.
+// tolerances, and the effects that only the PDE has (the thick-flow crossover R_c, the advection form, the
+// two-species closure). Filled from the scene's [continuum] table; the physics shared with the closed
+// forms (L, Q, v0, gamma, theta_rep, lambda, flow, theta_n, slope, the mixture) comes from TheoryParams.
 #pragma once
+
+#include <optional>
+#include <string_view>
 
 namespace silofill::continuum::pde {
 
-struct PdeParams {};
+enum class Grid {
+  uniform,    // N equal cells
+  geometric,  // first cell dx_wall at the far wall, cell widths growing geometrically to x = L
+};
+
+enum class Scheme {
+  upwind,  // first order: R from the pouring side, the slope from the far-wall side
+  muscl,   // second order, minmod-limited reconstruction of R and of the slope in the exchange
+};
+
+enum class Integrator {
+  cvode_bdf,    // CVODE BDF, Newton with the banded analytic Jacobian (default)
+  arkode_imex,  // ARKODE ARK IMEX: advection explicit, exchange implicit (banded Jacobian)
+  arkode_erk,   // ARKODE explicit Runge-Kutta (adaptive embedded pair)
+};
+
+enum class Advection {
+  conservative,     // dR/dt = d(v R)/dx - Gamma: conserves mass
+  nonconservative,  // dR/dt = v(theta) dR/dx - Gamma: loses mass when v depends on theta
+};
+
+enum class Exchange {
+  dynamic,  // Gamma from theory.flow (thin or thick with the crossover) or the mixture closure
+  pinned,   // Gamma = Q/L, theta = theta_rep - Q/(gamma L R): the setting of the implicit R_t equation
+};
+
+enum class Closure {
+  A,  // thick: Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)
+  B,  // thin:  Gamma_a = gamma (theta_a - theta) R_a
+};
+
+struct PdeParams {
+  int N = 400;  // number of finite-volume cells on [0, L]
+  Grid grid = Grid::uniform;
+  double dx_wall = 1e-3;  // width of the wall cell of the geometric grid
+  Scheme scheme = Scheme::upwind;
+  Integrator integrator = Integrator::cvode_bdf;
+  double rtol = 1e-8;
+  double atol = 1e-12;  // absolute tolerance, as a fraction of Q/v0 (R) and of L Q/v0 (h)
+  Advection advection = Advection::conservative;
+  Exchange exchange = Exchange::dynamic;
+  double R_c = 1e-3;  // crossover of thick flow and closure A: Gamma proportional to R below R_c
+  Closure closure = Closure::A;
+  double t_max = 1e8;          // give up (steady = false) after this many update steps
+  double steady_tol = 1e-9;    // steady when max |dh/dt - Q/L| and max |dR/dt| are below steady_tol Q/L
+  double sample_interval = 0;  // time between samples of the approach; 0: L/v0
+};
+
+std::string_view to_string(Grid);
+std::string_view to_string(Scheme);
+std::string_view to_string(Integrator);
+std::string_view to_string(Advection);
+std::string_view to_string(Exchange);
+std::string_view to_string(Closure);
+std::optional<Grid> grid_from_string(std::string_view);
+std::optional<Scheme> scheme_from_string(std::string_view);
+std::optional<Integrator> integrator_from_string(std::string_view);
+std::optional<Advection> advection_from_string(std::string_view);
+std::optional<Exchange> exchange_from_string(std::string_view);
+std::optional<Closure> closure_from_string(std::string_view);
 
 }  // namespace silofill::continuum::pde

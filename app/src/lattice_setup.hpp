@@ -1,0 +1,34 @@
+// Internal: turning a loaded scene into lattice parameters, with the checks only the lattice needs.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "silofill/app/scene.hpp"
+#include "silofill/lattice/lattice_params.hpp"
+
+namespace silofill::app {
+
+// silo.L must be a whole number of columns (>= 2) and silo.Q a probability; mixtures come with issue 5.
+// Prints one line per problem to err and returns nothing if there is any.
+std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std::ostream& err);
+
+// The command line without the options that cannot change results (--threads), so that outputs made
+// with different thread counts are byte-identical.
+std::string result_relevant_command_line(const std::string& command_line);
+
+// A progress line with an ETA on stderr when stderr is a terminal (silent otherwise). Thread-safe.
+class Progress {
+ public:
+  explicit Progress(std::string what);
+  void operator()(int done, int total);
+
+ private:
+  std::string what_;
+  bool enabled_;
+  double start_;
+};
+
+}  // namespace silofill::app

@@ -1,0 +1,23 @@
+// Profiles of a PDE state, on the points where the scheme's values live (physics.md §3 case 18): with the
+// upwind scheme R_i and the exchange slope of cell i belong to the face x_{i-1/2}, so the rows are the
+// interior faces x_{1/2} ... x_{N-3/2}; with MUSCL they are cell averages and the rows are the centres
+// x_1 ... x_{N-1}. The wall cell is left out (it only receives and deposits). h is measured from the
+// pouring wall, h(L) = 0 (docs/conventions.md), extrapolated with the last cell's slope.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "silofill/continuum/pde/problem.hpp"
+
+namespace silofill::continuum::pde {
+
+struct PdeProfiles {
+  std::string located;  // "faces" or "centres"
+  std::vector<double> x, h, theta, R, v;
+  std::vector<double> R_up, R_dn, phi_up, phi_dn;  // mixtures: phi = Gamma_s / sum Gamma (the deposit)
+};
+
+PdeProfiles profiles(const Problem& p, const std::vector<double>& y);
+
+}  // namespace silofill::continuum::pde

@@ -1,0 +1,59 @@
+// Integrating a scene from an empty silo (or a given state) toward the steady state. The steady state is
+// detected, not assumed: at every sample the full right-hand side is evaluated and the run is steady when
+// the rise is uniform, max_i |dh_i/dt - Q/L| <= steady_tol Q/L, and the rolling layer is stationary,
+// max_i |dR_i/dt| <= steady_tol Q/L. The mass balance sum_i (h_i + R_i) dx_i = Q t is checked at every
+// sample: in the co-moving frame it reads sum_i (y_h + y_R) dx_i = 0, without cancellation.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "silofill/continuum/pde/integrators.hpp"
+#include "silofill/continuum/pde/pde_params.hpp"
+#include "silofill/continuum/pde/problem.hpp"
+#include "silofill/continuum/pde/rhs.hpp"
+#include "silofill/continuum/theory_params.hpp"
+
+namespace silofill::continuum::pde {
+
+struct Sample {
+  double t = 0;
+  double mass_rel_err = 0;   // |sum (h + R) dx - Q t| / (Q t)
+  double rise_residual = 0;  // max |dh/dt - Q/L| / (Q/L)
+  double roll_residual = 0;  // max |dR/dt| / (Q/L)
+  double R_min = 0;          // smallest R of any species and cell
+  double front_x = 0;        // the left face of the leftmost cell with R > 1e-6 Q/v0 (the toe)
+  double R_at_L = 0;         // R of the pouring cell (all species)
+  long steps = 0;            // integrator steps so far
+};
+
+struct RunOptions {
+  bool stop_when_steady = true;
+  std::optional<double> t_end;  // stop here (default: params.t_max)
+  Source source;                // manufactured source (tests)
+};
+
+struct RunResult {
+  Problem problem;
+  std::vector<double> y;  // final state (co-moving frame)
+  double t = 0;
+  bool steady = false;
+  double t_steady = 0;              // first sample found steady (0 if never)
+  double mass_balance_rel_err = 0;  // the largest over the samples
+  double R_min = 0;                 // the smallest over the samples
+  bool finite = true;               // no NaN/Inf in any sample
+  std::vector<Sample> samples;
+  SolverStats stats;
+  double wall_seconds = 0;
+};
+
+// Starts from an empty silo (h = 0, R = 0) unless y0 is given. Throws SundialsError if an integrator
+// fails and std::invalid_argument for parameters that cannot be discretised.
+RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOptions& options = {},
+              const std::vector<double>* y0 = nullptr);
+
+// Sample quantities of a state (used by run and by tests).
+Sample measure(const System& system, double t, const std::vector<double>& y, double mass0);
+double mass(const Problem& p, const std::vector<double>& y);  // sum_i (y_h + sum_s y_R) dx_i
+
+}  // namespace silofill::continuum::pde

@@ -1,0 +1,181 @@
+#include "silofill/continuum/pde/integrators.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunmatrix/sunmatrix_band.h>
+
+#include <algorithm>
+
+#include "silofill/continuum/sundials_check.hpp"
+
+namespace silofill::continuum::pde {
+namespace {
+
+constexpr long kMaxSteps = 50'000'000;  // per advance(); the run's t_max is the real limit
+
+// The state, tolerance and constraint vectors and, for the implicit methods, the band matrix and solver.
+struct Vectors {
+  NVectorPtr y, atol, constraints;
+  MatrixPtr A;
+  LinearSolverPtr LS;
+
+  Vectors(const System& s, const PdeParams& d, const std::vector<double>& y0, SUNContext ctx, bool implicit) {
+    const Problem& p = *s.problem;
+    const sunindextype n = p.size();
+    y.reset(N_VNew_Serial(n, ctx));
+    atol.reset(N_VNew_Serial(n, ctx));
+    constraints.reset(N_VNew_Serial(n, ctx));
+    check_allocation(y.get(), "N_VNew_Serial");
+    check_allocation(atol.get(), "N_VNew_Serial");
+    check_allocation(constraints.get(), "N_VNew_Serial");
+    std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y.get()));
+    double* a = N_VGetArrayPointer(atol.get());
+    double* c = N_VGetArrayPointer(constraints.get());
+    for (int i = 0; i < p.N; ++i) {
+      a[p.h_index(i)] = d.atol * p.L;
+      c[p.h_index(i)] = 0.0;
+      for (int k = 0; k < p.species; ++k) {
+        a[p.R_index(i, k)] = d.atol * p.Q / p.v0;
+        c[p.R_index(i, k)] = 1.0;  // R >= 0
+      }
+    }
+    if (implicit) {
+      A.reset(SUNBandMatrix(n, p.bandwidth(), p.bandwidth(), ctx));
+      check_allocation(A.get(), "SUNBandMatrix");
+      LS.reset(SUNLinSol_Band(y.get(), A.get(), ctx));
+      check_allocation(LS.get(), "SUNLinSol_Band");
+    }
+  }
+};
+
+class Cvode final : public TimeIntegrator {
+ public:
+  Cvode(const System& s, const PdeParams& d, const std::vector<double>& y0, double t0, SUNContext ctx)
+      : v_(s, d, y0, ctx, true), mem_(SolverKind::cvode, CVodeCreate(CV_BDF, ctx)) {
+    t_ = t0;
+    y_ = y0;
+    void* m = mem_.get();
+    check_cvode(CVodeInit(m, rhs_all, t0, v_.y.get()), "CVodeInit");
+    check_cvode(CVodeSVtolerances(m, d.rtol, v_.atol.get()), "CVodeSVtolerances");
+    check_cvode(CVodeSetUserData(m, const_cast<System*>(&s)), "CVodeSetUserData");
+    check_cvode(CVodeSetLinearSolver(m, v_.LS.get(), v_.A.get()), "CVodeSetLinearSolver");
+    check_cvode(CVodeSetJacFn(m, jac_all), "CVodeSetJacFn");
+    check_cvode(CVodeSetMaxNumSteps(m, kMaxSteps), "CVodeSetMaxNumSteps");
+    check_cvode(CVodeSetConstraints(m, v_.constraints.get()), "CVodeSetConstraints");
+  }
+  void advance(double t_out) override {
+    check_cvode(CVode(mem_.get(), t_out, v_.y.get(), &t_, CV_NORMAL), "CVode");
+    const double* a = N_VGetArrayPointer(v_.y.get());
+    std::copy(a, a + y_.size(), y_.begin());
+  }
+  SolverStats stats() const override {
+    SolverStats s;
+    s.method = "CVODE BDF, Newton with banded analytic Jacobian";
+    void* m = mem_.get();
+    check_cvode(CVodeGetNumSteps(m, &s.steps), "CVodeGetNumSteps");
+    check_cvode(CVodeGetNumRhsEvals(m, &s.rhs_evals), "CVodeGetNumRhsEvals");
+    check_cvode(CVodeGetNumJacEvals(m, &s.jacobian_evals), "CVodeGetNumJacEvals");
+    check_cvode(CVodeGetNumLinSolvSetups(m, &s.linear_setups), "CVodeGetNumLinSolvSetups");
+    check_cvode(CVodeGetNumErrTestFails(m, &s.error_test_fails), "CVodeGetNumErrTestFails");
+    check_cvode(CVodeGetNumNonlinSolvIters(m, &s.nonlinear_iters), "CVodeGetNumNonlinSolvIters");
+    check_cvode(CVodeGetNumNonlinSolvConvFails(m, &s.nonlinear_conv_fails), "CVodeGetNumNonlinSolvConvFails");
+    return s;
+  }
+
+ private:
+  Vectors v_;
+  SolverMemory mem_;
+};
+
+class ArkImex final : public TimeIntegrator {
+ public:
+  ArkImex(const System& s, const PdeParams& d, const std::vector<double>& y0, double t0, SUNContext ctx)
+      : v_(s, d, y0, ctx, true),
+        mem_(SolverKind::arkstep, ARKStepCreate(rhs_explicit, rhs_implicit, t0, v_.y.get(), ctx)) {
+    t_ = t0;
+    y_ = y0;
+    void* m = mem_.get();
+    check_arkode(ARKStepSVtolerances(m, d.rtol, v_.atol.get()), "ARKStepSVtolerances");
+    check_arkode(ARKStepSetUserData(m, const_cast<System*>(&s)), "ARKStepSetUserData");
+    check_arkode(ARKStepSetLinearSolver(m, v_.LS.get(), v_.A.get()), "ARKStepSetLinearSolver");
+    check_arkode(ARKStepSetJacFn(m, jac_implicit), "ARKStepSetJacFn");
+    check_arkode(ARKStepSetMaxNumSteps(m, kMaxSteps), "ARKStepSetMaxNumSteps");
+    check_arkode(ARKStepSetConstraints(m, v_.constraints.get()), "ARKStepSetConstraints");
+  }
+  void advance(double t_out) override {
+    check_arkode(ARKStepEvolve(mem_.get(), t_out, v_.y.get(), &t_, ARK_NORMAL), "ARKStepEvolve");
+    const double* a = N_VGetArrayPointer(v_.y.get());
+    std::copy(a, a + y_.size(), y_.begin());
+  }
+  SolverStats stats() const override {
+    SolverStats s;
+    s.method = "ARKODE ARK IMEX (order 4): advection explicit, exchange implicit with banded Jacobian";
+    void* m = mem_.get();
+    check_arkode(ARKStepGetNumSteps(m, &s.steps), "ARKStepGetNumSteps");
+    check_arkode(ARKStepGetNumRhsEvals(m, &s.rhs_evals, &s.rhs_evals_implicit), "ARKStepGetNumRhsEvals");
+    check_arkode(ARKStepGetNumJacEvals(m, &s.jacobian_evals), "ARKStepGetNumJacEvals");
+    check_arkode(ARKStepGetNumLinSolvSetups(m, &s.linear_setups), "ARKStepGetNumLinSolvSetups");
+    check_arkode(ARKStepGetNumErrTestFails(m, &s.error_test_fails), "ARKStepGetNumErrTestFails");
+    check_arkode(ARKStepGetNumNonlinSolvIters(m, &s.nonlinear_iters), "ARKStepGetNumNonlinSolvIters");
+    check_arkode(ARKStepGetNumNonlinSolvConvFails(m, &s.nonlinear_conv_fails),
+                 "ARKStepGetNumNonlinSolvConvFails");
+    return s;
+  }
+
+ private:
+  Vectors v_;
+  SolverMemory mem_;
+};
+
+class Erk final : public TimeIntegrator {
+ public:
+  Erk(const System& s, const PdeParams& d, const std::vector<double>& y0, double t0, SUNContext ctx)
+      : v_(s, d, y0, ctx, false), mem_(SolverKind::erkstep, ERKStepCreate(rhs_all, t0, v_.y.get(), ctx)) {
+    t_ = t0;
+    y_ = y0;
+    void* m = mem_.get();
+    check_arkode(ERKStepSVtolerances(m, d.rtol, v_.atol.get()), "ERKStepSVtolerances");
+    check_arkode(ERKStepSetUserData(m, const_cast<System*>(&s)), "ERKStepSetUserData");
+    check_arkode(ERKStepSetMaxNumSteps(m, kMaxSteps), "ERKStepSetMaxNumSteps");
+    check_arkode(ERKStepSetConstraints(m, v_.constraints.get()), "ERKStepSetConstraints");
+  }
+  void advance(double t_out) override {
+    check_arkode(ERKStepEvolve(mem_.get(), t_out, v_.y.get(), &t_, ARK_NORMAL), "ERKStepEvolve");
+    const double* a = N_VGetArrayPointer(v_.y.get());
+    std::copy(a, a + y_.size(), y_.begin());
+  }
+  SolverStats stats() const override {
+    SolverStats s;
+    s.method = "ARKODE ERK, adaptive order 4";
+    void* m = mem_.get();
+    check_arkode(ERKStepGetNumSteps(m, &s.steps), "ERKStepGetNumSteps");
+    check_arkode(ERKStepGetNumRhsEvals(m, &s.rhs_evals), "ERKStepGetNumRhsEvals");
+    check_arkode(ERKStepGetNumErrTestFails(m, &s.error_test_fails), "ERKStepGetNumErrTestFails");
+    return s;
+  }
+
+ private:
+  Vectors v_;
+  SolverMemory mem_;
+};
+
+}  // namespace
+
+std::unique_ptr<TimeIntegrator> make_integrator(const System& system, const PdeParams& params,
+                                                const std::vector<double>& y0, double t0,
+                                                SUNContext context) {
+  switch (params.integrator) {
+    case Integrator::cvode_bdf:
+      return std::make_unique<Cvode>(system, params, y0, t0, context);
+    case Integrator::arkode_imex:
+      return std::make_unique<ArkImex>(system, params, y0, t0, context);
+    case Integrator::arkode_erk:
+      return std::make_unique<Erk>(system, params, y0, t0, context);
+  }
+  throw std::invalid_argument("unknown integrator");
+}
+
+}  // namespace silofill::continuum::pde

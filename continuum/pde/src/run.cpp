@@ -1,0 +1,98 @@
+#include "silofill/continuum/pde/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "silofill/continuum/sundials_check.hpp"
+
+namespace silofill::continuum::pde {
+
+double mass(const Problem& p, const std::vector<double>& y) {
+  // Kahan summation: the invariant is checked at 1e-10 relative over sums of 1e4 terms.
+  double sum = 0, carry = 0;
+  for (int i = 0; i < p.N; ++i) {
+    double cell = y[static_cast<std::size_t>(p.h_index(i))];
+    for (int s = 0; s < p.species; ++s) cell += y[static_cast<std::size_t>(p.R_index(i, s))];
+    const double term = cell * p.dx[static_cast<std::size_t>(i)] - carry;
+    const double next = sum + term;
+    carry = (next - sum) - term;
+    sum = next;
+  }
+  return sum;
+}
+
+Sample measure(const System& system, double t, const std::vector<double>& y, double mass0) {
+  const Problem& p = *system.problem;
+  std::vector<double> f(y.size());
+  evaluate(system, Part::all, t, y.data(), f.data());
+  const double rate = p.Q / p.L;
+  Sample s;
+  s.t = t;
+  s.mass_rel_err = t > 0 ? std::abs(mass(p, y) - mass0) / (p.Q * t) : 0.0;
+  s.R_min = y[1];
+  s.front_x = p.L;
+  bool front_found = false;
+  for (int i = 0; i < p.N; ++i) {
+    const double fh = f[static_cast<std::size_t>(p.h_index(i))];
+    // f_h = dh/dt - Q/L in the co-moving frame
+    s.rise_residual = std::max(s.rise_residual, std::isfinite(fh) ? std::abs(fh) / rate : INFINITY);
+    double R = 0;
+    for (int k = 0; k < p.species; ++k) {
+      const auto j = static_cast<std::size_t>(p.R_index(i, k));
+      s.roll_residual = std::max(s.roll_residual, std::isfinite(f[j]) ? std::abs(f[j]) / rate : INFINITY);
+      s.R_min = std::min(s.R_min, y[j]);
+      R += y[j];
+    }
+    if (!front_found && R > 1e-6 * p.Q / p.v0) {
+      s.front_x = p.xf[static_cast<std::size_t>(i)];
+      front_found = true;
+    }
+    if (i == p.N - 1) s.R_at_L = R;
+  }
+  return s;
+}
+
+RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOptions& options,
+              const std::vector<double>* y0) {
+  const auto start = std::chrono::steady_clock::now();
+  RunResult r;
+  r.problem = make_problem(theory, params);
+  const Problem& p = r.problem;
+  const System system{&p, options.source};
+  std::vector<double> y = y0 ? *y0 : std::vector<double>(static_cast<std::size_t>(p.size()), 0.0);
+  if (static_cast<int>(y.size()) != p.size()) throw std::invalid_argument("run: initial state of wrong size");
+  const double mass0 = mass(p, y);
+
+  SundialsContext context;
+  auto integrator = make_integrator(system, params, y, 0.0, context);
+  const double t_end = options.t_end.value_or(params.t_max);
+  const double interval = params.sample_interval > 0 ? params.sample_interval : p.L / p.v0;
+  r.R_min = 0;
+  double t = 0;
+  while (t < t_end) {
+    // Evenly spaced while the pile forms, then about 50 samples per decade of time.
+    t = std::min(t_end, t + std::max(interval, 0.05 * t));
+    integrator->advance(t);
+    Sample s = measure(system, integrator->t(), integrator->y(), mass0);
+    s.steps = integrator->stats().steps;
+    r.samples.push_back(s);
+    r.mass_balance_rel_err = std::max(r.mass_balance_rel_err, s.mass_rel_err);
+    r.R_min = std::min(r.R_min, s.R_min);
+    if (!std::isfinite(s.mass_rel_err) || !std::isfinite(s.rise_residual) || !std::isfinite(s.R_min))
+      r.finite = false;
+    const bool steady = s.rise_residual <= params.steady_tol && s.roll_residual <= params.steady_tol;
+    if (steady && !r.steady) {
+      r.steady = true;
+      r.t_steady = s.t;
+    }
+    if (!r.finite || (steady && options.stop_when_steady)) break;
+  }
+  r.y = integrator->y();
+  r.t = integrator->t();
+  r.stats = integrator->stats();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace silofill::continuum::pde

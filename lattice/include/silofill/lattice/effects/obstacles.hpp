@@ -1,0 +1,82 @@
+// Movers about to enter an obstacle (physics.md §1.4.5): a bulk or wall-connected node, a wall node, or a
+// free rest node that this step's arrivals would overfill. With probability mu (mu_wall at the vessel) the
+// mover stops — on its own node, or on the bulk node it hit (StopSite) — otherwise it is reflected
+// (Reflection) and the pile takes the momentum. A reflected mover whose new channel is taken or whose new
+// target is an obstacle too tries bounce-back, then the channels next to its reflected direction; if
+// nothing is free it stops where it is (a node never holds more than six particles, and stopping changes no
+// count).
+#pragma once
+
+#include "silofill/lattice/grid.hpp"
+#include "silofill/lattice/random.hpp"
+#include "silofill/lattice/rules.hpp"
+
+namespace silofill::lattice::effects {
+
+template <bool Friction>
+void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules& rules, Counters& counters) {
+  Node& n = grid[at];
+  std::uint8_t pending = n.movers;
+  if (pending == 0) return;
+  const std::uint8_t up_bits = n.movers_up;
+  std::uint8_t result = 0, result_up = 0;
+  auto place = [&](int channel, bool up) {
+    result = static_cast<std::uint8_t>(result | (1u << channel));
+    if (up) result_up = static_cast<std::uint8_t>(result_up | (1u << channel));
+  };
+  auto blocked = [&](NodeIndex t) { return grid.inside(t) && grid[t].obstacle(); };
+  auto rest_here = [&](bool up) {
+    ++n.rest;
+    if (up) ++n.rest_up;
+  };
+
+  for (int k = 0; k < 6; ++k) {
+    const auto bit = static_cast<std::uint8_t>(1u << k);
+    if (!(pending & bit)) continue;
+    pending = static_cast<std::uint8_t>(pending & ~bit);
+    const bool up = up_bits & bit;
+    const NodeIndex target = grid.neighbour(at, k);
+    if (!blocked(target)) {  // free, or out through the open top
+      place(k, up);
+      continue;
+    }
+    Node& hit = grid[target];
+    if constexpr (Friction) {
+      const bool wall = hit.is(kWall);
+      if (rng.bernoulli(wall ? rules.mu_wall : rules.mu)) {
+        if (rules.params.stop_site == StopSite::on_obstacle && !wall && hit.is(kBulk) &&
+            hit.particles() < kNodeCapacity && hit.rest < rules.params.rest_capacity) {
+          ++hit.rest;
+          if (up) ++hit.rest_up;
+          ++counters.friction_stops;
+          continue;
+        }
+        if (n.rest < rules.params.rest_capacity) {
+          rest_here(up);
+          ++counters.friction_stops;
+          continue;
+        }
+      }
+    }
+    bool reflected = false;
+    for (int candidate : rules.reflect_candidates[k]) {
+      const auto cbit = static_cast<std::uint8_t>(1u << candidate);
+      if ((result | pending) & cbit) continue;
+      const NodeIndex t = grid.neighbour(at, candidate);
+      if (!grid.inside(t) || grid[t].obstacle()) continue;
+      place(candidate, up);
+      reflected = true;
+      break;
+    }
+    if (reflected) {
+      ++counters.reflections;
+    } else {
+      rest_here(up);
+      ++counters.forced_stops;
+    }
+  }
+  n.movers = result;
+  n.movers_up = result_up;
+}
+
+}  // namespace silofill::lattice::effects

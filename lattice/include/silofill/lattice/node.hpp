@@ -1,0 +1,34 @@
+// The state of one lattice node (physics.md §1.3): six moving channels with FHP exclusion, a count of rest
+// particles, and each particle's species (bit set = species `up`; a one-species run never sets one), plus
+// the flags the rules read.
+#pragma once
+
+#include <bit>
+#include <cstdint>
+
+namespace silofill::lattice {
+
+inline constexpr int kNodeCapacity = 6;  // particles per node in all [PAPER]
+
+enum NodeFlag : std::uint8_t {
+  kWall = 1u << 0,       // a vessel node (side walls and floor): never holds particles
+  kBulk = 1u << 1,       // rest particles supported from below (walls count as bulk)
+  kConnected = 1u << 2,  // in a cluster of rest nodes touching the vessel (bulk implies connected)
+  kActive = 1u << 3,     // in the engine's active list
+  kFull = 1u << 4,       // this step: a free rest node that arrivals would overfill, treated as an obstacle
+};
+
+struct Node {
+  std::uint8_t movers = 0;     // bit k: a mover in direction k
+  std::uint8_t movers_up = 0;  // bit k: the mover in channel k is of species up
+  std::uint8_t rest = 0;       // rest particles
+  std::uint8_t rest_up = 0;    // rest particles of species up
+  std::uint8_t flags = 0;
+
+  int mover_count() const { return std::popcount(movers); }
+  int particles() const { return mover_count() + rest; }
+  bool is(NodeFlag f) const { return (flags & f) != 0; }
+  bool obstacle() const { return (flags & (kWall | kBulk | kConnected | kFull)) != 0; }
+};
+
+}  // namespace silofill::lattice

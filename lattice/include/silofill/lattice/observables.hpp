@@ -1,0 +1,63 @@
+// What the lattice measures (physics.md §1.5), one member at a time, the way the paper does:
+//   - steady state: the pile has reached the far wall (a bulk node in column 0) at step t_reach, and one more
+//     rise time (another t_reach steps) has passed; profiles are recorded from then on;
+//   - h(x): each time the mean pile height has grown `sample_rows` rows, the column tops (highest bulk row,
+//     in lattice constants: rows x sqrt(3)/2) minus their mean — the co-moving frame — are added to the
+//     sample average;
+//   - R(x): non-bulk particles (movers and unsupported rest particles) in column x, averaged over every
+//     step of the window; J(x): their net leftward velocity sum (W = +1, NW/SW = +1/2, E = -1, NE/SE = -1/2),
+//     so that v(x) = J/R is the mean leftward rolling velocity.
+// Column b holds nodes (b, j) of both row parities and sits at x = b + 1/2 (x = 0: far wall, x = L: pouring).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "silofill/lattice/lattice_params.hpp"
+#include "silofill/lattice/rules.hpp"
+
+namespace silofill::lattice {
+
+class Silo;
+
+struct MemberProfiles {
+  std::vector<double> h;  // co-moving height, lattice constants, mean over columns subtracted
+  std::vector<double> R;  // rolling particles per column
+  std::vector<double> J;  // leftward velocity sum per column
+  int samples = 0;
+  std::int64_t window_steps = 0;
+  std::uint32_t reach_step = 0;   // the pile first touched the far wall (0: never)
+  std::uint32_t steady_step = 0;  // the window starts (0: never steady)
+  std::uint32_t end_step = 0;
+  bool steady = false;
+  Counters counters;
+  std::int64_t present = 0;
+  double final_mean_height_rows = 0.0;
+  // The final state, one cell per node (row 0 = first row above the floor), when asked for:
+  // 0 empty, 1 bulk, 2 moving, 3 unsupported rest.
+  std::vector<std::uint8_t> snapshot;
+};
+
+class ProfileRecorder {
+ public:
+  explicit ProfileRecorder(const LatticeParams& params);
+  void observe(const Silo& silo);  // after every step
+  MemberProfiles finish(const Silo& silo);
+
+ private:
+  LatticeParams params_;
+  MemberProfiles out_;
+  double next_sample_height_ = 0.0;
+};
+
+// Fills one silo to params.particles fed particles and returns its profiles. Checks particle conservation at
+// the end (throws std::runtime_error with the counts on a mismatch).
+MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, bool keep_snapshot = false);
+
+// The node categories of a silo's current state, rows 1 .. highest occupied row + a margin.
+std::vector<std::uint8_t> snapshot_cells(const Silo& silo);
+
+// Slope dh/dx of a least-squares line through h over the columns [first, last) (x = b + 1/2).
+double fitted_slope(const std::vector<double>& h, int first, int last);
+
+}  // namespace silofill::lattice

@@ -1,0 +1,70 @@
+// One ensemble member: a silo being filled (physics.md §1.4). The engine keeps an active list — the nodes that
+// hold movers or non-bulk rest particles — and touches nothing else: neither the static bulk deep in the
+// pile nor the empty space above the highest particle. Bulk is permanent (movers never enter a bulk node), so
+// the support sweep is incremental and exact: a new rest node is checked, and a node that becomes bulk checks
+// the rest nodes it supports.
+//
+// One step, in the order of physics.md §1.4: injection, support, wall connectivity, then per active node
+// gravity, collisions and the mover-rest rule, then obstacles (friction or reflection), then streaming.
+// The effects a scene switches off select another compiled instantiation of the step (silo_step.cpp).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "silofill/lattice/grid.hpp"
+#include "silofill/lattice/rules.hpp"
+
+namespace silofill::lattice {
+
+class Silo {
+ public:
+  Silo(const LatticeParams& params, std::uint32_t member);
+
+  void step();
+
+  const Grid& grid() const { return grid_; }
+  const Rules& rules() const { return rules_; }
+  const Counters& counters() const { return counters_; }
+  const std::vector<NodeIndex>& active() const { return active_; }
+  std::uint32_t steps() const { return step_; }
+  // Highest bulk row per column (0: only the floor).
+  const std::vector<int>& top() const { return top_; }
+  double mean_top() const { return static_cast<double>(top_sum_) / static_cast<double>(top_.size()); }
+  std::int64_t particles_present() const;  // counted over the whole grid (slow; for checks)
+  // Throws std::runtime_error naming the counts when injected != present + lost.
+  void check_conservation() const;
+
+  // Effects (each in its own file); public for the tests of one effect at a time.
+  void inject();                        // injection.cpp
+  void update_support();                // support.cpp
+  void update_connectivity();           // connectivity.cpp
+  void stream();                        // streaming.cpp
+  // Puts particles on a node (tests, and the injection): the node joins the active list.
+  void add_particles(NodeIndex n, std::uint8_t movers, std::uint8_t rest);
+
+ private:
+  template <bool Gravity, bool Collisions, bool Friction>
+  friend void step_with(Silo&);
+
+  void activate(NodeIndex n);  // joins the active list now
+  void make_bulk(NodeIndex n);
+  void grow_if_needed();
+
+  Rules rules_;
+  std::uint32_t member_;
+  Grid grid_;
+  std::uint32_t step_ = 0;
+  Counters counters_;
+  std::vector<NodeIndex> active_;
+  std::vector<NodeIndex> next_active_;
+  std::vector<int> top_;
+  std::int64_t top_sum_ = 0;
+  std::vector<std::uint8_t> incoming_, incoming_up_;  // streaming scratch, indexed like the grid
+  std::vector<NodeIndex> touched_;
+  std::vector<NodeIndex> work_;                       // support / connectivity scratch
+  std::vector<std::uint8_t> arrivals_;
+  void (*step_fn_)(Silo&) = nullptr;
+};
+
+}  // namespace silofill::lattice

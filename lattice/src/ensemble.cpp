@@ -1,0 +1,110 @@
+#include "silofill/lattice/ensemble.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+namespace silofill::lattice {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Mean and standard error of the finite values of one quantity over the members.
+void mean_and_error(const std::vector<std::vector<double>>& per_member, std::vector<double>& mean,
+                    std::vector<double>& error) {
+  const std::size_t n = per_member.empty() ? 0 : per_member.front().size();
+  mean.assign(n, kNaN);
+  error.assign(n, kNaN);
+  for (std::size_t b = 0; b < n; ++b) {
+    double sum = 0, sum2 = 0;
+    int count = 0;
+    for (const auto& m : per_member)
+      if (std::isfinite(m[b])) {
+        sum += m[b];
+        sum2 += m[b] * m[b];
+        ++count;
+      }
+    if (count == 0) continue;
+    mean[b] = sum / count;
+    if (count > 1) error[b] = std::sqrt(std::max(0.0, (sum2 - sum * sum / count) / (count - 1)) / count);
+  }
+}
+
+}  // namespace
+
+void outer_region(int columns, int& first, int& last) {
+  first = static_cast<int>(std::floor(0.3 * columns));
+  last = static_cast<int>(std::floor(0.9 * columns));
+}
+
+std::vector<double> windowed_angle(const std::vector<double>& h, int window) {
+  const int n = static_cast<int>(h.size()), half = std::max(1, window / 2);
+  std::vector<double> theta(h.size(), kNaN);
+  for (int b = 0; b < n; ++b) {
+    const int first = std::max(0, b - half), last = std::min(n, b + half + 1);
+    theta[static_cast<std::size_t>(b)] = std::atan(fitted_slope(h, first, last));
+  }
+  return theta;
+}
+
+EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
+                              const std::function<void(int, int)>& progress) {
+  const int members = params.members;
+  EnsembleProfiles out;
+  out.members.resize(static_cast<std::size_t>(members));
+  std::atomic<int> next{0}, done{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    for (int m = next++; m < members; m = next++) {
+      try {
+        out.members[static_cast<std::size_t>(m)] = run_member(params, static_cast<std::uint32_t>(m), m == 0);
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+      const int finished = ++done;
+      if (progress) progress(finished, members);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, std::min(threads, members)); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  const auto columns = static_cast<std::size_t>(params.columns);
+  for (std::size_t b = 0; b < columns; ++b) out.x.push_back(static_cast<double>(b) + 0.5);
+  outer_region(params.columns, out.outer_first, out.outer_last);
+  std::vector<std::vector<double>> h, theta, R, J, v;
+  std::vector<std::vector<double>> theta_rep(1);
+  for (const MemberProfiles& m : out.members) {
+    h.push_back(m.h);
+    theta.push_back(windowed_angle(m.h, params.slope_window));
+    R.push_back(m.R);
+    J.push_back(m.J);
+    std::vector<double> velocity(columns, kNaN);
+    for (std::size_t b = 0; b < columns; ++b)
+      if (m.R[b] > 0) velocity[b] = m.J[b] / m.R[b];
+    v.push_back(velocity);
+    theta_rep.front().push_back(std::atan(fitted_slope(m.h, out.outer_first, out.outer_last)));
+  }
+  mean_and_error(h, out.h, out.h_err);
+  mean_and_error(theta, out.theta, out.theta_err);
+  mean_and_error(R, out.R, out.R_err);
+  mean_and_error(J, out.J, out.J_err);
+  mean_and_error(v, out.v, out.v_err);
+  // theta_rep: one value per member, so transpose into a single "column".
+  std::vector<std::vector<double>> per_member;
+  for (double t : theta_rep.front()) per_member.push_back({t});
+  std::vector<double> mean, error;
+  mean_and_error(per_member, mean, error);
+  out.theta_rep = mean.empty() ? kNaN : mean[0];
+  out.theta_rep_err = error.empty() ? kNaN : error[0];
+  return out;
+}
+
+}  // namespace silofill::lattice

@@ -1,0 +1,40 @@
+#include "silofill/lattice/rules.hpp"
+
+#include "silofill/lattice/geometry.hpp"
+#include "silofill/lattice/random.hpp"
+
+namespace silofill::lattice {
+namespace {
+
+constexpr std::uint8_t E = 0, NE = 1, NW = 2, W = 3, SW = 4, SE = 5;
+
+}  // namespace
+
+Rules::Rules(const LatticeParams& p)
+    : params(p),
+      g(threshold(p.g)),
+      epsilon(threshold(p.epsilon)),
+      mu(threshold(p.mu)),
+      mu_wall(threshold(p.mu_wall)),
+      collisions(p.collision_set) {
+  if (p.gravity_rule == GravityRule::rotate)
+    gravity_map = {SE, E, W, SW, SW, SE};  // 60 deg toward down; SW and SE are down already
+  else
+    gravity_map = {SE, SE, SW, SW, SW, SE};  // vertical reflection of the upward moves; E, W fall
+  if (p.reflection == Reflection::bounce_back)
+    reflect_map = {W, SW, SE, E, NE, NW};
+  else
+    reflect_map = {W, SE, SW, E, NW, NE};  // diagonals flip their vertical component, E/W bounce back
+  for (int k = 0; k < 6; ++k) {
+    const int r = reflect_map[k];
+    std::array<int, 6> order{r, (k + 3) % 6, (r + 1) % 6, (r + 5) % 6, (r + 2) % 6, (r + 4) % 6};
+    int filled = 0;
+    for (int c : order) {
+      bool seen = c == k;
+      for (int i = 0; i < filled; ++i) seen = seen || reflect_candidates[k][i] == c;
+      if (!seen && filled < 5) reflect_candidates[k][filled++] = static_cast<std::uint8_t>(c);
+    }
+  }
+}
+
+}  // namespace silofill::lattice

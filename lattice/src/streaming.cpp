@@ -1,0 +1,59 @@
+// Streaming (physics.md §1.4.6): every mover moves one bond, all in parallel (double-buffered through the
+// incoming masks). A mover leaving the allocated rows through the open top is lost (counted). Afterwards the
+// active list is rebuilt from the nodes that still hold movers or non-bulk rest particles.
+#include <bit>
+
+#include "silofill/lattice/silo.hpp"
+
+namespace silofill::lattice {
+
+void Silo::stream() {
+  touched_.clear();
+  for (NodeIndex n : active_) {
+    Node& node = grid_[n];
+    std::uint8_t movers = node.movers;
+    while (movers) {
+      const int k = std::countr_zero(static_cast<unsigned>(movers));
+      movers = static_cast<std::uint8_t>(movers & (movers - 1));
+      const NodeIndex t = grid_.neighbour(n, k);
+      ++counters_.moves;
+      if (!grid_.inside(t)) {
+        ++counters_.lost;
+        continue;
+      }
+      if (incoming_[t] == 0) touched_.push_back(t);
+      incoming_[t] = static_cast<std::uint8_t>(incoming_[t] | (1u << k));
+      if (node.movers_up & (1u << k)) incoming_up_[t] = static_cast<std::uint8_t>(incoming_up_[t] | (1u << k));
+    }
+    node.movers = 0;
+    node.movers_up = 0;
+  }
+
+  next_active_.clear();
+  // Connectivity is recomputed each step for the active nodes; a node that leaves the list must not keep a
+  // stale kConnected (an empty node would stay an obstacle forever).
+  for (NodeIndex n : active_) {
+    Node& node = grid_[n];
+    const std::uint8_t clear = node.is(kBulk) ? (kActive | kFull) : (kActive | kFull | kConnected);
+    node.flags = static_cast<std::uint8_t>(node.flags & ~clear);
+  }
+  for (NodeIndex t : touched_) {
+    Node& node = grid_[t];
+    node.movers = incoming_[t];
+    node.movers_up = incoming_up_[t];
+    incoming_[t] = 0;
+    incoming_up_[t] = 0;
+  }
+  auto keep = [&](NodeIndex n) {
+    Node& node = grid_[n];
+    if (node.is(kActive)) return;
+    if (node.movers == 0 && (node.rest == 0 || node.is(kBulk))) return;
+    node.flags = static_cast<std::uint8_t>(node.flags | kActive);
+    next_active_.push_back(n);
+  };
+  for (NodeIndex n : active_) keep(n);
+  for (NodeIndex t : touched_) keep(t);
+  active_.swap(next_active_);
+}
+
+}  // namespace silofill::lattice

@@ -1,0 +1,59 @@
+// Support (physics.md §1.4.2): a node with rest particles is bulk if it is next to a side wall (WallSupport::
+// sides only) or if its lower neighbours support it — one of SW, SE
+// (Support::one) or both (Support::both). Walls count as bulk. Bulk is permanent, so instead of a bottom-up
+// sweep over the whole silo each step the engine checks the non-bulk rest nodes of the active list and
+// propagates upward from every node that becomes bulk: the same set the full sweep would find.
+#include "silofill/lattice/silo.hpp"
+
+namespace silofill::lattice {
+namespace {
+
+// A node below supports when it is bulk; with WallSupport::floor a side-wall node does not.
+bool supports(const Grid& grid, NodeIndex below, WallSupport walls) {
+  const Node& node = grid[below];
+  if (!node.is(kBulk)) return false;
+  return walls == WallSupport::sides || !node.is(kWall) || grid.row(below) == 0;
+}
+
+bool supported(const Grid& grid, NodeIndex n, Support rule, WallSupport walls) {
+  const Node& node = grid[n];
+  if (node.rest == 0 || node.is(kBulk) || node.is(kWall)) return false;
+  if (walls == WallSupport::sides &&
+      (grid[grid.neighbour(n, Direction::W)].is(kWall) || grid[grid.neighbour(n, Direction::E)].is(kWall)))
+    return true;
+  const bool sw = supports(grid, grid.neighbour(n, Direction::SW), walls);
+  const bool se = supports(grid, grid.neighbour(n, Direction::SE), walls);
+  return rule == Support::one ? (sw || se) : (sw && se);
+}
+
+}  // namespace
+
+void Silo::make_bulk(NodeIndex n) {
+  Node& node = grid_[n];
+  node.flags = static_cast<std::uint8_t>(node.flags | kBulk | kConnected);
+  const auto column = static_cast<std::size_t>(grid_.column(n));
+  const int row = grid_.row(n);
+  if (row > top_[column]) {
+    top_sum_ += row - top_[column];
+    top_[column] = row;
+  }
+}
+
+void Silo::update_support() {
+  work_.clear();
+  for (NodeIndex n : active_)
+    if (supported(grid_, n, rules_.params.support, rules_.params.wall_support)) work_.push_back(n);
+  while (!work_.empty()) {
+    const NodeIndex n = work_.back();
+    work_.pop_back();
+    if (grid_[n].is(kBulk)) continue;
+    make_bulk(n);
+    for (Direction up : {Direction::NW, Direction::NE}) {
+      const NodeIndex above = grid_.neighbour(n, up);
+      if (grid_.inside(above) && supported(grid_, above, rules_.params.support, rules_.params.wall_support)) work_.push_back(above);
+    }
+  }
+  grow_if_needed();
+}
+
+}  // namespace silofill::lattice

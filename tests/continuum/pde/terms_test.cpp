@@ -1,0 +1,173 @@
+// The terms (terms.hpp): each Jacobian against central differences of its own right-hand side, the band
+// covering every entry, and the conservation structure (advection telescopes to the inflow, the exchange
+// moves grains between the phases) that the mass balance of the integration rests on.
+#include "silofill/continuum/pde/terms.hpp"
+
+#include <gtest/gtest.h>
+#include <sunmatrix/sunmatrix_band.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "silofill/continuum/sundials_check.hpp"
+
+namespace silofill::continuum::pde {
+namespace {
+
+struct Config {
+  std::string name;
+  Scheme scheme;
+  Advection advection;
+  double lambda;
+  SlopeModel slope;
+  FlowModel flow;
+  bool mixture;
+  Closure closure;
+  Exchange exchange;
+};
+
+std::vector<Config> configs() {
+  std::vector<Config> c;
+  for (Scheme s : {Scheme::upwind, Scheme::muscl})
+    for (Advection a : {Advection::conservative, Advection::nonconservative}) {
+      c.push_back(
+          {"thin", s, a, 0.0, SlopeModel::linear, FlowModel::thin, false, Closure::A, Exchange::dynamic});
+      c.push_back({"thin-lambda-tan", s, a, 0.1, SlopeModel::tangent, FlowModel::thin, false, Closure::A,
+                   Exchange::dynamic});
+      c.push_back(
+          {"thick", s, a, 0.0, SlopeModel::linear, FlowModel::thick, false, Closure::A, Exchange::dynamic});
+      c.push_back(
+          {"closure-A", s, a, 0.0, SlopeModel::linear, FlowModel::thin, true, Closure::A, Exchange::dynamic});
+      c.push_back(
+          {"closure-B", s, a, 0.0, SlopeModel::linear, FlowModel::thin, true, Closure::B, Exchange::dynamic});
+      c.push_back(
+          {"pinned", s, a, -0.2, SlopeModel::linear, FlowModel::thin, false, Closure::A, Exchange::pinned});
+    }
+  return c;
+}
+
+Problem problem_for(const Config& c, int N, Grid grid = Grid::uniform) {
+  TheoryParams t;
+  t.L = 20.0;
+  t.theta_rep = 0.9;
+  t.lambda = c.lambda;
+  t.slope = c.slope;
+  t.flow = c.flow;
+  t.theta_n = 0.8;
+  if (c.mixture) t.mixture = MixtureParams{0.1, 0.2, 0.95, 0.8, std::nullopt};
+  PdeParams d;
+  d.N = N;
+  d.grid = grid;
+  d.dx_wall = 0.05;
+  d.scheme = c.scheme;
+  d.advection = c.advection;
+  d.closure = c.closure;
+  d.exchange = c.exchange;
+  d.R_c = 0.05;  // below the smallest R of the test state for half of the cells: both branches are met
+  return make_problem(t, d);
+}
+
+// A rough but positive state: slopes near the angles, R between 0.02 and 0.4 (every minmod branch occurs).
+std::vector<double> state(const Problem& p, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> y(static_cast<std::size_t>(p.size()));
+  for (int i = 0; i < p.N; ++i) {
+    y[static_cast<std::size_t>(p.h_index(i))] = 0.85 * p.xc[static_cast<std::size_t>(i)] + 0.3 * u(rng);
+    for (int s = 0; s < p.species; ++s) y[static_cast<std::size_t>(p.R_index(i, s))] = 0.02 + 0.38 * u(rng);
+  }
+  return y;
+}
+
+using Rhs = void (*)(const Problem&, const double*, double*);
+using Jac = void (*)(const Problem&, const double*, SUNMatrix);
+
+void expect_jacobian_matches(const Problem& p, const std::vector<double>& y, Rhs f, Jac J,
+                             const std::string& what) {
+  SundialsContext ctx;
+  MatrixPtr A(SUNBandMatrix(p.size(), p.bandwidth(), p.bandwidth(), ctx));
+  SUNMatZero(A.get());
+  J(p, y.data(), A.get());
+  const std::size_t n = y.size();
+  std::vector<double> fp(n), fm(n), yp = y;
+  for (std::size_t j = 0; j < n; ++j) {
+    // Central differences with a step of 1e-6 of the unknown's scale: truncation ~1e-12 relative,
+    // round-off ~1e-16/1e-6 = 1e-10 of the row's magnitude; 1e-6 relative to the row scale separates
+    // a right Jacobian from a wrong entry (a missing term is O(1)).
+    const double step = 1e-6 * std::max(1.0, std::abs(y[j]));
+    std::fill(fp.begin(), fp.end(), 0.0);
+    std::fill(fm.begin(), fm.end(), 0.0);
+    yp[j] = y[j] + step;
+    f(p, yp.data(), fp.data());
+    yp[j] = y[j] - step;
+    f(p, yp.data(), fm.data());
+    yp[j] = y[j];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double fd = (fp[i] - fm[i]) / (2 * step);
+      const long d = static_cast<long>(j) - static_cast<long>(i);
+      const bool in_band = d <= p.bandwidth() && -d <= p.bandwidth();
+      if (!in_band) {
+        ASSERT_EQ(fd, 0.0) << what << ": entry outside the band at (" << i << ", " << j << ")";
+        continue;
+      }
+      const double an = SM_ELEMENT_B(A.get(), static_cast<sunindextype>(i), static_cast<sunindextype>(j));
+      ASSERT_NEAR(an, fd, 1e-6 * std::max(1.0, std::abs(fd))) << what << " at (" << i << ", " << j << ")";
+    }
+  }
+}
+
+TEST(PdeTerms, AdvectionJacobianMatchesDifferences) {
+  for (const Config& c : configs())
+    for (Grid g : {Grid::uniform, Grid::geometric}) {
+      const Problem p = problem_for(c, 12, g);
+      expect_jacobian_matches(p, state(p, 7), f_advection, J_advection,
+                              "advection " + c.name + " " + std::string(to_string(c.scheme)) + " " +
+                                  std::string(to_string(c.advection)) + " " + std::string(to_string(g)));
+    }
+}
+
+TEST(PdeTerms, ExchangeJacobianMatchesDifferences) {
+  for (const Config& c : configs())
+    for (Grid g : {Grid::uniform, Grid::geometric}) {
+      const Problem p = problem_for(c, 12, g);
+      expect_jacobian_matches(
+          p, state(p, 11), f_exchange, J_exchange,
+          "exchange " + c.name + " " + std::string(to_string(c.scheme)) + " " + std::string(to_string(g)));
+    }
+}
+
+// sum_i f_i dx_i over all unknowns: advection adds exactly the inflow Q, the exchange exactly -Q (the
+// co-moving frame's -Q/L per cell); both for any state, which is why the integrated mass balance holds
+// to round-off. Round-off of sums of ~30 terms of order 1: 1e-14.
+TEST(PdeTerms, ConservativeTermsBalanceForAnyState) {
+  for (const Config& c : configs()) {
+    if (c.advection != Advection::conservative) continue;
+    const Problem p = problem_for(c, 30, Grid::geometric);
+    const std::vector<double> y = state(p, 3);
+    std::vector<double> fa(y.size(), 0.0), fe(y.size(), 0.0);
+    f_advection(p, y.data(), fa.data());
+    f_exchange(p, y.data(), fe.data());
+    double sa = 0, se = 0;
+    for (int i = 0; i < p.N; ++i)
+      for (int k = 0; k < p.m; ++k) {
+        sa += fa[static_cast<std::size_t>(i * p.m + k)] * p.dx[static_cast<std::size_t>(i)];
+        se += fe[static_cast<std::size_t>(i * p.m + k)] * p.dx[static_cast<std::size_t>(i)];
+      }
+    EXPECT_NEAR(sa, p.Q, 1e-14) << c.name;
+    EXPECT_NEAR(se, -p.Q, 1e-14) << c.name;
+  }
+}
+
+TEST(PdeTerms, GeometricGridSpansTheSiloWithTheRequestedWallCell) {
+  const std::vector<double> xf = geometric_faces(200.0, 400, 1e-3);
+  EXPECT_EQ(xf.front(), 0.0);
+  EXPECT_EQ(xf.back(), 200.0);
+  EXPECT_NEAR(xf[1], 1e-3, 1e-15);
+  for (std::size_t i = 1; i < xf.size(); ++i) EXPECT_GT(xf[i], xf[i - 1]);
+  EXPECT_THROW(geometric_faces(1.0, 10, 0.2), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace silofill::continuum::pde
