@@ -3,3 +3,5 @@
 add_executable(rt_solver_bench rt_solver_bench.cpp)
 target_link_libraries(rt_solver_bench PRIVATE silofill::continuum benchmark::benchmark fmt::fmt GSL::gsl silofill_warnings)
 add_subdirectory(continuum)
+add_executable(lattice_bench lattice_bench.cpp)
+target_link_libraries(lattice_bench PRIVATE silofill::lattice benchmark::benchmark silofill_warnings)

@@ -102,6 +102,7 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::int64_t injected = 0, present = 0, lost = 0, blocked = 0, steady_members = 0, samples = 0;
+  double rolling_mean = 0.0, rolling_cv = 0.0;
   std::uint32_t window_start = 0, window_end = 0;
   for (const lattice::MemberProfiles& m : e.members) {
     injected += m.counters.injected;
@@ -110,6 +111,8 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
     blocked += m.counters.injection_blocked;
     steady_members += m.steady;
     samples += m.samples;
+    rolling_mean += m.rolling_mean / static_cast<double>(e.members.size());
+    rolling_cv += m.rolling_cv / static_cast<double>(e.members.size());
     window_start = std::max(window_start, m.steady_step);
     window_end = std::max(window_end, m.end_step);
   }
@@ -131,6 +134,10 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
                               {"latest_end_step", window_end},
                               {"height_samples", samples},
                               {"rule", "pile reached the far wall at t_reach; window from 2 t_reach to the end"}};
+  summary["rolling_particles"] = {{"mean", rolling_mean},
+                                  {"cv", rolling_cv},
+                                  {"meaning", "all non-bulk particles per step of the window, member average; a "
+                                              "large coefficient of variation is intermittent (avalanche) growth"}};
   summary["wall_seconds"] = wall_seconds;
   summary["scene"] = {{"name", scene->name}, {"source", scene->source}, {"parameters", parameters_json(*scene)}};
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
@@ -174,7 +181,7 @@ int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::o
 
   compare::ProfileTable table;
   table.comments = scene_header_lines(*scene, result_relevant_command_line(options.command_line));
-  table.comments.push_back("theta_deg: slope angle of the outer region (columns [0.3 L, 0.9 L)), mean and standard "
+  table.comments.push_back("theta_deg: slope angle of the upper part of the pile (columns [0.5 L, 0.9 L)), mean and standard "
                            "error over the members; lattice.mu is replaced by each mu in turn");
   std::vector<double> theta_deg, theta_err;
   for (double mu : mus) {

@@ -26,6 +26,8 @@ constexpr ShippedScene kShipped[] = {
      "Monodisperse silo, thin flow, constant v: the PDE from an empty silo to the steady state"},
     {"default.toml",
      "Monodisperse silo, mu = 0.25 (theta_rep = 57 deg), velocity correction lambda = 0.1 (paper Fig. 3)"},
+    {"mono-small.toml", "One species, small: L = 60, Q = 0.3, mu = 0.25, 8000 particles x 4 members"},
+    {"mono.toml", "One species at the paper's scale: L = 200, Q = 0.3, mu = 0.25, 1e5 particles x 20 members"},
     {"paper-mixture-A.toml",
      "Mixture A: theta_up = 57 deg, psi = 0.15 rad, r = 0.19 as measured in the paper"},
     {"paper-mixture-B.toml",

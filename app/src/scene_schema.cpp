@@ -164,13 +164,13 @@ std::vector<TableSpec> build_tables() {
      .apply = [](Scene& s, const Value& v) { s.lattice.mu = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.mu); }},
     {.table = "lattice", .name = "mu_wall", .type = Type::floating, .bound = Bound::probability,
-     .default_value = Value{lattice::LatticeParams{}.mu_wall}, .default_doc = "see docs/calibration.md",
+     .default_value = Value{lattice::LatticeParams{}.mu_wall}, .default_doc = "0.25",
      .description = "Wall friction: the same at the side walls and the floor. mu = mu_wall = 0 switches the "
                     "friction effect off.",
      .apply = [](Scene& s, const Value& v) { s.lattice.mu_wall = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.mu_wall); }},
     {.table = "lattice", .name = "g", .type = Type::floating, .bound = Bound::probability,
-     .default_value = Value{lattice::LatticeParams{}.g}, .default_doc = "see docs/calibration.md",
+     .default_value = Value{lattice::LatticeParams{}.g}, .default_doc = "0.15 (calibrated)",
      .description = "Gravity: probability per step that a non-bulk particle turns toward down (or starts "
                     "falling, for a rest particle). g = 0 switches gravity off.",
      .apply = [](Scene& s, const Value& v) { s.lattice.g = num(v); },
@@ -201,7 +201,7 @@ std::vector<TableSpec> build_tables() {
      }},
     {.table = "lattice", .name = "reflection", .type = Type::choice,
      .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.reflection))},
-     .default_doc = "see docs/calibration.md", .choices = {"bounce_back", "specular"},
+     .default_doc = "\"specular\" (calibrated)", .choices = {"bounce_back", "specular"},
      .description = "A mover that does not stop at an obstacle: \"bounce_back\" reverses; \"specular\" flips "
                     "the vertical component of a diagonal move (E/W bounce back).",
      .apply = [](Scene& s, const Value& v) {
@@ -248,7 +248,7 @@ std::vector<TableSpec> build_tables() {
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.rest_rule)); }},
     {.table = "lattice", .name = "drop_height", .type = Type::integer, .bound = Bound::int_range,
-     .default_value = Value{std::int64_t{lattice::LatticeParams{}.drop_height}}, .default_doc = "4", .unit = "rows",
+     .default_value = Value{std::int64_t{lattice::LatticeParams{}.drop_height}}, .default_doc = "6", .unit = "rows",
      .min_int = 1, .max_int = 1000, .description = "Rows above the local pile top where fed particles enter.",
      .apply = [](Scene& s, const Value& v) { s.lattice.drop_height = static_cast<int>(std::get<std::int64_t>(v)); },
      .show = [](const Scene& s) { return std::to_string(s.lattice.drop_height); }},

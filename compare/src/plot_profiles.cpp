@@ -39,7 +39,7 @@ void plot_png(const std::filesystem::path& path, const Figure& figure) {
     {
       Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>" + (tmp.string() + ".log"));
       const int rows = static_cast<int>((figure.panels.size() + figure.columns - 1) / figure.columns);
-      gp << fmt::format("set terminal pngcairo size {},{} enhanced font 'sans,10'\n", figure.width,
+      gp << fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,10'\n", figure.width,
                         figure.height);
       gp << "set output " << quoted(tmp.string()) << "\n";
       gp << "set grid\nset key top left\n";

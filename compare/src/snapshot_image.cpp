@@ -20,7 +20,7 @@ void plot_snapshot(const std::filesystem::path& path, const std::vector<std::uin
       Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>/dev/null");
       const int width = std::clamp(columns * 3, 400, 2000);
       const int height = std::clamp(static_cast<int>(rows * 3 * 0.866) + 80, 300, 2400);
-      gp << fmt::format("set terminal pngcairo size {},{} font 'sans,10'\n", width, height);
+      gp << fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,10'\n", width, height);
       gp << "set output '" << tmp.string() << "'\n";
       gp << fmt::format("set title '{}'\n", title);
       gp << "set palette defined (0 'white', 1 '#303030', 2 '#d62728', 3 '#1f77b4')\n";

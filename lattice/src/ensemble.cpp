@@ -37,7 +37,7 @@ void mean_and_error(const std::vector<std::vector<double>>& per_member, std::vec
 }  // namespace
 
 void outer_region(int columns, int& first, int& last) {
-  first = static_cast<int>(std::floor(0.3 * columns));
+  first = static_cast<int>(std::floor(0.5 * columns));
   last = static_cast<int>(std::floor(0.9 * columns));
 }
 

@@ -32,17 +32,21 @@ void ProfileRecorder::observe(const Silo& silo) {
     next_sample_height_ = silo.mean_top();
   }
   ++out_.window_steps;
+  double rolling_total = 0.0;
   for (NodeIndex n : silo.active()) {
     const Node& node = grid[n];
     const auto b = static_cast<std::size_t>(grid.column(n));
     const int rolling = node.mover_count() + (node.is(kBulk) ? 0 : node.rest);
     if (rolling == 0) continue;
     out_.R[b] += rolling;
+    rolling_total += rolling;
     int halves = 0;
     for (int k = 0; k < 6; ++k)
       if (node.movers & (1u << k)) halves += kLeftwardHalves[k];
     out_.J[b] += 0.5 * halves;
   }
+  rolling_sum_ += rolling_total;
+  rolling_sum2_ += rolling_total * rolling_total;
   if (silo.mean_top() >= next_sample_height_) {
     next_sample_height_ += params_.sample_rows;
     const double mean = silo.mean_top();
@@ -58,6 +62,12 @@ MemberProfiles ProfileRecorder::finish(const Silo& silo) {
     out.h[b] = out.samples > 0 ? out.h[b] / out.samples : nan;
     out.R[b] = out.window_steps > 0 ? out.R[b] / static_cast<double>(out.window_steps) : nan;
     out.J[b] = out.window_steps > 0 ? out.J[b] / static_cast<double>(out.window_steps) : nan;
+  }
+  if (out.window_steps > 0) {
+    const double n = static_cast<double>(out.window_steps);
+    out.rolling_mean = rolling_sum_ / n;
+    const double variance = std::max(0.0, rolling_sum2_ / n - out.rolling_mean * out.rolling_mean);
+    out.rolling_cv = out.rolling_mean > 0 ? std::sqrt(variance) / out.rolling_mean : nan;
   }
   out.end_step = silo.steps();
   out.counters = silo.counters();

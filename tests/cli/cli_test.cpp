@@ -32,7 +32,8 @@ std::vector<std::string> data_lines(const std::string& csv) {
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "check", "theory", "run", "rt", "version", "scene-doc"}) {
+  for (const char* sub : {"", "check", "theory", "run", "rt", "version", "scene-doc", "lattice", "calibrate",
+                          "continuum", "bench", "bench continuum"}) {
     const auto r = run_silofill(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;

@@ -26,8 +26,9 @@ EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
 // theta(x) of one member's h(x): arctan of a least-squares slope over `window` columns centred on x.
 std::vector<double> windowed_angle(const std::vector<double>& h, int window);
 
-// The outer region where theta_rep is measured: x in [0.3 L, 0.9 L) — away from the inner region at the far
-// wall and from the free flight near the pouring wall (paper: "r is well defined except near the top").
+// The region where theta_rep is measured: x in [0.5 L, 0.9 L), the upper part of the pile where the slope is
+// constant (paper: "the slope at the upper part is almost constant"), away from the flattened inner region
+// at the far wall (which reaches about 0.4 L on the lattice) and from the free flight next to the pouring wall.
 void outer_region(int columns, int& first, int& last);
 
 }  // namespace silofill::lattice

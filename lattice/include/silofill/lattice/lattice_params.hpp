@@ -1,5 +1,7 @@
 // Parameters of the granular-media lattice gas (GMLG, physics.md §1). Every [CHOICE] of the model is a named
 // variant here; the names are what scenes say and what outputs record (variants.cpp holds the name tables).
+// The defaults of g, drop_height and reflection are calibrated (docs/calibration.md): with epsilon = 0.25 they
+// give theta_rep(mu = 0.25) = 57.0 deg and theta_rep(0.152) = 47.9 deg at L = 200 (paper: 57 and 48).
 #pragma once
 
 #include <cstdint>
@@ -42,14 +44,14 @@ struct LatticeParams {
   double mu_wall = 0.25;   // the same at the vessel's walls and floor
 
   // Calibrated [CHOICE] parameters.
-  double g = 0.5;          // gravity: probability per step that a non-bulk particle feels it
-  int drop_height = 4;     // rows above the local pile top where fed particles enter
+  double g = 0.15;         // gravity: probability per step that a non-bulk particle feels it
+  int drop_height = 6;     // rows above the local pile top where fed particles enter
   int rest_capacity = 6;   // rest particles per node (3..6); a node never holds more than 6 in all
 
   InjectionState injection = InjectionState::sw_mover;
   GravityRule gravity_rule = GravityRule::rotate;
   CollisionSet collision_set = CollisionSet::fhp1;
-  Reflection reflection = Reflection::bounce_back;
+  Reflection reflection = Reflection::specular;
   StopSite stop_site = StopSite::in_place;
   Support support = Support::one;
   WallSupport wall_support = WallSupport::floor;

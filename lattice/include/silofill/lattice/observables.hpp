@@ -26,6 +26,9 @@ struct MemberProfiles {
   std::vector<double> J;  // leftward velocity sum per column
   int samples = 0;
   std::int64_t window_steps = 0;
+  // All non-bulk particles of the silo, per step of the window: mean and coefficient of variation. A large
+  // variation is intermittent (avalanche) growth.
+  double rolling_mean = 0.0, rolling_cv = 0.0;
   std::uint32_t reach_step = 0;   // the pile first touched the far wall (0: never)
   std::uint32_t steady_step = 0;  // the window starts (0: never steady)
   std::uint32_t end_step = 0;
@@ -48,6 +51,7 @@ class ProfileRecorder {
   LatticeParams params_;
   MemberProfiles out_;
   double next_sample_height_ = 0.0;
+  double rolling_sum_ = 0.0, rolling_sum2_ = 0.0;
 };
 
 // Fills one silo to params.particles fed particles and returns its profiles. Checks particle conservation at

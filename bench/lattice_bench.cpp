@@ -1,0 +1,81 @@
+// The lattice engine's cost: one mono.toml member (L = 200, 1e5 particles), particle moves per second, the
+// cost of each switchable effect (the same scene with and without it), and the cost of one member for
+// L = 100, 200, 400, 800 at a fixed height-to-width ratio (particles = 2.5 L^2, the ratio of mono.toml).
+//
+//   build/release/bench/lattice_bench --benchmark_min_time=1
+#include <benchmark/benchmark.h>
+
+#include "silofill/lattice/silo.hpp"
+
+namespace {
+
+using silofill::lattice::LatticeParams;
+using silofill::lattice::Silo;
+
+LatticeParams mono(int columns) {
+  LatticeParams p;  // the calibrated defaults, as in data/scenes/mono.toml
+  p.columns = columns;
+  p.Q = 0.3;
+  p.mu = 0.25;
+  p.particles = static_cast<std::int64_t>(2.5 * columns * columns);
+  return p;
+}
+
+void fill(benchmark::State& state, const LatticeParams& p) {
+  std::int64_t moves = 0, steps = 0, particles = 0;
+  for (auto _ : state) {
+    Silo s(p, 0);
+    // Bounded: with gravity off the entry slot can stay taken, so stop after the steps the feed needs x 4.
+    const auto max_steps = static_cast<std::uint32_t>(4.0 * static_cast<double>(p.particles) / p.Q);
+    while (s.counters().injected < p.particles && s.steps() < max_steps) s.step();
+    moves += s.counters().moves;
+    steps += s.steps();
+    particles += s.counters().injected;
+    benchmark::DoNotOptimize(s.top().data());
+  }
+  state.counters["moves_per_s"] = benchmark::Counter(static_cast<double>(moves), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["particles"] = static_cast<double>(p.particles);
+  state.SetItemsProcessed(particles);
+}
+
+void BM_MonoMember(benchmark::State& s) { fill(s, mono(200)); }
+BENCHMARK(BM_MonoMember)->Unit(benchmark::kMillisecond);
+
+void BM_MemberBySize(benchmark::State& s) { fill(s, mono(static_cast<int>(s.range(0)))); }
+BENCHMARK(BM_MemberBySize)->Arg(100)->Arg(200)->Arg(400)->Arg(800)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The same scene (L = 200, 2e4 particles) with one effect off: what each effect costs.
+void BM_Effects(benchmark::State& s) {
+  LatticeParams p = mono(200);
+  p.particles = 20000;
+  p.gravity_on = s.range(0) & 4;
+  p.collisions_on = s.range(0) & 2;
+  p.friction_on = s.range(0) & 1;
+  fill(s, p);
+}
+BENCHMARK(BM_Effects)
+    ->ArgName("gravity4_collisions2_friction1")
+    ->Arg(7)
+    ->Arg(6)
+    ->Arg(5)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond);
+
+// What the friction code costs when it does nothing: compiled in with mu = mu_wall = 0 against compiled out.
+// The dynamics are identical (the friction draws use a stream of their own), so the difference is the cost of
+// the code alone. Gravity and collisions share their stream with later rules, so the same comparison would
+// change the history; BM_Effects above shows their cost per move instead.
+void BM_FrictionCode(benchmark::State& s) {
+  LatticeParams p = mono(200);
+  p.particles = 20000;
+  p.mu = 0.0;
+  p.mu_wall = 0.0;
+  p.friction_on = s.range(0) != 0;
+  fill(s, p);
+}
+BENCHMARK(BM_FrictionCode)->ArgName("compiled")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,96 @@
+// `silofill lattice` and `silofill calibrate` as a user runs them.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "run_silofill.hpp"
+
+namespace {
+
+using silofill::testing::read_file;
+using silofill::testing::run_silofill;
+using silofill::testing::scratch_dir;
+namespace fs = std::filesystem;
+
+const std::string kSource = SILOFILL_SOURCE_DIR;
+const std::string kSmall = kSource + "/data/scenes/mono-small.toml";
+
+std::string first_data_line(const std::string& csv) {
+  std::stringstream ss(csv);
+  for (std::string line; std::getline(ss, line);)
+    if (line.rfind("# ", 0) != 0) return line;
+  return "";
+}
+
+// summary.json without its one timing line
+std::string without_wall_seconds(const std::string& json) {
+  std::stringstream in(json);
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("\"wall_seconds\"") == std::string::npos) out += line + "\n";
+  return out;
+}
+
+TEST(LatticeCli, WritesProfilesSummaryAndSnapshot) {
+  const fs::path dir = scratch_dir("lattice");
+  const auto r = run_silofill("lattice " + kSmall + " --out " + dir.string() + " --members 2 --seed 7");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read_file(dir / "profiles.csv");
+  EXPECT_EQ(first_data_line(csv), "x,h,h_err,theta,theta_err,R,R_err,J,J_err,v,v_err");
+  for (const char* key : {"lattice.seed = 7", "lattice.members = 2", "lattice.reflection = specular",
+                          "lattice.gravity = rotate", "lattice.g = 0.20000000000000001"})
+    EXPECT_NE(csv.find(key), std::string::npos) << key;
+  const std::string json = read_file(dir / "summary.json");
+  for (const char* key : {"\"seed\": 7", "\"members\": 2", "\"particles_injected\": 16000", "\"particles_present\": 16000",
+                          "\"particles_lost\": 0", "\"theta_rep_deg\"", "\"theta_rep_deg_err\"", "\"steady_window\"",
+                          "\"wall_seconds\"", "\"lattice.wall_support\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  EXPECT_TRUE(fs::exists(dir / "snapshot.png"));
+  EXPECT_TRUE(fs::exists(dir / "profiles.png"));
+  fs::remove_all(dir);
+}
+
+TEST(LatticeCli, ThreadCountGivesByteIdenticalOutputs) {
+  const fs::path one = scratch_dir("threads1"), two = scratch_dir("threads2");
+  ASSERT_EQ(run_silofill("lattice " + kSmall + " --no-plot --threads 1 --out " + one.string()).exit_code, 0);
+  ASSERT_EQ(run_silofill("lattice " + kSmall + " --no-plot --threads 2 --out " + two.string()).exit_code, 0);
+  // The recorded command differs only in --out; compare the rows and the parameters.
+  auto body = [](const std::string& csv) { return csv.substr(csv.find("\n# scene:")); };
+  EXPECT_EQ(body(read_file(one / "profiles.csv")), body(read_file(two / "profiles.csv")));
+  auto summary = [](const fs::path& d) {
+    std::string s = without_wall_seconds(read_file(d / "summary.json"));
+    return s.substr(s.find("\"seed\""));
+  };
+  EXPECT_EQ(summary(one), summary(two));
+  fs::remove_all(one);
+  fs::remove_all(two);
+}
+
+TEST(LatticeCli, RejectsWhatTheLatticeCannotRun) {
+  const fs::path dir = scratch_dir("lattice-bad");
+  for (const std::string& bad : {std::string("--set silo.L=60.5"), std::string("--set silo.Q=1.5"),
+                                 std::string("--set mixture.Q_up=0.1 --set mixture.Q_dn=0.2 "
+                                             "--set mixture.theta_up_deg=57 --set mixture.theta_dn_deg=48")}) {
+    const auto r = run_silofill("lattice " + kSmall + " " + bad + " --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_FALSE(r.err.empty());
+    EXPECT_FALSE(fs::exists(dir / "profiles.csv")) << bad;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(LatticeCli, CalibrateWritesTheCurve) {
+  const fs::path dir = scratch_dir("calibrate");
+  const auto r = run_silofill("calibrate " + kSmall + " --mu 0.1,0.3 --members 2 --set lattice.particles=4000 --out " +
+                              dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read_file(dir / "calibration.csv");
+  EXPECT_EQ(first_data_line(csv), "mu,theta_deg,theta_deg_err");
+  EXPECT_NE(csv.find("\n0.10000000000000001,"), std::string::npos) << csv;
+  EXPECT_TRUE(fs::exists(dir / "calibration.png"));
+  EXPECT_EQ(run_silofill("calibrate " + kSmall + " --mu 1.5 --out " + dir.string()).exit_code, 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace
