@@ -43,7 +43,13 @@ void BM_MonoMember(benchmark::State& s) { fill(s, mono(200)); }
 BENCHMARK(BM_MonoMember)->Unit(benchmark::kMillisecond);
 
 void BM_MemberBySize(benchmark::State& s) { fill(s, mono(static_cast<int>(s.range(0)))); }
-BENCHMARK(BM_MemberBySize)->Arg(100)->Arg(200)->Arg(400)->Arg(800)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MemberBySize)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Arg(800)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // The same scene (L = 200, 2e4 particles) with one effect off: what each effect costs.
 void BM_Effects(benchmark::State& s) {

@@ -49,12 +49,15 @@ compare::ProfileTable profiles_table(const Scene& scene, const lattice::Ensemble
                                      const std::string& command_line) {
   compare::ProfileTable t;
   t.comments = scene_header_lines(scene, command_line);
-  t.comments.push_back(fmt::format(
-      "observables (physics.md 1.5): column b at x = b + 1/2; h = column top (highest bulk row x sqrt(3)/2) minus "
-      "the mean over columns, sampled every {} rows of growth; theta = atan of the least-squares dh/dx over {} "
-      "columns; R = non-bulk particles per column and J = their leftward velocity sum, averaged over every step "
-      "of the steady window; v = J/R per member; *_err = standard error over {} members",
-      scene.lattice.sample_rows, scene.lattice.slope_window, e.members.size()));
+  t.comments.push_back(
+      fmt::format("observables (physics.md 1.5): column b at x = b + 1/2; h = column top (highest bulk row x "
+                  "sqrt(3)/2) minus "
+                  "the mean over columns, sampled every {} rows of growth; theta = atan of the least-squares "
+                  "dh/dx over {} "
+                  "columns; R = non-bulk particles per column and J = their leftward velocity sum, averaged "
+                  "over every step "
+                  "of the steady window; v = J/R per member; *_err = standard error over {} members",
+                  scene.lattice.sample_rows, scene.lattice.slope_window, e.members.size()));
   t.comments.push_back(fmt::format("theta_rep = {:.17g} +- {:.17g} rad: slope of h over columns [{}, {})",
                                    e.theta_rep, e.theta_rep_err, e.outer_first, e.outer_last));
   t.add_column("x", e.x);
@@ -76,11 +79,16 @@ compare::Figure profiles_figure(const lattice::EnsembleProfiles& e, const std::s
   for (double t : e.theta) theta_deg.push_back(degrees(t));
   compare::Figure f;
   f.title = title;
-  f.panels.push_back({"height (co-moving, mean subtracted)", "x (lattice constants)", "h (lattice constants)",
+  f.panels.push_back({"height (co-moving, mean subtracted)",
+                      "x (lattice constants)",
+                      "h (lattice constants)",
                       {{"h(x)", e.x, e.h}}});
-  f.panels.push_back({"surface angle", "x (lattice constants)", "theta (degrees)", {{"theta(x)", e.x, theta_deg}}});
-  f.panels.push_back({"rolling particles", "x (lattice constants)", "R (particles per column)", {{"R(x)", e.x, e.R}}});
-  f.panels.push_back({"rolling velocity (leftward)", "x (lattice constants)", "v = J/R", {{"v(x)", e.x, e.v}}});
+  f.panels.push_back(
+      {"surface angle", "x (lattice constants)", "theta (degrees)", {{"theta(x)", e.x, theta_deg}}});
+  f.panels.push_back(
+      {"rolling particles", "x (lattice constants)", "R (particles per column)", {{"R(x)", e.x, e.R}}});
+  f.panels.push_back(
+      {"rolling velocity (leftward)", "x (lattice constants)", "v = J/R", {{"v(x)", e.x, e.v}}});
   return f;
 }
 
@@ -98,7 +106,8 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
 
   const auto start = std::chrono::steady_clock::now();
   Progress progress("silofill lattice");
-  const lattice::EnsembleProfiles e = lattice::run_ensemble(*params, thread_count(options.threads), std::ref(progress));
+  const lattice::EnsembleProfiles e =
+      lattice::run_ensemble(*params, thread_count(options.threads), std::ref(progress));
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::int64_t injected = 0, present = 0, lost = 0, blocked = 0, steady_members = 0, samples = 0;
@@ -129,24 +138,28 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   summary["theta_rep_deg"] = degrees(e.theta_rep);
   summary["theta_rep_deg_err"] = degrees(e.theta_rep_err);
   summary["outer_region_columns"] = {e.outer_first, e.outer_last};
-  summary["steady_window"] = {{"members_steady", steady_members},
-                              {"latest_start_step", window_start},
-                              {"latest_end_step", window_end},
-                              {"height_samples", samples},
-                              {"rule", "pile reached the far wall at t_reach; window from 2 t_reach to the end"}};
+  summary["steady_window"] = {
+      {"members_steady", steady_members},
+      {"latest_start_step", window_start},
+      {"latest_end_step", window_end},
+      {"height_samples", samples},
+      {"rule", "pile reached the far wall at t_reach; window from 2 t_reach to the end"}};
   summary["rolling_particles"] = {{"mean", rolling_mean},
                                   {"cv", rolling_cv},
-                                  {"meaning", "all non-bulk particles per step of the window, member average; a "
-                                              "large coefficient of variation is intermittent (avalanche) growth"}};
+                                  {"meaning",
+                                   "all non-bulk particles per step of the window, member average; a "
+                                   "large coefficient of variation is intermittent (avalanche) growth"}};
   summary["wall_seconds"] = wall_seconds;
-  summary["scene"] = {{"name", scene->name}, {"source", scene->source}, {"parameters", parameters_json(*scene)}};
+  summary["scene"] = {
+      {"name", scene->name}, {"source", scene->source}, {"parameters", parameters_json(*scene)}};
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
 
   std::vector<fs::path> written{dir / "profiles.csv", dir / "summary.json"};
   if (options.plot) {
     compare::plot_snapshot(dir / "snapshot.png", e.members.front().snapshot, params->columns,
                            fmt::format("{}: member 0 after {} particles", scene->name, params->particles));
-    compare::plot_png(dir / "profiles.png", profiles_figure(e, fmt::format("silofill lattice: {}", scene->name)));
+    compare::plot_png(dir / "profiles.png",
+                      profiles_figure(e, fmt::format("silofill lattice: {}", scene->name)));
     written.push_back(dir / "snapshot.png");
     written.push_back(dir / "profiles.png");
   }
@@ -158,8 +171,10 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   fmt::print(out, "  {:.2f} s wall\n", wall_seconds);
   for (const fs::path& f : written) fmt::print(out, "  wrote {}\n", f.string());
   if (steady_members < static_cast<std::int64_t>(e.members.size()))
-    fmt::print(err, "silofill lattice: warning: {} members never reached the steady state; feed more particles "
-                    "(lattice.particles)\n", e.members.size() - static_cast<std::size_t>(steady_members));
+    fmt::print(err,
+               "silofill lattice: warning: {} members never reached the steady state; feed more particles "
+               "(lattice.particles)\n",
+               e.members.size() - static_cast<std::size_t>(steady_members));
   return kExitOk;
 }
 
@@ -181,14 +196,16 @@ int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::o
 
   compare::ProfileTable table;
   table.comments = scene_header_lines(*scene, result_relevant_command_line(options.command_line));
-  table.comments.push_back("theta_deg: slope angle of the upper part of the pile (columns [0.5 L, 0.9 L)), mean and standard "
-                           "error over the members; lattice.mu is replaced by each mu in turn");
+  table.comments.push_back(
+      "theta_deg: slope angle of the upper part of the pile (columns [0.5 L, 0.9 L)), mean and standard "
+      "error over the members; lattice.mu is replaced by each mu in turn");
   std::vector<double> theta_deg, theta_err;
   for (double mu : mus) {
     params->mu = mu;
     params->friction_on = params->mu > 0 || params->mu_wall > 0;
     Progress progress(fmt::format("silofill calibrate: mu = {}", mu));
-    const lattice::EnsembleProfiles e = lattice::run_ensemble(*params, thread_count(options.threads), std::ref(progress));
+    const lattice::EnsembleProfiles e =
+        lattice::run_ensemble(*params, thread_count(options.threads), std::ref(progress));
     theta_deg.push_back(degrees(e.theta_rep));
     theta_err.push_back(degrees(e.theta_rep_err));
     fmt::print(out, "mu = {:.4g}: theta = {:.2f} +- {:.2f} deg\n", mu, theta_deg.back(), theta_err.back());
@@ -203,12 +220,15 @@ int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::o
   f.columns = 1;
   f.width = 900;
   f.height = 650;
-  compare::Panel panel{"angle of repose against friction", "mu", "theta_rep (degrees)",
+  compare::Panel panel{"angle of repose against friction",
+                       "mu",
+                       "theta_rep (degrees)",
                        {{"lattice", mus, theta_deg, "linespoints lw 2 pt 7"},
                         {"paper (Karolyi et al. 1998)", {0.152, 0.25}, {48.0, 57.0}, "points pt 5 ps 2"}}};
   f.panels.push_back(panel);
   compare::plot_png(dir / "calibration.png", f);
-  fmt::print(out, "wrote {}\nwrote {}\n", (dir / "calibration.csv").string(), (dir / "calibration.png").string());
+  fmt::print(out, "wrote {}\nwrote {}\n", (dir / "calibration.csv").string(),
+             (dir / "calibration.png").string());
   return kExitOk;
 }
 

@@ -15,8 +15,10 @@ std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std:
   bool ok = true;
   const double L = scene.theory.L, Q = scene.theory.Q;
   if (!(L == std::floor(L) && L >= 2 && L <= 1e5)) {
-    fmt::print(err, "{}: silo.L: {} is not a whole number of lattice columns (expected an integer, 2 <= L <= 100000)\n",
-               scene.source, L);
+    fmt::print(
+        err,
+        "{}: silo.L: {} is not a whole number of lattice columns (expected an integer, 2 <= L <= 100000)\n",
+        scene.source, L);
     ok = false;
   }
   if (!(Q >= 0 && Q <= 1)) {
@@ -25,8 +27,10 @@ std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std:
     ok = false;
   }
   if (scene.is_mixture()) {
-    fmt::print(err, "{}: mixture: the lattice runs one species for now (expected no [mixture] table; mixtures "
-                    "on the lattice come with issue 5)\n", scene.source);
+    fmt::print(err,
+               "{}: mixture: the lattice runs one species for now (expected no [mixture] table; mixtures "
+               "on the lattice come with issue 5)\n",
+               scene.source);
     ok = false;
   }
   if (!ok) return std::nullopt;
@@ -59,15 +63,16 @@ double now_seconds() {
 std::mutex progress_mutex;
 }  // namespace
 
-Progress::Progress(std::string what) : what_(std::move(what)), enabled_(::isatty(STDERR_FILENO) != 0), start_(now_seconds()) {}
+Progress::Progress(std::string what)
+    : what_(std::move(what)), enabled_(::isatty(STDERR_FILENO) != 0), start_(now_seconds()) {}
 
 void Progress::operator()(int done, int total) {
   if (!enabled_) return;
   std::lock_guard lock(progress_mutex);
   const double elapsed = now_seconds() - start_;
   const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
-  fmt::print(stderr, "\r{}: {}/{} members, {:.0f} s elapsed, ETA {:.0f} s   {}", what_, done, total, elapsed, eta,
-             done == total ? "\n" : "");
+  fmt::print(stderr, "\r{}: {}/{} members, {:.0f} s elapsed, ETA {:.0f} s   {}", what_, done, total, elapsed,
+             eta, done == total ? "\n" : "");
   std::fflush(stderr);
 }
 

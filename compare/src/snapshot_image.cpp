@@ -1,10 +1,10 @@
 #include "silofill/compare/snapshot_image.hpp"
 
 #include <fmt/format.h>
+#include <gnuplot-iostream.h>
 
 #include <algorithm>
 #include <fstream>
-#include <gnuplot-iostream.h>
 
 #include "silofill/compare/atomic_file.hpp"
 
@@ -26,7 +26,8 @@ void plot_snapshot(const std::filesystem::path& path, const std::vector<std::uin
       gp << "set palette defined (0 'white', 1 '#303030', 2 '#d62728', 3 '#1f77b4')\n";
       gp << "set cbrange [-0.5:3.5]\nset cbtics ('empty' 0, 'bulk' 1, 'moving' 2, 'unsupported rest' 3)\n";
       gp << fmt::format("set xrange [-0.5:{}]\nset yrange [-0.5:{}]\n", columns - 0.5, (rows - 0.5) * 0.866);
-      gp << "set size ratio -1\nset xlabel 'x (lattice constants)'\nset ylabel 'height (lattice constants)'\n";
+      gp << "set size ratio -1\nset xlabel 'x (lattice constants)'\nset ylabel 'height (lattice "
+            "constants)'\n";
       // One point per node, at its physical position (odd rows shifted by half a column).
       gp << "plot '-' using 1:2:3 with points pt 5 ps 0.35 palette notitle\n";
       for (int j = 0; j < rows; ++j)

@@ -40,18 +40,21 @@ CollisionTable::CollisionTable(CollisionSet set) {
     const Momentum p = momentum_of(m);
     CollisionOutcomes& o = outcomes_[m];
     for (int other = 0; other < 64; ++other)
-      if (other != mask && std::popcount(static_cast<unsigned>(other)) == std::popcount(static_cast<unsigned>(mask)) &&
+      if (other != mask &&
+          std::popcount(static_cast<unsigned>(other)) == std::popcount(static_cast<unsigned>(mask)) &&
           momentum_of(static_cast<std::uint8_t>(other)) == p)
         push(o.elastic, o.elastic_count, static_cast<std::uint8_t>(other));
     if (o.elastic_count == 0) continue;
     // Dissipation keeps the smallest sub-configurations that still carry the momentum.
     int smallest = 7;
     for (int sub = mask;; sub = (sub - 1) & mask) {
-      if (momentum_of(static_cast<std::uint8_t>(sub)) == p) smallest = std::min(smallest, std::popcount(static_cast<unsigned>(sub)));
+      if (momentum_of(static_cast<std::uint8_t>(sub)) == p)
+        smallest = std::min(smallest, std::popcount(static_cast<unsigned>(sub)));
       if (sub == 0) break;
     }
     for (int sub = mask;; sub = (sub - 1) & mask) {
-      if (std::popcount(static_cast<unsigned>(sub)) == smallest && momentum_of(static_cast<std::uint8_t>(sub)) == p)
+      if (std::popcount(static_cast<unsigned>(sub)) == smallest &&
+          momentum_of(static_cast<std::uint8_t>(sub)) == p)
         push(o.keep, o.dissipative_count, static_cast<std::uint8_t>(sub));
       if (sub == 0) break;
     }

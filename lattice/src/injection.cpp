@@ -10,7 +10,8 @@ void Silo::inject() {
   RandomStream rng(rules_.params.seed, member_, step_, 0xffffffffu, Purpose::injection);
   if (!rng.bernoulli(threshold(rules_.params.Q))) return;
   const int column = grid_.columns() - 1;
-  const NodeIndex entry = grid_.index(column, top_[static_cast<std::size_t>(column)] + rules_.params.drop_height);
+  const NodeIndex entry =
+      grid_.index(column, top_[static_cast<std::size_t>(column)] + rules_.params.drop_height);
   const Node& node = grid_[entry];
   constexpr std::uint8_t kSW = 1u << 4;
   if (rules_.params.injection == InjectionState::sw_mover) {

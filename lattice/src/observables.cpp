@@ -96,14 +96,18 @@ std::vector<std::uint8_t> snapshot_cells(const Silo& silo) {
     for (int i = 0; i < grid.columns(); ++i)
       if (grid[grid.index(i, j)].particles() > 0) highest = j;
   const int rows = std::min(grid.rows(), highest + 4);
-  std::vector<std::uint8_t> cells(static_cast<std::size_t>(rows) * static_cast<std::size_t>(grid.columns()), 0);
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(rows) * static_cast<std::size_t>(grid.columns()),
+                                  0);
   for (int j = 1; j <= rows; ++j)
     for (int i = 0; i < grid.columns(); ++i) {
       const Node& node = grid[grid.index(i, j)];
       std::uint8_t v = 0;
-      if (node.movers) v = 2;
-      else if (node.is(kBulk) && node.rest > 0) v = 1;
-      else if (node.rest > 0) v = 3;
+      if (node.movers)
+        v = 2;
+      else if (node.is(kBulk) && node.rest > 0)
+        v = 1;
+      else if (node.rest > 0)
+        v = 3;
       cells[static_cast<std::size_t>((j - 1) * grid.columns() + i)] = v;
     }
   return cells;

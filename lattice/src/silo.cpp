@@ -17,7 +17,7 @@ namespace {
 // gravity with probability g per step, so climbing m rows has probability ~ (1 - g)^m: 20/g rows make a loss
 // a ~1e-9 event per particle.
 int headroom(double g) { return std::max(48, static_cast<int>(20.0 / std::max(g, 1e-3))); }
-}
+}  // namespace
 
 Silo::Silo(const LatticeParams& params, std::uint32_t member)
     : rules_(params),
@@ -53,10 +53,8 @@ void Silo::add_particles(NodeIndex n, std::uint8_t movers, std::uint8_t rest) {
 }
 
 void Silo::grow_if_needed() {
-  int highest = 0;
-  for (int t : top_) highest = std::max(highest, t);
   const int room = headroom(rules_.params.g);
-  const int wanted = highest + rules_.params.drop_height + room;
+  const int wanted = highest_top_ + rules_.params.drop_height + room;
   if (wanted > grid_.rows()) grid_.ensure_rows(wanted + room);  // grow in chunks
   const std::size_t size = static_cast<std::size_t>(grid_.index(-1, grid_.rows() + 1));
   if (incoming_.size() != size) {
@@ -76,10 +74,10 @@ std::int64_t Silo::particles_present() const {
 void Silo::check_conservation() const {
   const std::int64_t present = particles_present();
   if (present + counters_.lost != counters_.injected)
-    throw std::runtime_error("particle conservation violated at step " + std::to_string(step_) + " of member " +
-                             std::to_string(member_) + ": injected " + std::to_string(counters_.injected) +
-                             " != present " + std::to_string(present) + " + lost " +
-                             std::to_string(counters_.lost));
+    throw std::runtime_error("particle conservation violated at step " + std::to_string(step_) +
+                             " of member " + std::to_string(member_) + ": injected " +
+                             std::to_string(counters_.injected) + " != present " + std::to_string(present) +
+                             " + lost " + std::to_string(counters_.lost));
 }
 
 }  // namespace silofill::lattice

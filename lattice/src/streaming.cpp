@@ -23,7 +23,8 @@ void Silo::stream() {
       }
       if (incoming_[t] == 0) touched_.push_back(t);
       incoming_[t] = static_cast<std::uint8_t>(incoming_[t] | (1u << k));
-      if (node.movers_up & (1u << k)) incoming_up_[t] = static_cast<std::uint8_t>(incoming_up_[t] | (1u << k));
+      if (node.movers_up & (1u << k))
+        incoming_up_[t] = static_cast<std::uint8_t>(incoming_up_[t] | (1u << k));
     }
     node.movers = 0;
     node.movers_up = 0;

@@ -3,6 +3,8 @@
 // (Support::one) or both (Support::both). Walls count as bulk. Bulk is permanent, so instead of a bottom-up
 // sweep over the whole silo each step the engine checks the non-bulk rest nodes of the active list and
 // propagates upward from every node that becomes bulk: the same set the full sweep would find.
+#include <algorithm>
+
 #include "silofill/lattice/silo.hpp"
 
 namespace silofill::lattice {
@@ -36,6 +38,7 @@ void Silo::make_bulk(NodeIndex n) {
   if (row > top_[column]) {
     top_sum_ += row - top_[column];
     top_[column] = row;
+    highest_top_ = std::max(highest_top_, row);
   }
 }
 
@@ -50,7 +53,8 @@ void Silo::update_support() {
     make_bulk(n);
     for (Direction up : {Direction::NW, Direction::NE}) {
       const NodeIndex above = grid_.neighbour(n, up);
-      if (grid_.inside(above) && supported(grid_, above, rules_.params.support, rules_.params.wall_support)) work_.push_back(above);
+      if (grid_.inside(above) && supported(grid_, above, rules_.params.support, rules_.params.wall_support))
+        work_.push_back(above);
     }
   }
   grow_if_needed();

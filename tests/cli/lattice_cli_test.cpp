@@ -39,12 +39,13 @@ TEST(LatticeCli, WritesProfilesSummaryAndSnapshot) {
   const std::string csv = read_file(dir / "profiles.csv");
   EXPECT_EQ(first_data_line(csv), "x,h,h_err,theta,theta_err,R,R_err,J,J_err,v,v_err");
   for (const char* key : {"lattice.seed = 7", "lattice.members = 2", "lattice.reflection = specular",
-                          "lattice.gravity = rotate", "lattice.g = 0.20000000000000001"})
+                          "lattice.gravity = rotate", "lattice.g = 0.14999999999999999"})
     EXPECT_NE(csv.find(key), std::string::npos) << key;
   const std::string json = read_file(dir / "summary.json");
-  for (const char* key : {"\"seed\": 7", "\"members\": 2", "\"particles_injected\": 16000", "\"particles_present\": 16000",
-                          "\"particles_lost\": 0", "\"theta_rep_deg\"", "\"theta_rep_deg_err\"", "\"steady_window\"",
-                          "\"wall_seconds\"", "\"lattice.wall_support\""})
+  for (const char* key :
+       {"\"seed\": 7", "\"members\": 2", "\"particles_injected\": 16000", "\"particles_present\": 16000",
+        "\"particles_lost\": 0", "\"theta_rep_deg\"", "\"theta_rep_deg_err\"", "\"steady_window\"",
+        "\"wall_seconds\"", "\"lattice.wall_support\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   EXPECT_TRUE(fs::exists(dir / "snapshot.png"));
   EXPECT_TRUE(fs::exists(dir / "profiles.png"));
@@ -69,9 +70,10 @@ TEST(LatticeCli, ThreadCountGivesByteIdenticalOutputs) {
 
 TEST(LatticeCli, RejectsWhatTheLatticeCannotRun) {
   const fs::path dir = scratch_dir("lattice-bad");
-  for (const std::string& bad : {std::string("--set silo.L=60.5"), std::string("--set silo.Q=1.5"),
-                                 std::string("--set mixture.Q_up=0.1 --set mixture.Q_dn=0.2 "
-                                             "--set mixture.theta_up_deg=57 --set mixture.theta_dn_deg=48")}) {
+  for (const std::string& bad :
+       {std::string("--set silo.L=60.5"), std::string("--set silo.Q=1.5"),
+        std::string("--set mixture.Q_up=0.1 --set mixture.Q_dn=0.2 "
+                    "--set mixture.theta_up_deg=57 --set mixture.theta_dn_deg=48")}) {
     const auto r = run_silofill("lattice " + kSmall + " " + bad + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_FALSE(r.err.empty());
@@ -82,8 +84,8 @@ TEST(LatticeCli, RejectsWhatTheLatticeCannotRun) {
 
 TEST(LatticeCli, CalibrateWritesTheCurve) {
   const fs::path dir = scratch_dir("calibrate");
-  const auto r = run_silofill("calibrate " + kSmall + " --mu 0.1,0.3 --members 2 --set lattice.particles=4000 --out " +
-                              dir.string());
+  const auto r = run_silofill("calibrate " + kSmall +
+                              " --mu 0.1,0.3 --members 2 --set lattice.particles=4000 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(dir / "calibration.csv");
   EXPECT_EQ(first_data_line(csv), "mu,theta_deg,theta_deg_err");

@@ -67,8 +67,7 @@ TEST(CollisionTable, RotateMask) {
   EXPECT_EQ(rotate_mask(0b000001, 1), 0b000010);
   EXPECT_EQ(rotate_mask(0b100000, 1), 0b000001);
   EXPECT_EQ(rotate_mask(0b001001, 3), 0b001001);
-  for (int m = 0; m < 64; ++m)
-    EXPECT_EQ(rotate_mask(rotate_mask(static_cast<std::uint8_t>(m), 2), 4), m);
+  for (int m = 0; m < 64; ++m) EXPECT_EQ(rotate_mask(rotate_mask(static_cast<std::uint8_t>(m), 2), 4), m);
 }
 
 }  // namespace

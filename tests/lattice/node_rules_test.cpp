@@ -84,7 +84,8 @@ TEST(NodeRules, ConserveParticlesSpeciesAndCapacityOverEveryState) {
               effects::apply_rest_rule(g[c], rng, rules);
               effects::resolve_obstacles<true>(g, c, rng, rules, counters);
               const Totals after = totals(g, c);
-              ASSERT_EQ(after.particles, before.particles) << "v=" << v << " movers=" << movers << " rest=" << rest;
+              ASSERT_EQ(after.particles, before.particles)
+                  << "v=" << v << " movers=" << movers << " rest=" << rest;
               ASSERT_EQ(after.up, before.up) << "species not conserved";
               ASSERT_LE(g[c].particles(), kNodeCapacity);
               ASSERT_EQ(g[c].movers_up & ~g[c].movers, 0);
@@ -118,7 +119,8 @@ TEST(NodeRules, CollisionsConserveMomentumOverEveryState) {
           effects::apply_collisions(g[c], rng, rules, counters);
           effects::apply_rest_rule(g[c], rng, rules);
           effects::resolve_obstacles<true>(g, c, rng, rules, counters);  // no obstacles: must change nothing
-          ASSERT_EQ(momentum_of(g[c].movers), before) << "v=" << v << " movers=" << movers << " rest=" << rest;
+          ASSERT_EQ(momentum_of(g[c].movers), before)
+              << "v=" << v << " movers=" << movers << " rest=" << rest;
         }
     EXPECT_GT(counters.elastic, 0);
     EXPECT_GT(counters.dissipative, 0);

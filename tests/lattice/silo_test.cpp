@@ -76,8 +76,8 @@ TEST(Silo, IncrementalSupportEqualsFullSweep) {
         for (int i = 0; i < g.columns(); ++i) {
           const NodeIndex n = g.index(i, j);
           if (g[n].rest == 0) continue;
-          const bool side = walls == WallSupport::sides &&
-                            (g[g.neighbour(n, Direction::W)].is(kWall) || g[g.neighbour(n, Direction::E)].is(kWall));
+          const bool side = walls == WallSupport::sides && (g[g.neighbour(n, Direction::W)].is(kWall) ||
+                                                            g[g.neighbour(n, Direction::E)].is(kWall));
           const bool sw = is_bulk(g.neighbour(n, Direction::SW)), se = is_bulk(g.neighbour(n, Direction::SE));
           bulk[n] = side || (support == Support::one ? (sw || se) : (sw && se));
         }

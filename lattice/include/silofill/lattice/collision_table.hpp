@@ -21,9 +21,9 @@ Momentum momentum_of(std::uint8_t mask);
 
 struct CollisionOutcomes {
   std::uint8_t elastic_count = 0;
-  std::array<std::uint8_t, 8> elastic{};      // resulting masks
+  std::array<std::uint8_t, 8> elastic{};  // resulting masks
   std::uint8_t dissipative_count = 0;
-  std::array<std::uint8_t, 8> keep{};         // movers that keep moving (subset of the mask)
+  std::array<std::uint8_t, 8> keep{};  // movers that keep moving (subset of the mask)
 };
 
 class CollisionTable {

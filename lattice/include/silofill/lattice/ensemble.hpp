@@ -11,7 +11,7 @@
 namespace silofill::lattice {
 
 struct EnsembleProfiles {
-  std::vector<double> x;  // column centres b + 1/2
+  std::vector<double> x;                                                         // column centres b + 1/2
   std::vector<double> h, h_err, theta, theta_err, R, R_err, J, J_err, v, v_err;  // mean and standard error
   double theta_rep = 0.0, theta_rep_err = 0.0;  // slope angle of the outer region, radians
   int outer_first = 0, outer_last = 0;          // columns [first, last) of the outer region
@@ -28,7 +28,8 @@ std::vector<double> windowed_angle(const std::vector<double>& h, int window);
 
 // The region where theta_rep is measured: x in [0.5 L, 0.9 L), the upper part of the pile where the slope is
 // constant (paper: "the slope at the upper part is almost constant"), away from the flattened inner region
-// at the far wall (which reaches about 0.4 L on the lattice) and from the free flight next to the pouring wall.
+// at the far wall (which reaches about 0.4 L on the lattice) and from the free flight next to the pouring
+// wall.
 void outer_region(int columns, int& first, int& last);
 
 }  // namespace silofill::lattice

@@ -1,7 +1,7 @@
 // Parameters of the granular-media lattice gas (GMLG, physics.md §1). Every [CHOICE] of the model is a named
 // variant here; the names are what scenes say and what outputs record (variants.cpp holds the name tables).
-// The defaults of g, drop_height and reflection are calibrated (docs/calibration.md): with epsilon = 0.25 they
-// give theta_rep(mu = 0.25) = 57.0 deg and theta_rep(0.152) = 47.9 deg at L = 200 (paper: 57 and 48).
+// The defaults of g, drop_height and reflection are calibrated (docs/calibration.md): with epsilon = 0.25
+// they give theta_rep(mu = 0.25) = 57.0 deg and theta_rep(0.152) = 47.9 deg at L = 200 (paper: 57 and 48).
 #pragma once
 
 #include <cstdint>
@@ -35,18 +35,18 @@ enum class RestRule { pass, exchange };
 
 struct LatticeParams {
   // The silo (from [silo]).
-  int columns = 200;       // L in lattice constants = number of node columns
-  double Q = 0.3;          // feed: probability per step of one particle entering
+  int columns = 200;  // L in lattice constants = number of node columns
+  double Q = 0.3;     // feed: probability per step of one particle entering
 
   // The paper's material parameters.
-  double epsilon = 0.25;   // restitution: probability that a collision conserves energy
-  double mu = 0.25;        // friction: probability that a mover arriving at an obstacle stops
-  double mu_wall = 0.25;   // the same at the vessel's walls and floor
+  double epsilon = 0.25;  // restitution: probability that a collision conserves energy
+  double mu = 0.25;       // friction: probability that a mover arriving at an obstacle stops
+  double mu_wall = 0.25;  // the same at the vessel's walls and floor
 
   // Calibrated [CHOICE] parameters.
-  double g = 0.15;         // gravity: probability per step that a non-bulk particle feels it
-  int drop_height = 6;     // rows above the local pile top where fed particles enter
-  int rest_capacity = 6;   // rest particles per node (3..6); a node never holds more than 6 in all
+  double g = 0.15;        // gravity: probability per step that a non-bulk particle feels it
+  int drop_height = 6;    // rows above the local pile top where fed particles enter
+  int rest_capacity = 6;  // rest particles per node (3..6); a node never holds more than 6 in all
 
   InjectionState injection = InjectionState::sw_mover;
   GravityRule gravity_rule = GravityRule::rotate;
@@ -66,8 +66,8 @@ struct LatticeParams {
   std::int64_t particles = 20000;  // particles fed per member (the run's length)
   int members = 4;                 // ensemble size
   std::uint64_t seed = 1;
-  int sample_rows = 2;             // sample the profiles each time the mean height grows this many rows
-  int slope_window = 5;            // columns in the windowed fit of dh/dx for theta(x)
+  int sample_rows = 2;   // sample the profiles each time the mean height grows this many rows
+  int slope_window = 5;  // columns in the windowed fit of dh/dx for theta(x)
 };
 
 std::string_view to_string(InjectionState);

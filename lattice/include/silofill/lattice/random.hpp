@@ -21,7 +21,8 @@ enum class Purpose : std::uint32_t { node_update = 1, injection = 2 };
 
 class RandomStream {
  public:
-  RandomStream(std::uint64_t seed, std::uint32_t member, std::uint32_t step, std::uint32_t node, Purpose purpose)
+  RandomStream(std::uint64_t seed, std::uint32_t member, std::uint32_t step, std::uint32_t node,
+               Purpose purpose)
       : key_{{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}},
         counter_{{step, node, member, static_cast<std::uint32_t>(purpose) << 24}} {}
 
@@ -35,7 +36,9 @@ class RandomStream {
   }
   bool bernoulli(std::uint64_t thresh) { return next() < thresh; }
   // Uniform in [0, n) for small n (bias below n 2^-32).
-  int below(int n) { return static_cast<int>((static_cast<std::uint64_t>(next()) * static_cast<std::uint64_t>(n)) >> 32); }
+  int below(int n) {
+    return static_cast<int>((static_cast<std::uint64_t>(next()) * static_cast<std::uint64_t>(n)) >> 32);
+  }
 
  private:
   r123::Philox4x32::key_type key_;

@@ -14,9 +14,9 @@ struct Rules {
   explicit Rules(const LatticeParams& p);
 
   LatticeParams params;
-  std::uint64_t g, epsilon, mu, mu_wall;          // thresholds
-  std::array<std::uint8_t, 6> gravity_map{};      // direction a mover turns to under gravity (itself: none)
-  std::array<std::uint8_t, 6> reflect_map{};      // direction after a non-stopping obstacle contact
+  std::uint64_t g, epsilon, mu, mu_wall;      // thresholds
+  std::array<std::uint8_t, 6> gravity_map{};  // direction a mover turns to under gravity (itself: none)
+  std::array<std::uint8_t, 6> reflect_map{};  // direction after a non-stopping obstacle contact
   // Channels tried in turn for a mover reflected from direction k: the reflection, bounce-back, then the
   // neighbours of the reflected direction (+-60 deg, +-120 deg).
   std::array<std::array<std::uint8_t, 5>, 6> reflect_candidates{};
@@ -30,8 +30,8 @@ struct Counters {
   std::int64_t lost = 0;               // left through the open top
   std::int64_t elastic = 0, dissipative = 0;
   std::int64_t friction_stops = 0, reflections = 0, forced_stops = 0;
-  std::int64_t full_marks = 0;         // free rest nodes treated as obstacles because arrivals would overfill them
-  std::int64_t moves = 0;              // mover streaming moves
+  std::int64_t full_marks = 0;  // free rest nodes treated as obstacles because arrivals would overfill them
+  std::int64_t moves = 0;       // mover streaming moves
 };
 
 }  // namespace silofill::lattice

@@ -1,5 +1,5 @@
-// One ensemble member: a silo being filled (physics.md §1.4). The engine keeps an active list — the nodes that
-// hold movers or non-bulk rest particles — and touches nothing else: neither the static bulk deep in the
+// One ensemble member: a silo being filled (physics.md §1.4). The engine keeps an active list — the nodes
+// that hold movers or non-bulk rest particles — and touches nothing else: neither the static bulk deep in the
 // pile nor the empty space above the highest particle. Bulk is permanent (movers never enter a bulk node), so
 // the support sweep is incremental and exact: a new rest node is checked, and a node that becomes bulk checks
 // the rest nodes it supports.
@@ -36,10 +36,10 @@ class Silo {
   void check_conservation() const;
 
   // Effects (each in its own file); public for the tests of one effect at a time.
-  void inject();                        // injection.cpp
-  void update_support();                // support.cpp
-  void update_connectivity();           // connectivity.cpp
-  void stream();                        // streaming.cpp
+  void inject();               // injection.cpp
+  void update_support();       // support.cpp
+  void update_connectivity();  // connectivity.cpp
+  void stream();               // streaming.cpp
   // Puts particles on a node (tests, and the injection): the node joins the active list.
   void add_particles(NodeIndex n, std::uint8_t movers, std::uint8_t rest);
 
@@ -60,9 +60,10 @@ class Silo {
   std::vector<NodeIndex> next_active_;
   std::vector<int> top_;
   std::int64_t top_sum_ = 0;
+  int highest_top_ = 0;
   std::vector<std::uint8_t> incoming_, incoming_up_;  // streaming scratch, indexed like the grid
   std::vector<NodeIndex> touched_;
-  std::vector<NodeIndex> work_;                       // support / connectivity scratch
+  std::vector<NodeIndex> work_;  // support / connectivity scratch
   std::vector<std::uint8_t> arrivals_;
   void (*step_fn_)(Silo&) = nullptr;
 };

@@ -50,7 +50,8 @@ inline void apply_collisions(Node& n, RandomStream& rng, const Rules& rules, Cou
   }
   const auto stopped = static_cast<std::uint8_t>(mask & ~keep);
   n.rest = static_cast<std::uint8_t>(n.rest + std::popcount(static_cast<unsigned>(stopped)));
-  n.rest_up = static_cast<std::uint8_t>(n.rest_up + std::popcount(static_cast<unsigned>(stopped & n.movers_up)));
+  n.rest_up =
+      static_cast<std::uint8_t>(n.rest_up + std::popcount(static_cast<unsigned>(stopped & n.movers_up)));
   n.movers = keep;
   n.movers_up = static_cast<std::uint8_t>(n.movers_up & keep);
   ++counters.dissipative;
