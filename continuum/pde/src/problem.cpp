@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "silofill/continuum/rt_equation.hpp"
+
 namespace silofill::continuum::pde {
 
 int Problem::bandwidth() const { return (scheme == Scheme::upwind ? 2 : 3) * m; }
@@ -74,6 +76,18 @@ Problem make_problem(const TheoryParams& t, const PdeParams& d) {
   }
   if (p.normalised && !(d.R_c > 0)) fail("continuum.R_c: thick flow and closure A need R_c > 0");
   if (!(p.Q > 0)) fail("silo.Q: the PDE needs a positive feed");
+  // Hard case: lambda > 0 in the non-conservative form puts a turning point x* = kappa (1 - ln kappa) L
+  // into the silo (physics.md §2.2): below it v(theta) would be negative and the minus-form R_t equation
+  // has no root. With the exchange pinned to Q/L every cell, the wall cell included, loses Q/L whatever
+  // reaches it, so there is no steady state at all; CVODE would only fail with a convergence or
+  // constraint flag. Say so up front.
+  if (d.advection == Advection::nonconservative && d.exchange == Exchange::pinned && t.lambda > 0) {
+    const RtProblem rt{p.Q, t.L, t.v0, t.lambda, t.gamma, RtForm::minus};
+    fail(
+        "theory.lambda: lambda > 0 with the non-conservative form and the pinned exchange has no steady "
+        "state: the rolling speed vanishes at the turning point x* = " +
+        std::to_string(rt_turning_point_x(rt)) + " (no R_t root below it); use lambda <= 0");
+  }
   p.m = 1 + p.species;
   return p;
 }

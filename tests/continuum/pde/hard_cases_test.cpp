@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "silofill/continuum/pde/profiles.hpp"
 #include "silofill/continuum/pde/run.hpp"
@@ -65,6 +67,64 @@ TEST(PdeHardCases, FrontIntoEmptySiloKeepsRNonNegative) {
   EXPECT_TRUE(r.finite);
   EXPECT_GT(r.R_min, -1e-10);
   EXPECT_LT(r.mass_balance_rel_err, 1e-10);
+}
+
+// Case 6 / lambda near the turning point, non-conservative form. With lambda > 0 the minus-form R_t equation
+// has no root below x* = kappa (1 - ln kappa) L, where v(theta) = v0 + lambda (theta - theta_rep) vanishes.
+// Pinned exchange: no steady state exists for any lambda > 0 (the wall cell always holds x < x*); without
+// the check CVODE failed with CV_CONV_FAILURE, CV_LSETUP_FAIL or a constraint failure (lambda = 0.1 ... 4,
+// measured), so make_problem refuses it naming theory.lambda and x*. Just below the turning point
+// (lambda = -0.1, -1e-3: no turning point, one root everywhere) the run is stable and steady.
+TEST(PdeHardCases, LambdaAtTurningPointPinnedNonConservativeIsDiagnosed) {
+  TheoryParams t = paper_silo();
+  PdeParams d;
+  d.N = 100;
+  d.advection = Advection::nonconservative;
+  d.exchange = Exchange::pinned;
+  for (double lambda : {1e-3, 0.1, 2.0}) {
+    t.lambda = lambda;
+    try {
+      make_problem(t, d);
+      FAIL() << "turning point accepted, lambda = " << lambda;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("theory.lambda"), std::string::npos) << what;
+      EXPECT_NE(what.find("turning point"), std::string::npos) << what;
+    }
+  }
+  for (double lambda : {-1e-3, -0.1}) {
+    t.lambda = lambda;
+    d.steady_tol = 1e-8;
+    const Problem p = make_problem(t, d);
+    std::vector<double> y0(static_cast<std::size_t>(p.size()), 0.0);
+    for (int i = 0; i < p.N; ++i)
+      y0[static_cast<std::size_t>(p.R_index(i, 0))] =
+          t.Q / t.v0 * (0.2 + p.xf[static_cast<std::size_t>(i)] / t.L);
+    const RunResult r = run(t, d, {}, &y0);
+    EXPECT_TRUE(r.finite) << lambda;
+    EXPECT_TRUE(r.steady) << lambda;
+    EXPECT_GT(r.R_min, -1e-10) << lambda;
+  }
+}
+
+// The same turning point with the dynamic exchange: the steady state would be the same v(theta) R' = Q/L,
+// so none exists for x < x*. lambda = 2 (x* = 11.2): the rolling speed is cut at 0 below x*, grains stop
+// and the run must stay finite with R >= 0 and report steady = false at t_max rather than a fake steady
+// state.
+TEST(PdeHardCases, LambdaBeyondTurningPointDynamicIsStableAndNotSteady) {
+  TheoryParams t = paper_silo();
+  t.lambda = 2.0;
+  PdeParams d;
+  d.N = 200;
+  d.rtol = 1e-8;
+  d.steady_tol = 1e-8;
+  d.t_max = 1e6;
+  d.advection = Advection::nonconservative;
+  const RunResult r = run(t, d);
+  EXPECT_TRUE(r.finite);
+  EXPECT_FALSE(r.steady);
+  EXPECT_EQ(r.t, d.t_max);
+  EXPECT_GT(r.R_min, -1e-10);
 }
 
 // Problems without a discretisation are reported, naming the key.

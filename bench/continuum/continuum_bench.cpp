@@ -1,0 +1,96 @@
+// The PDE from an empty silo to the detected steady state (issue 4 item 8): the one-species problem on
+// N = 400 (target 50 ms) and the two-species closure-A problem (target 200 ms). The parameters are those of
+// data/scenes/continuum-mono.toml and data/scenes/continuum-closureA.toml, written out here so that the
+// benchmark links the continuum library only. Counters: integrator steps, RHS and Jacobian evaluations,
+// and the accuracy reached (mono: max relative error of R and theta against the closed form at the faces
+// x >= 1; closure A: the fitted exponent r against r_theory = 0.3).
+//
+//   build/release/bench/continuum/continuum_bench --benchmark_repetitions=3
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "silofill/continuum/mixture.hpp"
+#include "silofill/continuum/monodisperse.hpp"
+#include "silofill/continuum/pde/profiles.hpp"
+#include "silofill/continuum/pde/run.hpp"
+
+namespace {
+
+using namespace silofill::continuum;
+
+constexpr double kDeg = M_PI / 180.0;
+
+void report(benchmark::State& state, const pde::RunResult& r) {
+  state.counters["steady"] = r.steady ? 1 : 0;
+  state.counters["steps"] = static_cast<double>(r.stats.steps);
+  state.counters["rhs_evals"] = static_cast<double>(r.stats.rhs_evals);
+  state.counters["jac_evals"] = static_cast<double>(r.stats.jacobian_evals);
+  state.counters["t_steady"] = r.t_steady;
+}
+
+// continuum-mono.toml: thin flow, constant v, N = 400, upwind, CVODE BDF, rtol 1e-6, steady_tol 1e-7.
+void BM_MonoSteadyState(benchmark::State& state) {
+  TheoryParams t;  // L = 200, Q = 0.3, v0 = 0.9, gamma = 1
+  t.theta_rep = 57.0 * kDeg;
+  pde::PdeParams d;
+  d.N = static_cast<int>(state.range(0));
+  d.rtol = 1e-6;
+  d.steady_tol = 1e-7;
+  pde::RunResult r;
+  for (auto _ : state) {
+    r = pde::run(t, d);
+    benchmark::DoNotOptimize(r.y.data());
+  }
+  report(state, r);
+  const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
+  double eR = 0, eTheta = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < t.x_min) continue;
+    eR = std::max(eR, std::abs(pr.R[k] / thin_flow_R(pr.x[k], t.Q, t.v0, t.L) - 1));
+    eTheta =
+        std::max(eTheta, std::abs(pr.theta[k] / thin_flow_theta(pr.x[k], t.theta_rep, t.v0, t.gamma) - 1));
+  }
+  state.counters["R_max_rel_err"] = eR;
+  state.counters["theta_max_rel_err"] = eTheta;
+}
+BENCHMARK(BM_MonoSteadyState)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// continuum-closureA.toml: two species, closure A, R_c = 1e-4, gamma = 0.003 (r = 0.3), N = 400, upwind,
+// CVODE BDF, rtol 1e-8, steady_tol 1e-5.
+void BM_ClosureASteadyState(benchmark::State& state) {
+  TheoryParams t;
+  t.gamma = 0.003;
+  t.theta_rep = 57.0 * kDeg;
+  t.mixture = MixtureParams{0.15, 0.15, 57.0 * kDeg, 57.0 * kDeg - 0.15, std::nullopt};
+  t.Q = 0.3;
+  pde::PdeParams d;
+  d.N = static_cast<int>(state.range(0));
+  d.closure = pde::Closure::A;
+  d.R_c = 1e-4;
+  d.rtol = 1e-8;
+  d.steady_tol = 1e-5;
+  pde::RunResult r;
+  for (auto _ : state) {
+    r = pde::run(t, d);
+    benchmark::DoNotOptimize(r.y.data());
+  }
+  report(state, r);
+  // Least-squares slope of logit(R_up/R) against ln x over [10, 0.9 L], as in the mixture test.
+  const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < 10.0 || pr.x[k] > 0.9 * t.L) continue;
+    const double f = pr.R_up[k] / pr.R[k];
+    const double X = std::log(pr.x[k]), Y = std::log(f / (1 - f));
+    n += 1, sx += X, sy += Y, sxx += X * X, sxy += X * Y;
+  }
+  state.counters["r_fit"] = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  state.counters["r_theory"] = closure_a_exponent(t.gamma, 0.15, t.L, t.Q);
+}
+BENCHMARK(BM_ClosureASteadyState)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
