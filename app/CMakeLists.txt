@@ -19,6 +19,7 @@ add_library(silofill_app
   src/command_continuum.cpp
   src/command_lattice.cpp
   src/lattice_setup.cpp
+  src/command_support.cpp
   src/cli.cpp
 )
 add_library(silofill::app ALIAS silofill_app)

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "command_support.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/scene.hpp"
@@ -28,15 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace pde = continuum::pde;
-
-std::optional<Scene> load(const SceneSelection& selection, std::ostream& err) {
-  const LoadResult result = selection.file ? load_scene_file(*selection.file, selection.overrides)
-                                           : load_default_scene(selection.overrides);
-  for (const Diagnostic& d : result.problems) fmt::print(err, "{}\n", d.format());
-  return result.scene;
-}
-
-double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 
 // Least-squares slope of logit(R_up/R) against ln x for 10 <= x <= 0.9 L: the exponent r of Eqs. 4-5.
 double fit_r(const pde::PdeProfiles& pr, double L) {
@@ -82,7 +74,7 @@ double closed_form_error(const Scene& scene, const pde::RunResult& r) {
 }  // namespace
 
 int continuum_command(const ContinuumOptions& options, std::ostream& out, std::ostream& err) {
-  const std::optional<Scene> scene = load(options.scene, err);
+  const std::optional<Scene> scene = load_selected_scene(options.scene, err);
   if (!scene) return kExitBadInput;
   const fs::path dir = options.out_dir.value_or(fs::path("out") / scene->name);
   pde::RunResult r;
@@ -139,9 +131,7 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   nlohmann::ordered_json summary;
   summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.command_line}};
   summary["scene"] = {{"name", scene->name}, {"source", scene->source}};
-  nlohmann::ordered_json parameters;
-  for (const auto& [key, value] : resolved_parameters(*scene)) parameters[key] = value;
-  summary["parameters"] = parameters;
+  summary["parameters"] = resolved_parameters_json(*scene);
   summary["steady"] = r.steady;
   summary["t_final"] = r.t;
   summary["t_steady"] = r.t_steady;
@@ -186,7 +176,7 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
 }
 
 int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& out, std::ostream& err) {
-  std::optional<Scene> scene = load(options.scene, err);
+  std::optional<Scene> scene = load_selected_scene(options.scene, err);
   if (!scene) return kExitBadInput;
   const fs::path dir = options.out_dir.value_or(fs::path("out") / "bench-continuum");
   const std::vector<double> tols =

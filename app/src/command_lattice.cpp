@@ -10,6 +10,7 @@
 #include <numbers>
 #include <thread>
 
+#include "command_support.hpp"
 #include "lattice_setup.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/output_header.hpp"
@@ -25,24 +26,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
-
-std::optional<Scene> load(const SceneSelection& selection, std::ostream& err) {
-  const LoadResult result = selection.file ? load_scene_file(*selection.file, selection.overrides)
-                                           : load_default_scene(selection.overrides);
-  for (const Diagnostic& d : result.problems) fmt::print(err, "{}\n", d.format());
-  return result.scene;
-}
-
 int thread_count(const std::optional<int>& requested) {
   if (requested) return *requested;
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
-ordered_json parameters_json(const Scene& scene) {
-  ordered_json parameters;
-  for (const auto& [key, value] : resolved_parameters(scene)) parameters[key] = value;
-  return parameters;
 }
 
 compare::ProfileTable profiles_table(const Scene& scene, const lattice::EnsembleProfiles& e,
@@ -95,7 +81,7 @@ compare::Figure profiles_figure(const lattice::EnsembleProfiles& e, const std::s
 }  // namespace
 
 int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostream& err) {
-  std::optional<Scene> scene = load(options.scene, err);
+  std::optional<Scene> scene = load_selected_scene(options.scene, err);
   if (!scene) return kExitBadInput;
   if (options.members) scene->lattice.members = *options.members;
   if (options.seed) scene->lattice.seed = *options.seed;
@@ -151,7 +137,7 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
                                    "large coefficient of variation is intermittent (avalanche) growth"}};
   summary["wall_seconds"] = wall_seconds;
   summary["scene"] = {
-      {"name", scene->name}, {"source", scene->source}, {"parameters", parameters_json(*scene)}};
+      {"name", scene->name}, {"source", scene->source}, {"parameters", resolved_parameters_json(*scene)}};
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
 
   std::vector<fs::path> written{dir / "profiles.csv", dir / "summary.json"};
@@ -179,7 +165,7 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
 }
 
 int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::ostream& err) {
-  std::optional<Scene> scene = load(options.scene, err);
+  std::optional<Scene> scene = load_selected_scene(options.scene, err);
   if (!scene) return kExitBadInput;
   if (options.members) scene->lattice.members = *options.members;
   std::vector<double> mus = options.mu;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "command_support.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/output_header.hpp"
@@ -19,13 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using continuum::RootStatus;
-
-std::optional<Scene> load(const SceneSelection& selection, std::ostream& err) {
-  const LoadResult result = selection.file ? load_scene_file(*selection.file, selection.overrides)
-                                           : load_default_scene(selection.overrides);
-  for (const Diagnostic& d : result.problems) fmt::print(err, "{}\n", d.format());
-  return result.scene;
-}
 
 std::string model_line(const continuum::TheoryParams& p) {
   std::string line = fmt::format("model: flow = {}, slope = {}", continuum::to_string(p.flow),
@@ -78,7 +72,7 @@ struct Written {
 };
 
 std::optional<Written> write_theory(const TheoryOptions& options, std::ostream& err) {
-  std::optional<Scene> scene = load(options.scene, err);
+  std::optional<Scene> scene = load_selected_scene(options.scene, err);
   if (!scene) return std::nullopt;
   Written w{*scene,
             continuum::compute_theory_profiles(scene->theory),
@@ -93,8 +87,6 @@ std::optional<Written> write_theory(const TheoryOptions& options, std::ostream& 
   }
   return w;
 }
-
-double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 
 }  // namespace
 
@@ -114,10 +106,8 @@ int run_command(const TheoryOptions& options, std::ostream& out, std::ostream& e
   nlohmann::ordered_json summary;
   summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.command_line}};
   summary["scene"] = {{"name", w->scene.name}, {"source", w->scene.source}};
-  nlohmann::ordered_json parameters;
-  for (const auto& [key, value] : resolved_parameters(w->scene)) parameters[key] = value;
-  summary["parameters"] = parameters;
-  summary["job"] = "closed-form theory (the lattice engine and the PDE integrator come with later issues)";
+  summary["parameters"] = resolved_parameters_json(w->scene);
+  summary["job"] = "closed-form theory (silofill lattice and silofill continuum run the simulations)";
   std::size_t first_ok = 0;
   while (first_ok < t.status.size() && t.status[first_ok] != RootStatus::ok) ++first_ok;
   nlohmann::ordered_json results = {{"R_at_L", t.R.back()}, {"theta_at_L_deg", degrees(t.theta.back())}};

@@ -1,0 +1,21 @@
+#include "command_support.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+namespace silofill::app {
+
+std::optional<Scene> load_selected_scene(const SceneSelection& selection, std::ostream& err) {
+  const LoadResult result = selection.file ? load_scene_file(*selection.file, selection.overrides)
+                                           : load_default_scene(selection.overrides);
+  for (const Diagnostic& d : result.problems) fmt::print(err, "{}\n", d.format());
+  return result.scene;
+}
+
+nlohmann::ordered_json resolved_parameters_json(const Scene& scene) {
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : resolved_parameters(scene)) parameters[key] = value;
+  return parameters;
+}
+
+}  // namespace silofill::app

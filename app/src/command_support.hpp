@@ -1,0 +1,23 @@
+// Internal: what every scene-running subcommand does the same way.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
+#include <ostream>
+
+#include "silofill/app/commands.hpp"
+#include "silofill/app/scene.hpp"
+
+namespace silofill::app {
+
+// Loads the selected scene (or the built-in default) with its overrides; prints each problem to err.
+std::optional<Scene> load_selected_scene(const SceneSelection& selection, std::ostream& err);
+
+// Every resolved parameter as a JSON object (key -> value text), in schema order.
+nlohmann::ordered_json resolved_parameters_json(const Scene& scene);
+
+// Degrees, for reports only.
+inline double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
+}  // namespace silofill::app
