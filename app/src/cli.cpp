@@ -29,6 +29,14 @@ void add_scene_arguments(CLI::App* sub, SceneSelection& scene) {
       ->type_name("KEY=VALUE");
 }
 
+// --members and --threads of the lattice subcommands.
+void add_ensemble_options(CLI::App* sub, std::optional<int>& members, std::optional<int>& threads) {
+  sub->add_option("--members", members, "Ensemble size (overrides lattice.members)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--threads", threads, "Worker threads (results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+}
+
 // `theory` and `run` take the same options: a scene, overrides, an output directory, --no-plot.
 CLI::App* add_scene_subcommand(CLI::App& app, const std::string& name, const std::string& description,
                                TheoryOptions& options) {
@@ -86,10 +94,7 @@ int run_cli(int argc, const char* const* argv) {
       "lattice", "Fill a silo with the granular lattice gas; ensemble profiles, summary and snapshot");
   add_scene_arguments(lattice_cmd, lattice.scene);
   lattice_cmd->add_option("--out", lattice.out_dir, "Output directory (default out/<scene name>)");
-  lattice_cmd->add_option("--members", lattice.members, "Ensemble size (overrides lattice.members)")
-      ->check(CLI::Range(1, 100000));
-  lattice_cmd->add_option("--threads", lattice.threads, "Worker threads (results do not depend on it)")
-      ->check(CLI::Range(1, 1024));
+  add_ensemble_options(lattice_cmd, lattice.members, lattice.threads);
   lattice_cmd->add_option("--seed", lattice.seed, "Random seed (overrides lattice.seed)");
   lattice_cmd->add_flag("!--no-plot", lattice.plot, "Do not write DIR/snapshot.png and DIR/profiles.png");
 
@@ -100,9 +105,7 @@ int run_cli(int argc, const char* const* argv) {
   add_scene_arguments(calibrate_cmd, calibrate.scene);
   calibrate_cmd->add_option("--mu", calibrate.mu, "Comma-separated friction values (default 0.05..0.5)")
       ->delimiter(',');
-  calibrate_cmd->add_option("--members", calibrate.members, "Ensemble size per mu")
-      ->check(CLI::Range(1, 100000));
-  calibrate_cmd->add_option("--threads", calibrate.threads, "Worker threads")->check(CLI::Range(1, 1024));
+  add_ensemble_options(calibrate_cmd, calibrate.members, calibrate.threads);
   calibrate_cmd->add_option("--out", calibrate.out_dir, "Output directory (default out/calibration)");
 
   ContinuumOptions continuum;
