@@ -23,6 +23,7 @@
 #include "silofill/continuum/monodisperse.hpp"
 #include "silofill/continuum/pde/profiles.hpp"
 #include "silofill/continuum/pde/run.hpp"
+#include "silofill/continuum/pde/steady.hpp"
 
 namespace silofill::app {
 namespace {
@@ -71,6 +72,28 @@ double closed_form_error(const Scene& scene, const pde::RunResult& r) {
   return e;
 }
 
+// The scene's method: the transient from an empty silo, or the grid-sequenced Newton solve (levels then
+// records how each grid was solved).
+pde::RunResult solve(const Scene& scene, pde::SteadyResult* newton = nullptr) {
+  if (scene.pde.method == pde::Method::transient) return pde::run(scene.theory, scene.pde);
+  pde::SteadyResult s = pde::solve_steady(scene.theory, scene.pde);
+  pde::RunResult r = std::move(s.run);
+  if (newton) *newton = std::move(s);
+  return r;
+}
+
+nlohmann::ordered_json levels_json(const std::vector<pde::SteadyLevel>& levels) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const pde::SteadyLevel& l : levels)
+    out.push_back({{"N", l.N},
+                   {"how", l.how},
+                   {"newton_iters", l.newton_iters},
+                   {"steps", l.steps},
+                   {"residual", l.residual},
+                   {"seconds", l.seconds}});
+  return out;
+}
+
 }  // namespace
 
 int continuum_command(const ContinuumOptions& options, std::ostream& out, std::ostream& err) {
@@ -78,8 +101,10 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   if (!scene) return kExitBadInput;
   const fs::path dir = options.out_dir.value_or(fs::path("out") / scene->name);
   pde::RunResult r;
+  pde::SteadyResult newton;
+  const std::vector<pde::SteadyLevel>& levels = newton.levels;
   try {
-    r = pde::run(scene->theory, scene->pde);
+    r = solve(*scene, &newton);
   } catch (const std::invalid_argument& e) {
     fmt::print(err, "silofill continuum: {}\n", e.what());
     return kExitBadInput;
@@ -115,8 +140,11 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   approach.comments = header;
   approach.comments.push_back(
       "approach to the steady state: rise_residual = max|dh/dt - Q/L|/(Q/L), roll_residual = "
-      "max|dR/dt|/(Q/L), "
-      "front_x = the toe");
+      "max|dR/dt|/(Q/L), front_x = the toe" +
+      std::string(scene->pde.method == pde::Method::newton
+                      ? fmt::format("; method newton: the transient of the coarsest grid (N = {})",
+                                    levels.empty() ? 0 : levels.front().N)
+                      : ""));
   std::vector<double> cols[8];
   for (const pde::Sample& s : r.samples) {
     const double v[8] = {s.t,     s.mass_rel_err, s.rise_residual, s.roll_residual,
@@ -140,6 +168,10 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   summary["finite"] = r.finite;
   summary["wall_seconds"] = r.wall_seconds;
   summary["solver"] = stats_json(r.stats);
+  if (scene->pde.method == pde::Method::newton) {
+    summary["newton_levels"] = levels_json(levels);
+    summary["conservation_rel_err"] = newton.conservation_rel_err;
+  }
   const double e = closed_form_error(*scene, r);
   if (std::isfinite(e)) summary["closed_form_R_max_rel_err"] = e;
   if (scene->is_mixture() && scene->pde.closure == pde::Closure::A) {
@@ -165,8 +197,14 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   summary["outputs"] = files;
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
 
-  fmt::print(out, "silofill continuum: scene '{}': {} at t = {:.6g} after {} steps ({:.3f} s)\n", scene->name,
-             r.steady ? "steady" : "NOT steady", r.t, r.stats.steps, r.wall_seconds);
+  if (scene->pde.method == pde::Method::newton)
+    fmt::print(out,
+               "silofill continuum: scene '{}': {} by Newton over {} grids (coarse transient: {} steps, "
+               "{:.3f} s)\n",
+               scene->name, r.steady ? "steady" : "NOT steady", levels.size(), r.stats.steps, r.wall_seconds);
+  else
+    fmt::print(out, "silofill continuum: scene '{}': {} at t = {:.6g} after {} steps ({:.3f} s)\n", scene->name,
+               r.steady ? "steady" : "NOT steady", r.t, r.stats.steps, r.wall_seconds);
   fmt::print(out, "  mass balance error {:.3g} (largest relative over the run)\n", r.mass_balance_rel_err);
   if (summary.contains("r_fit"))
     fmt::print(out, "  r_fit = {:.6g}, r_theory = {:.6g}\n", summary["r_fit"].get<double>(),
@@ -200,7 +238,7 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
         std::vector<double> walls;
         pde::RunResult r;
         for (int k = 0; k < std::max(1, options.repeats); ++k) {
-          r = pde::run(s.theory, s.pde);
+          r = solve(s);
           walls.push_back(r.wall_seconds);
         }
         std::sort(walls.begin(), walls.end());

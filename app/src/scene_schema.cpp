@@ -286,6 +286,14 @@ std::vector<TableSpec> build_tables() {
   t.push_back({"continuum", false,
                "Numerics of the time-dependent surface-flow integration (`silofill continuum`); the physics "
                "comes from [silo], [theory] and [mixture].", {
+    {.table = "continuum", .name = "method", .type = Type::choice,
+     .default_value = Value{std::string("transient")}, .default_doc = "\"transient\"",
+     .choices = {"transient", "newton"}, .cross_rule = "\"newton\": advection = \"conservative\"",
+     .description = "\"transient\" integrates from an empty silo until the steady state is detected (writes the "
+                    "approach); \"newton\" solves the steady equations by grid-sequenced Newton (KINSOL) from a "
+                    "coarse transient, and checks the same steady criterion.",
+     .apply = [](Scene& s, const Value& v) { s.pde.method = *continuum::pde::method_from_string(str(v)); },
+     .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.method)); }},
     {.table = "continuum", .name = "N", .type = Type::integer, .bound = Bound::count,
      .default_value = Value{std::int64_t{400}}, .default_doc = "400", .cross_rule = "N >= 4",
      .description = "Number of finite-volume cells on [0, L].",

@@ -1,5 +1,6 @@
 // The PDE from an empty silo to the detected steady state (issue 4 item 8): the one-species problem on
-// N = 400 (target 50 ms) and the two-species closure-A problem (target 200 ms). The parameters are those of
+// N = 400 (target 50 ms) and the two-species closure-A problem (target 200 ms), each by the two methods:
+// second argument 0 = the transient (CVODE BDF from an empty silo), 1 = grid-sequenced Newton (steady.hpp). The parameters are those of
 // data/scenes/continuum-mono.toml and data/scenes/continuum-closureA.toml, written out here so that the
 // benchmark links the continuum library only. Counters: integrator steps, RHS and Jacobian evaluations,
 // and the accuracy reached (mono: max relative error of R and theta against the closed form at the faces
@@ -15,12 +16,17 @@
 #include "silofill/continuum/monodisperse.hpp"
 #include "silofill/continuum/pde/profiles.hpp"
 #include "silofill/continuum/pde/run.hpp"
+#include "silofill/continuum/pde/steady.hpp"
 
 namespace {
 
 using namespace silofill::continuum;
 
 constexpr double kDeg = M_PI / 180.0;
+
+pde::RunResult solve(const TheoryParams& t, const pde::PdeParams& d, bool newton) {
+  return newton ? pde::solve_steady(t, d).run : pde::run(t, d);
+}
 
 void report(benchmark::State& state, const pde::RunResult& r) {
   state.counters["steady"] = r.steady ? 1 : 0;
@@ -40,7 +46,7 @@ void BM_MonoSteadyState(benchmark::State& state) {
   d.steady_tol = 1e-7;
   pde::RunResult r;
   for (auto _ : state) {
-    r = pde::run(t, d);
+    r = solve(t, d, state.range(1) == 1);
     benchmark::DoNotOptimize(r.y.data());
   }
   report(state, r);
@@ -55,7 +61,8 @@ void BM_MonoSteadyState(benchmark::State& state) {
   state.counters["R_max_rel_err"] = eR;
   state.counters["theta_max_rel_err"] = eTheta;
 }
-BENCHMARK(BM_MonoSteadyState)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MonoSteadyState)->Args({400, 0})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MonoSteadyState)->Args({400, 1})->Unit(benchmark::kMillisecond)->Iterations(20);
 
 // continuum-closureA.toml: two species, closure A, R_c = 1e-4, gamma = 0.003 (r = 0.3), N = 400, upwind,
 // CVODE BDF, rtol 1e-8, steady_tol 1e-5.
@@ -73,7 +80,7 @@ void BM_ClosureASteadyState(benchmark::State& state) {
   d.steady_tol = 1e-5;
   pde::RunResult r;
   for (auto _ : state) {
-    r = pde::run(t, d);
+    r = solve(t, d, state.range(1) == 1);
     benchmark::DoNotOptimize(r.y.data());
   }
   report(state, r);
@@ -89,7 +96,8 @@ void BM_ClosureASteadyState(benchmark::State& state) {
   state.counters["r_fit"] = (n * sxy - sx * sy) / (n * sxx - sx * sx);
   state.counters["r_theory"] = closure_a_exponent(t.gamma, 0.15, t.L, t.Q);
 }
-BENCHMARK(BM_ClosureASteadyState)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ClosureASteadyState)->Args({400, 0})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ClosureASteadyState)->Args({400, 1})->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 

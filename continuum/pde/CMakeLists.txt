@@ -8,8 +8,10 @@ target_sources(silofill_continuum PRIVATE
   src/integrators.cpp
   src/run.cpp
   src/profiles.cpp
+  src/steady.cpp
 )
-# ARKODE for the IMEX and explicit integrators; sundials_check.cpp names ARKODE's flags. The band matrix
+# ARKODE for the IMEX and explicit integrators, KINSOL for the steady Newton solve; sundials_check.cpp
+# names their flags. The band matrix
 # and solver are linked explicitly although CVODE's library also carries them.
 target_link_libraries(silofill_continuum PUBLIC
-  SUNDIALS::arkode_shared SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared)
+  SUNDIALS::arkode_shared SUNDIALS::kinsol_shared SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared)

@@ -3,6 +3,7 @@
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
+#include <kinsol/kinsol.h>
 
 #include <cstdlib>
 #include <memory>
@@ -24,6 +25,16 @@ void check_arkode(int flag, std::string_view function) {
                       std::to_string(flag) + ")");
 }
 
+std::string kinsol_flag_name(int flag) {
+  std::unique_ptr<char, decltype(&std::free)> name(KINGetReturnFlagName(flag), &std::free);
+  return (name ? std::string(name.get()) : std::string("unknown flag")) + " (" + std::to_string(flag) + ")";
+}
+
+void check_kinsol(int flag, std::string_view function) {
+  if (flag >= 0) return;
+  throw SundialsError(std::string(function) + " failed: " + kinsol_flag_name(flag));
+}
+
 void check_allocation(const void* pointer, std::string_view function) {
   if (pointer == nullptr) throw SundialsError(std::string(function) + " returned null (out of memory?)");
 }
@@ -42,7 +53,8 @@ void LinearSolverFree::operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
 SolverMemory::SolverMemory(SolverKind kind, void* memory) : kind_(kind), memory_(memory) {
   check_allocation(memory, kind == SolverKind::cvode     ? "CVodeCreate"
                            : kind == SolverKind::arkstep ? "ARKStepCreate"
-                                                         : "ERKStepCreate");
+                           : kind == SolverKind::erkstep ? "ERKStepCreate"
+                                                         : "KINCreate");
 }
 
 SolverMemory::~SolverMemory() {
@@ -56,12 +68,17 @@ SolverMemory::~SolverMemory() {
     case SolverKind::erkstep:
       ERKStepFree(&memory_);
       break;
+    case SolverKind::kinsol:
+      KINFree(&memory_);
+      break;
   }
 }
 
 void SolverMemory::check(int flag, std::string_view function) const {
   if (kind_ == SolverKind::cvode)
     check_cvode(flag, function);
+  else if (kind_ == SolverKind::kinsol)
+    check_kinsol(flag, function);
   else
     check_arkode(flag, function);
 }

@@ -18,6 +18,7 @@ constexpr Names<Advection, 2> kAdvection{
     {{Advection::conservative, "conservative"}, {Advection::nonconservative, "nonconservative"}}};
 constexpr Names<Exchange, 2> kExchange{{{Exchange::dynamic, "dynamic"}, {Exchange::pinned, "pinned"}}};
 constexpr Names<Closure, 2> kClosure{{{Closure::A, "A"}, {Closure::B, "B"}}};
+constexpr Names<Method, 2> kMethod{{{Method::transient, "transient"}, {Method::newton, "newton"}}};
 
 template <class E, std::size_t n>
 std::string_view name_of(const Names<E, n>& names, E e) {
@@ -40,11 +41,13 @@ std::string_view to_string(Integrator e) { return name_of(kIntegrator, e); }
 std::string_view to_string(Advection e) { return name_of(kAdvection, e); }
 std::string_view to_string(Exchange e) { return name_of(kExchange, e); }
 std::string_view to_string(Closure e) { return name_of(kClosure, e); }
+std::string_view to_string(Method e) { return name_of(kMethod, e); }
 std::optional<Grid> grid_from_string(std::string_view s) { return parse(kGrid, s); }
 std::optional<Scheme> scheme_from_string(std::string_view s) { return parse(kScheme, s); }
 std::optional<Integrator> integrator_from_string(std::string_view s) { return parse(kIntegrator, s); }
 std::optional<Advection> advection_from_string(std::string_view s) { return parse(kAdvection, s); }
 std::optional<Exchange> exchange_from_string(std::string_view s) { return parse(kExchange, s); }
 std::optional<Closure> closure_from_string(std::string_view s) { return parse(kClosure, s); }
+std::optional<Method> method_from_string(std::string_view s) { return parse(kMethod, s); }
 
 }  // namespace silofill::continuum::pde

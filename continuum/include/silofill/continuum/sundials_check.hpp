@@ -24,6 +24,9 @@ class SundialsError : public std::runtime_error {
 void check_cvode(int flag, std::string_view function);
 // The same for ARKODE's ARKStep and ERKStep (their flags share one name table).
 void check_arkode(int flag, std::string_view function);
+// The same for KINSOL, and the name of a KINSOL flag (for a failure that is handled, not thrown).
+void check_kinsol(int flag, std::string_view function);
+std::string kinsol_flag_name(int flag);
 // Throws SundialsError when a constructor returned null.
 void check_allocation(const void* pointer, std::string_view function);
 
@@ -54,8 +57,8 @@ using NVectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDestr
 using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDestroy>;
 using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverFree>;
 
-// Owns the memory block of one CVODE, ARKStep or ERKStep integrator.
-enum class SolverKind { cvode, arkstep, erkstep };
+// Owns the memory block of one CVODE, ARKStep or ERKStep integrator or KINSOL solver.
+enum class SolverKind { cvode, arkstep, erkstep, kinsol };
 class SolverMemory {
  public:
   SolverMemory(SolverKind kind, void* memory);  // throws SundialsError on null
@@ -63,7 +66,7 @@ class SolverMemory {
   SolverMemory(const SolverMemory&) = delete;
   SolverMemory& operator=(const SolverMemory&) = delete;
   void* get() const { return memory_; }
-  // check_cvode or check_arkode, as the kind requires.
+  // check_cvode, check_arkode or check_kinsol, as the kind requires.
   void check(int flag, std::string_view function) const;
 
  private:

@@ -35,12 +35,18 @@ enum class Exchange {
   pinned,   // Gamma = Q/L, theta = theta_rep - Q/(gamma L R): the setting of the implicit R_t equation
 };
 
+enum class Method {
+  transient,  // integrate in time from an empty silo until the steady state is detected (default)
+  newton,     // the steady state directly: grid-sequenced Newton from a coarse transient (steady.hpp)
+};
+
 enum class Closure {
   A,  // thick: Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)
   B,  // thin:  Gamma_a = gamma (theta_a - theta) R_a
 };
 
 struct PdeParams {
+  Method method = Method::transient;
   int N = 400;  // number of finite-volume cells on [0, L]
   Grid grid = Grid::uniform;
   double dx_wall = 1e-3;  // width of the wall cell of the geometric grid
@@ -63,11 +69,13 @@ std::string_view to_string(Integrator);
 std::string_view to_string(Advection);
 std::string_view to_string(Exchange);
 std::string_view to_string(Closure);
+std::string_view to_string(Method);
 std::optional<Grid> grid_from_string(std::string_view);
 std::optional<Scheme> scheme_from_string(std::string_view);
 std::optional<Integrator> integrator_from_string(std::string_view);
 std::optional<Advection> advection_from_string(std::string_view);
 std::optional<Exchange> exchange_from_string(std::string_view);
 std::optional<Closure> closure_from_string(std::string_view);
+std::optional<Method> method_from_string(std::string_view);
 
 }  // namespace silofill::continuum::pde

@@ -1,0 +1,150 @@
+// The grid-sequenced Newton steady solver (steady.hpp) against the transient run, the closed forms and
+// the mixture's power law, and its diagnostics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "silofill/continuum/mixture.hpp"
+#include "silofill/continuum/monodisperse.hpp"
+#include "silofill/continuum/pde/profiles.hpp"
+#include "silofill/continuum/pde/steady.hpp"
+
+namespace silofill::continuum::pde {
+namespace {
+
+TheoryParams mono_silo(double lambda = 0) {
+  TheoryParams t;  // L = 200, v0 = 0.9, gamma = 1, theta_rep = 57 deg
+  t.Q = 0.3;
+  t.lambda = lambda;
+  return t;
+}
+
+double max_rel_R_error(const PdeProfiles& pr, const TheoryParams& t) {
+  double e = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < 1.0) continue;
+    const double exact = conservative_R(pr.x[k], t.Q, t.v0, t.L, t.lambda, t.gamma);
+    e = std::max(e, std::abs(pr.R[k] / exact - 1));
+  }
+  return e;
+}
+
+// The upwind steady state equals the closed form at the faces (physics.md §3 case 18), so what is left is
+// the solver's own error: Newton drives the residual to ~1e-12, far below the transient's steady_tol.
+TEST(PdeSteady, NewtonReachesTheClosedFormOnEveryLevel) {
+  for (double lambda : {0.0, 2.0}) {
+    const TheoryParams t = mono_silo(lambda);
+    PdeParams d;
+    d.N = 400;
+    d.steady_tol = 1e-10;
+    const SteadyResult s = solve_steady(t, d);
+    ASSERT_TRUE(s.run.steady);
+    ASSERT_EQ(s.levels.size(), 5u);  // 25, 50, 100, 200, 400
+    EXPECT_EQ(s.levels.front().how, "transient");
+    for (std::size_t k = 1; k < s.levels.size(); ++k) {
+      EXPECT_EQ(s.levels[k].how, "newton") << s.levels[k].N;
+      EXPECT_LE(s.levels[k].residual, d.steady_tol);
+    }
+    EXPECT_EQ(s.run.problem.N, 400);
+    EXPECT_LT(max_rel_R_error(profiles(s.run.problem, s.run.y), t), 1e-9) << lambda;
+    // The rows of the conservative scheme sum to zero: sum dx f = 0 to round-off.
+    EXPECT_LT(s.conservation_rel_err, 1e-13);
+  }
+}
+
+// The same state as the time integration reaches (to the transient's steady_tol), the height constant
+// included: both satisfy the mass balance of a run started from an empty silo.
+TEST(PdeSteady, NewtonAgreesWithTheTransient) {
+  const TheoryParams t = mono_silo();
+  PdeParams d;
+  d.N = 100;
+  d.steady_tol = 1e-9;
+  const RunResult transient = run(t, d);
+  ASSERT_TRUE(transient.steady);
+  const SteadyResult s = solve_steady(t, d);
+  ASSERT_TRUE(s.run.steady);
+  const Problem& p = s.run.problem;
+  double dR = 0, dh = 0;
+  for (int i = 0; i < p.N; ++i) {
+    const auto h = static_cast<std::size_t>(p.h_index(i)), R = static_cast<std::size_t>(p.R_index(i, 0));
+    dR = std::max(dR, std::abs(s.run.y[R] - transient.y[R]) / (t.Q / t.v0));
+    dh = std::max(dh, std::abs(s.run.y[h] - transient.y[h]) / t.L);
+  }
+  // The transient stops at a residual of 1e-9 Q/L; measured differences are 6e-11 (R) and 3e-12 (h).
+  // 1e-8 leaves the slow height modes a factor of 10 over the stopping residual and fails for a Newton
+  // that stopped early (its residual would be 1e-9 at best) or a wrong height constant (O(1)).
+  std::printf("Newton vs transient (N = 100): max dR = %.3g Q/v0, max dh = %.3g L\n", dR, dh);
+  EXPECT_LT(dR, 1e-8);
+  EXPECT_LT(dh, 1e-8);
+}
+
+// Two species, closure A: the power law's exponent r = gamma psi L / Q from the Newton state (the 1% of
+// the issue; the transient test in mixture_run_test.cpp checks the same from an empty silo).
+TEST(PdeSteady, NewtonClosureAPowerLaw) {
+  TheoryParams t;
+  t.gamma = 0.003;
+  t.mixture = MixtureParams{0.15, 0.15, 57.0 * M_PI / 180.0, 57.0 * M_PI / 180.0 - 0.15, std::nullopt};
+  t.Q = 0.3;
+  PdeParams d;
+  d.N = 400;
+  d.closure = Closure::A;
+  d.R_c = 1e-4;
+  d.steady_tol = 1e-9;
+  const SteadyResult s = solve_steady(t, d);
+  ASSERT_TRUE(s.run.steady);
+  const PdeProfiles pr = profiles(s.run.problem, s.run.y);
+  const double r = closure_a_exponent(t.gamma, 0.15, t.L, t.Q);
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < 10.0) continue;
+    const MixtureFractions m = mixture_fractions(pr.x[k], t.L, 0.15, 0.15, r);
+    EXPECT_NEAR(pr.R_up[k] / pr.R[k], m.f_up, 0.01) << pr.x[k];  // as in mixture_run_test.cpp
+  }
+}
+
+TEST(PdeSteady, GeometricGridSequencesWithScaledWallCell) {
+  const TheoryParams t = mono_silo();
+  PdeParams d;
+  d.N = 200;
+  d.grid = Grid::geometric;
+  d.dx_wall = 1e-2;
+  d.steady_tol = 1e-10;
+  const SteadyResult s = solve_steady(t, d);
+  ASSERT_TRUE(s.run.steady);
+  EXPECT_NEAR(s.run.problem.dx[0], 1e-2, 1e-12);
+  EXPECT_LT(max_rel_R_error(profiles(s.run.problem, s.run.y), t), 1e-9);
+}
+
+TEST(PdeSteady, NonConservativeFormIsRefusedWithTheKey) {
+  PdeParams d;
+  d.advection = Advection::nonconservative;
+  try {
+    solve_steady(mono_silo(), d);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("continuum.method"), std::string::npos) << e.what();
+  }
+}
+
+// Carrying a state between grids is exact for profiles linear in x (inside the outermost centres).
+TEST(PdeSteady, InterpolationIsExactForLinearProfiles) {
+  TheoryParams t = mono_silo();
+  PdeParams coarse, fine;
+  coarse.N = 25;
+  fine.N = 100;
+  const Problem a = make_problem(t, coarse), b = make_problem(t, fine);
+  std::vector<double> y(static_cast<std::size_t>(a.size()));
+  for (int i = 0; i < a.N; ++i) {
+    y[static_cast<std::size_t>(a.h_index(i))] = 3.0 - 0.5 * a.xc[static_cast<std::size_t>(i)];
+    y[static_cast<std::size_t>(a.R_index(i, 0))] = 0.01 * a.xc[static_cast<std::size_t>(i)];
+  }
+  const std::vector<double> z = interpolate_state(a, y, b);
+  for (int i = 0; i < b.N; ++i) {
+    const double x = std::clamp(b.xc[static_cast<std::size_t>(i)], a.xc.front(), a.xc.back());
+    EXPECT_NEAR(z[static_cast<std::size_t>(b.h_index(i))], 3.0 - 0.5 * x, 1e-12);
+    EXPECT_NEAR(z[static_cast<std::size_t>(b.R_index(i, 0))], 0.01 * x, 1e-14);
+  }
+}
+
+}  // namespace
+}  // namespace silofill::continuum::pde
