@@ -151,7 +151,9 @@ std::vector<TableSpec> build_tables() {
   }});
   t.push_back({"lattice", false,
                "The granular-media lattice gas (`silofill lattice`, physics.md §1). silo.L is the number of node "
-               "columns and silo.Q the probability per step that a particle is fed. Every [CHOICE] of the model "
+               "columns and silo.Q the probability per step that a particle is fed. With a [mixture] the fed "
+               "particle is up with probability mixture.Q_up and dn with mixture.Q_dn per step (one entry slot), "
+               "and friction is the matrix mu_up, mu_dn, mu_up_dn, mu_dn_up. Every [CHOICE] of the model "
                "is a named variant; the defaults are the calibrated ones (docs/calibration.md).", {
     {.table = "lattice", .name = "epsilon", .type = Type::floating, .bound = Bound::probability,
      .default_value = Value{0.25}, .default_doc = "0.25",
@@ -160,7 +162,8 @@ std::vector<TableSpec> build_tables() {
      .show = [](const Scene& s) { return show_double(s.lattice.epsilon); }},
     {.table = "lattice", .name = "mu", .type = Type::floating, .bound = Bound::probability,
      .default_value = Value{0.25}, .default_doc = "0.25",
-     .description = "Friction: probability that a mover arriving at a bulk or wall-connected node stops.",
+     .description = "Friction: probability that a mover arriving at a bulk or wall-connected node stops (one "
+                    "species; a mixture uses mu_up and mu_dn).",
      .apply = [](Scene& s, const Value& v) { s.lattice.mu = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.mu); }},
     {.table = "lattice", .name = "mu_wall", .type = Type::floating, .bound = Bound::probability,
@@ -169,6 +172,34 @@ std::vector<TableSpec> build_tables() {
                     "friction effect off.",
      .apply = [](Scene& s, const Value& v) { s.lattice.mu_wall = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.mu_wall); }},
+    {.table = "lattice", .name = "mu_up", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "none (required with a [mixture])", .cross_rule = "with a [mixture] only; mu_up >= mu_dn",
+     .description = "Two species: friction mu_upup of an up mover at an up particle (the paper's mu_up); "
+                    "a mixture uses mu_up, mu_dn and the cross terms instead of mu.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_up = num(v); },
+     .show = [](const Scene& s) { return std::isnan(s.lattice.mu_up) ? std::string("none") : show_double(s.lattice.mu_up); }},
+    {.table = "lattice", .name = "mu_dn", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "none (required with a [mixture])", .cross_rule = "with a [mixture] only",
+     .description = "Two species: friction mu_dndn of a dn mover at a dn particle (the paper's mu_dn).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_dn = num(v); },
+     .show = [](const Scene& s) { return std::isnan(s.lattice.mu_dn) ? std::string("none") : show_double(s.lattice.mu_dn); }},
+    {.table = "lattice", .name = "mu_up_dn", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "mu_up", .cross_rule = "with a [mixture] only",
+     .description = "Two species: friction of an up mover at a dn particle; by default the mover's own mu_up "
+                    "(the paper's assumption theta_ab = theta_a).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_up_dn = num(v); },
+     .show = [](const Scene& s) {
+       const double v = std::isnan(s.lattice.mu_up_dn) && s.is_mixture() ? s.lattice.mu_up : s.lattice.mu_up_dn;
+       return std::isnan(v) ? std::string("none") : show_double(v);
+     }},
+    {.table = "lattice", .name = "mu_dn_up", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "mu_dn", .cross_rule = "with a [mixture] only",
+     .description = "Two species: friction of a dn mover at an up particle; by default the mover's own mu_dn.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_dn_up = num(v); },
+     .show = [](const Scene& s) {
+       const double v = std::isnan(s.lattice.mu_dn_up) && s.is_mixture() ? s.lattice.mu_dn : s.lattice.mu_dn_up;
+       return std::isnan(v) ? std::string("none") : show_double(v);
+     }},
     {.table = "lattice", .name = "g", .type = Type::floating, .bound = Bound::probability,
      .default_value = Value{lattice::LatticeParams{}.g}, .default_doc = "0.15 (calibrated)",
      .description = "Gravity: probability per step that a non-bulk particle turns toward down (or starts "
@@ -355,6 +386,32 @@ std::vector<TableSpec> build_tables() {
                     "theta) R_a (thin).",
      .apply = [](Scene& s, const Value& v) { s.pde.closure = *continuum::pde::closure_from_string(str(v)); },
      .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.closure)); }},
+    {.table = "continuum", .name = "D", .type = Type::floating, .bound = Bound::flux,
+     .default_value = Value{0.0}, .default_doc = "0 (off)", .unit = "lattice constants^2 per update step",
+     .description = "Diffusion of the rolling layer, D d2R/dx2 (BCRE); 0 leaves the term out.",
+     .apply = [](Scene& s, const Value& v) { s.pde.D = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.D); }},
+    {.table = "continuum", .name = "theta_max", .type = Type::angle, .bound = Bound::angle,
+     .default_value = Value{kNan}, .default_doc = "none (off)", .unit = "rad",
+     .cross_rule = "one species only",
+     .description = "Spontaneous erosion (BCRE): static grains roll where the slope exceeds theta_max, "
+                    "whether or not grains roll over them. Absent: no spontaneous erosion.",
+     .apply = [](Scene& s, const Value& v) {
+       const double x = num(v);
+       s.pde.theta_max = std::isnan(x) ? std::nullopt : std::optional<double>(x);
+     },
+     .show = [](const Scene& s) { return s.pde.theta_max ? show_double(*s.pde.theta_max) : std::string("none"); }},
+    {.table = "continuum", .name = "erosion_rate", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1.0}, .default_doc = "1", .unit = "height per update step per radian",
+     .description = "Rate of the spontaneous erosion above theta_max.",
+     .apply = [](Scene& s, const Value& v) { s.pde.erosion_rate = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.erosion_rate); }},
+    {.table = "continuum", .name = "kink_width", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1e-3}, .default_doc = "0.001", .unit = "rad",
+     .description = "Thresholds in the rates (theta_max, the collision matrix's angles) are rounded over "
+                    "this width, so that Newton does not chatter at a kink (physics.md §3 case 12).",
+     .apply = [](Scene& s, const Value& v) { s.pde.kink_width = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.kink_width); }},
     {.table = "continuum", .name = "t_max", .type = Type::floating, .bound = Bound::positive,
      .default_value = Value{1e8}, .default_doc = "1e8", .unit = "update steps",
      .description = "Give up (steady = false) after this time.",

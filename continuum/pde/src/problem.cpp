@@ -60,6 +60,18 @@ Problem make_problem(const TheoryParams& t, const PdeParams& d) {
   p.advection = d.advection;
   p.exchange = d.exchange;
   p.R_c = d.R_c;
+  if (d.D < 0) fail("continuum.D: a diffusion coefficient cannot be negative");
+  p.D = d.D;
+  if (d.theta_max) {
+    if (t.mixture)
+      fail("continuum.theta_max: spontaneous erosion is for one species (a mixture would need the composition "
+           "of the eroded surface)");
+    p.erosion = true;
+    p.theta_max = *d.theta_max;
+    p.erosion_rate = d.erosion_rate;
+  }
+  if (!(d.kink_width > 0)) fail("continuum.kink_width: must be > 0");
+  p.kink_width = d.kink_width;
   if (t.mixture) {
     p.species = 2;
     p.Q_s = {t.mixture->Q_up, t.mixture->Q_dn};

@@ -16,14 +16,22 @@ void evaluate(const System& system, Part part, double t, const double* y, double
     f_advection(p, y, f);
     if (system.source) system.source(t, p, y, f);
   }
-  if (part != Part::explicit_part) f_exchange(p, y, f);
+  if (part != Part::explicit_part) {
+    f_exchange(p, y, f);
+    if (p.D > 0) f_diffusion(p, y, f);
+    if (p.erosion) f_erosion(p, y, f);
+  }
 }
 
 void jacobian(const System& system, Part part, const double* y, SUNMatrix J) {
   const Problem& p = *system.problem;
   SUNMatZero(J);
   if (part != Part::implicit_part) J_advection(p, y, J);
-  if (part != Part::explicit_part) J_exchange(p, y, J);
+  if (part != Part::explicit_part) {
+    J_exchange(p, y, J);
+    if (p.D > 0) J_diffusion(p, y, J);
+    if (p.erosion) J_erosion(p, y, J);
+  }
 }
 
 namespace {

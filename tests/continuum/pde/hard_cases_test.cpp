@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "silofill/continuum/pde/profiles.hpp"
 #include "silofill/continuum/pde/run.hpp"
+#include "silofill/continuum/pde/steady.hpp"
 
 namespace silofill::continuum::pde {
 namespace {
@@ -128,6 +131,75 @@ TEST(PdeHardCases, LambdaBeyondTurningPointDynamicIsStableAndNotSteady) {
 }
 
 // Problems without a discretisation are reported, naming the key.
+// Case 4: a front into a region steeper than theta_rep but empty of rolling grains. Without spontaneous
+// erosion nothing happens there (R stays exactly 0, h exactly what it was); with erosion above
+// theta_max < slope the static grains start rolling everywhere, and the mass balance still holds.
+RunResult steep_empty_pile(std::optional<double> theta_max) {
+  const TheoryParams t = paper_silo();  // theta_rep = 57 deg = 0.995 rad
+  PdeParams d;
+  d.N = 100;
+  d.theta_max = theta_max;
+  d.erosion_rate = 0.05;
+  RunOptions o;
+  o.t_end = 20.0;  // the front (speed v0 = 0.9) covers 18 of the 200 cells' length: x > 180
+  o.stop_when_steady = false;
+  const Problem p = make_problem(t, d);
+  std::vector<double> y0(static_cast<std::size_t>(p.size()), 0.0);
+  for (int i = 0; i < p.N; ++i) y0[static_cast<std::size_t>(p.h_index(i))] = 1.2 * p.xc[static_cast<std::size_t>(i)];
+  return run(t, d, o, &y0);
+}
+
+TEST(PdeHardCases, SteepEmptyPileIsStillWithoutErosionAndErodesWithIt) {
+  const RunResult off = steep_empty_pile(std::nullopt);
+  const RunResult on = steep_empty_pile(1.1);
+  const Problem& p = off.problem;
+  const double rise = p.Q * off.t / p.L;  // the co-moving frame's offset
+  double eroded = 0, R_off = 0;
+  for (int i = 0; i < p.N; ++i) {
+    if (p.xf[static_cast<std::size_t>(i) + 1] > 60.0) continue;  // far ahead of the front only
+    const auto h = static_cast<std::size_t>(p.h_index(i)), R = static_cast<std::size_t>(p.R_index(i, 0));
+    R_off = std::max(R_off, off.y[R]);
+    EXPECT_NEAR(off.y[h] + rise, 1.2 * p.xc[static_cast<std::size_t>(i)], 1e-12 * p.L);
+    EXPECT_GT(on.y[R], 0.0) << p.xc[static_cast<std::size_t>(i)];
+    if (i > 0) eroded += 1.2 * p.xc[static_cast<std::size_t>(i)] - (on.y[h] + rise);
+  }
+  // The front is at x ~ 180. Ahead of it the upwind scheme's numerical diffusion leaves a tail, and on a
+  // slope above theta_rep the thin-flow exchange amplifies it (Gamma < 0); 60 cells ahead both together
+  // stay below 1e-20 of Q/v0 (Poisson tail of 9 cells' travel: ~1e-26). Erosion puts e (1.2 - 1.1) t = 0.1
+  // there.
+  std::printf("steep empty pile: largest R ahead of the front without erosion %.3g\n", R_off);
+  EXPECT_LT(R_off, 1e-20 * p.Q / p.v0);
+  EXPECT_GT(eroded, 0.0);
+  EXPECT_TRUE(on.finite);
+  EXPECT_LT(on.mass_balance_rel_err, 1e-10);
+  EXPECT_GT(on.R_min, -1e-10);
+}
+
+// Diffusion of the rolling layer (BCRE): stable and mass-conserving. The steady total flux through x is
+// v R + D R' = Q x / L, so away from the far wall's boundary layer (width D/v) R = Q (x - D/v)/(v L),
+// with the inflow condition v R + D R' = Q met exactly at x = L. A linear profile is exact for the upwind
+// flux and the central diffusion at the faces, so what is left is the solver's error.
+TEST(PdeHardCases, DiffusionKeepsTheLinearRollingLayer) {
+  PdeParams d;
+  d.N = 100;
+  d.D = 1.0;
+  d.steady_tol = 1e-8;
+  const RunResult transient = run(paper_silo(), d);
+  ASSERT_TRUE(transient.steady);
+  EXPECT_LT(transient.mass_balance_rel_err, 1e-10);
+  d.steady_tol = 1e-12;  // the closed form from the Newton solve, free of the transient's slow modes
+  const RunResult r = solve_steady(paper_silo(), d).run;
+  ASSERT_TRUE(r.steady);
+  const PdeProfiles pr = profiles(r.problem, r.y);
+  double e = 0;
+  // The discrete wall layer decays by k/(v + k) = 0.36 per cell (k = D/dx = 0.5): below 1e-9 after 20
+  // cells, x >= 40.
+  for (std::size_t k = 0; k < pr.x.size(); ++k)
+    if (pr.x[k] >= 40.0) e = std::max(e, std::abs(pr.R[k] / (0.3 * (pr.x[k] - 1.0 / 0.9) / (0.9 * 200.0)) - 1));
+  std::printf("diffusion D = 1: max relative deviation of R from Q (x - D/v)/(v L) for x >= 40: %.3g\n", e);
+  EXPECT_LT(e, 1e-8);
+}
+
 TEST(PdeHardCases, ImpossibleSettingsAreDiagnosed) {
   TheoryParams t = paper_silo();
   PdeParams d;

@@ -160,6 +160,63 @@ TEST(PdeTerms, ConservativeTermsBalanceForAnyState) {
   }
 }
 
+// The BCRE extras: diffusion (flux form) and spontaneous erosion above theta_max, one species, both
+// schemes and grids. theta_max = 0.85 sits inside the test state's spread of cell angles (0.85 +- ~0.3/dx),
+// and a rounding width of 0.2 puts cells on all three pieces of smooth_ramp.
+Problem extras_problem(Scheme scheme, Grid grid) {
+  TheoryParams t;
+  t.L = 20.0;
+  t.theta_rep = 0.9;
+  PdeParams d;
+  d.N = 12;
+  d.grid = grid;
+  d.dx_wall = 0.05;
+  d.scheme = scheme;
+  d.D = 0.7;
+  d.theta_max = 0.85;
+  d.erosion_rate = 0.3;
+  d.kink_width = 0.2;
+  return make_problem(t, d);
+}
+
+TEST(PdeTerms, DiffusionAndErosionJacobiansMatchDifferences) {
+  for (Scheme s : {Scheme::upwind, Scheme::muscl})
+    for (Grid g : {Grid::uniform, Grid::geometric}) {
+      const Problem p = extras_problem(s, g);
+      const std::string what = std::string(to_string(s)) + " " + std::string(to_string(g));
+      expect_jacobian_matches(p, state(p, 5), f_diffusion, J_diffusion, "diffusion " + what);
+      expect_jacobian_matches(p, state(p, 9), f_erosion, J_erosion, "erosion " + what);
+    }
+}
+
+// Both only move grains: diffusion within the rolling layer, erosion from the static phase into it.
+TEST(PdeTerms, DiffusionAndErosionConserveMassForAnyState) {
+  const Problem p = extras_problem(Scheme::upwind, Grid::geometric);
+  const std::vector<double> y = state(p, 4);
+  for (Rhs f : {f_diffusion, f_erosion}) {
+    std::vector<double> out(y.size(), 0.0);
+    f(p, y.data(), out.data());
+    double sum = 0, magnitude = 0;
+    for (int i = 0; i < p.N; ++i)
+      for (int k = 0; k < p.m; ++k) {
+        const double term = out[static_cast<std::size_t>(i * p.m + k)] * p.dx[static_cast<std::size_t>(i)];
+        sum += term;
+        magnitude += std::abs(term);
+      }
+    EXPECT_GT(magnitude, 0.1);  // the state exercises the term
+    EXPECT_NEAR(sum, 0.0, 1e-14);
+  }
+}
+
+TEST(PdeTerms, ErosionBelowThresholdDoesNothing) {
+  const Problem p = extras_problem(Scheme::upwind, Grid::uniform);
+  std::vector<double> y(static_cast<std::size_t>(p.size()), 0.0);
+  for (int i = 0; i < p.N; ++i) y[static_cast<std::size_t>(p.h_index(i))] = 0.849 * p.xc[static_cast<std::size_t>(i)];
+  std::vector<double> out(y.size(), 0.0);
+  f_erosion(p, y.data(), out.data());  // slope 1e-3 below theta_max: exactly nothing
+  for (double v : out) EXPECT_EQ(v, 0.0);
+}
+
 TEST(PdeTerms, GeometricGridSpansTheSiloWithTheRequestedWallCell) {
   const std::vector<double> xf = geometric_faces(200.0, 400, 1e-3);
   EXPECT_EQ(xf.front(), 0.0);

@@ -117,6 +117,17 @@ T max_of(const T& a, double b) {
   return value(a) > b ? a : T(b);
 }
 
+// The positive part with its kink rounded off over a width w > 0 (physics.md §3 case 12: Newton chatters
+// at a kink): 0 for x <= 0, x^2/(2w) for 0 < x < w, x - w/2 beyond. Continuously differentiable, and exactly
+// zero below 0, so an effect below its threshold does nothing at all.
+template <class T>
+T smooth_ramp(const T& x, double w) {
+  const double a = value(x);
+  if (a <= 0.0) return T(0.0);
+  if (a < w) return x * x / (2.0 * w);
+  return x - 0.5 * w;
+}
+
 // minmod(a, b): the smaller in magnitude when both have the same sign, else 0.
 template <class T>
 T minmod(const T& a, const T& b) {

@@ -58,6 +58,10 @@ struct PdeParams {
   Exchange exchange = Exchange::dynamic;
   double R_c = 1e-3;  // crossover of thick flow and closure A: Gamma proportional to R below R_c
   Closure closure = Closure::A;
+  double D = 0;  // diffusion coefficient of the rolling layer (lattice constants^2 per step); 0 = off
+  std::optional<double> theta_max;  // spontaneous erosion above this angle (rad); empty = off
+  double erosion_rate = 1.0;        // its rate: height per update step per radian above theta_max
+  double kink_width = 1e-3;         // rad: thresholds are rounded over this width (physics.md §3 case 12)
   double t_max = 1e8;          // give up (steady = false) after this many update steps
   double steady_tol = 1e-9;    // steady when max |dh/dt - Q/L| and max |dR/dt| are below steady_tol Q/L
   double sample_interval = 0;  // time between samples of the approach; 0: L/v0

@@ -45,6 +45,11 @@ struct Problem {
   Scheme scheme = Scheme::upwind;
   Advection advection = Advection::conservative;
   Exchange exchange = Exchange::dynamic;
+  double D = 0;                  // diffusion of the rolling layer (BCRE); 0: the term is not evaluated
+  bool erosion = false;          // spontaneous erosion above theta_max (BCRE)
+  double theta_max = 0;          // its threshold
+  double erosion_rate = 0;       // e: height per update step per radian above theta_max
+  double kink_width = 0;         // the rounding of the thresholds (smooth_ramp)
 
   // The rolling velocity v(theta) = v0 + lambda (theta - theta_rep).
   template <class T>

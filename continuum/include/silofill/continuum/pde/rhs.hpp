@@ -1,6 +1,7 @@
 // The terms combined per scene, and the callbacks SUNDIALS calls. The whole right-hand side is
-// advection + exchange (+ an optional source, used by the manufactured-solution test); the IMEX split puts
-// advection (and the source) in the explicit part and the stiff exchange in the implicit part.
+// advection + exchange, plus diffusion and spontaneous erosion when the scene switches them on (a term
+// that is off is not evaluated), plus an optional source (the manufactured-solution test). The IMEX split
+// puts advection (and the source) in the explicit part and the stiff rest in the implicit part.
 #pragma once
 
 #include <sundials/sundials_matrix.h>

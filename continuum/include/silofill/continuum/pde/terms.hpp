@@ -4,6 +4,8 @@
 //
 //   advection  (advection.cpp): dR_s/dt += d(v R_s)/dx   or   v(theta) dR_s/dx   (Problem::advection)
 //   exchange   (exchange.cpp):  dR_s/dt -= Gamma_s,  dh/dt += sum_s Gamma_s - Q/L  (co-moving frame)
+//   diffusion  (diffusion.cpp): dR_s/dt += D d2R_s/dx2                      (BCRE; only when D > 0)
+//   erosion    (erosion.cpp):   dR/dt += e S(theta - theta_max), dh/dt -= the same (spontaneous; when on)
 #pragma once
 
 #include <sundials/sundials_matrix.h>
@@ -17,6 +19,12 @@ void J_advection(const Problem& p, const double* y, SUNMatrix J);
 
 void f_exchange(const Problem& p, const double* y, double* f);
 void J_exchange(const Problem& p, const double* y, SUNMatrix J);
+
+void f_diffusion(const Problem& p, const double* y, double* f);
+void J_diffusion(const Problem& p, const double* y, SUNMatrix J);
+
+void f_erosion(const Problem& p, const double* y, double* f);
+void J_erosion(const Problem& p, const double* y, SUNMatrix J);
 
 // Exchange rate Gamma_s of every cell (for the deposit composition Phi_s = Gamma_s / sum Gamma), N x species.
 void exchange_rates(const Problem& p, const double* y, double* gamma_out);
