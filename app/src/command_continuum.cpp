@@ -155,6 +155,33 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
                           "R_min", "front_x",      "R_at_L",        "steps"};
   for (int k = 0; k < 8; ++k) approach.add_column(names[k], cols[k]);
   compare::write_csv(dir / "approach.csv", approach);
+  std::vector<std::string> files = {(dir / "profiles.csv").string(), (dir / "approach.csv").string()};
+  if (r.problem.matrix) {
+    // The stratigraphy: every layer of every cell, bottom to top, heights absolute at the end of the run.
+    compare::ProfileTable strata;
+    strata.comments = header;
+    strata.comments.push_back(fmt::format(
+        "stratigraphy Phi(x, height) at t = {:.17g}: layers below the active layer (thickness {:g}; heights "
+        "offset by it), bottom = top of the layer below",
+        r.t, r.problem.active_layer));
+    std::vector<double> sx, sb, st, sp;
+    for (int i = 0; i < r.problem.N; ++i) {
+      double bottom = 0;
+      for (const pde::Layer& l : r.stratigraphy.cells()[static_cast<std::size_t>(i)]) {
+        sx.push_back(r.problem.xc[static_cast<std::size_t>(i)]);
+        sb.push_back(bottom);
+        st.push_back(l.top);
+        sp.push_back(l.phi_up);
+        bottom = l.top;
+      }
+    }
+    strata.add_column("x", sx);
+    strata.add_column("z_bottom", sb);
+    strata.add_column("z_top", st);
+    strata.add_column("phi_up", sp);
+    compare::write_csv(dir / "stratigraphy.csv", strata);
+    files.push_back((dir / "stratigraphy.csv").string());
+  }
 
   nlohmann::ordered_json summary;
   summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.command_line}};
@@ -164,6 +191,7 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   summary["t_final"] = r.t;
   summary["t_steady"] = r.t_steady;
   summary["mass_balance_rel_err"] = r.mass_balance_rel_err;
+  if (r.problem.matrix) summary["species_balance_rel_err"] = r.species_balance_rel_err;
   summary["R_min"] = r.R_min;
   summary["finite"] = r.finite;
   summary["wall_seconds"] = r.wall_seconds;
@@ -174,13 +202,13 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   }
   const double e = closed_form_error(*scene, r);
   if (std::isfinite(e)) summary["closed_form_R_max_rel_err"] = e;
-  if (scene->is_mixture() && scene->pde.closure == pde::Closure::A) {
+  if (scene->is_mixture() && (scene->pde.closure == pde::Closure::A ||
+                              (scene->pde.closure == pde::Closure::matrix && scene->pde.matrix.thick))) {
     const auto& m = *scene->theory.mixture;
     summary["r_fit"] = fit_r(pr, scene->theory.L);
     summary["r_theory"] = continuum::closure_a_exponent(scene->theory.gamma, m.theta_up - m.theta_dn,
                                                         scene->theory.L, scene->theory.Q);
   }
-  std::vector<std::string> files = {(dir / "profiles.csv").string(), (dir / "approach.csv").string()};
   if (options.plot) {
     compare::Figure fig;
     fig.title = fmt::format("silofill continuum: {}", scene->name);

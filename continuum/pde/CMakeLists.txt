@@ -4,6 +4,8 @@ target_sources(silofill_continuum PRIVATE
   src/problem.cpp
   src/advection.cpp
   src/exchange.cpp
+  src/matrix_exchange.cpp
+  src/stratigraphy.cpp
   src/diffusion.cpp
   src/erosion.cpp
   src/rhs.cpp

@@ -75,6 +75,7 @@ void J_exchange(const Problem& p, const double* y, SUNMatrix J) {
 }
 
 void exchange_rates(const Problem& p, const double* y, double* gamma_out) {
+  if (p.matrix) return matrix_exchange_rates(p, y, gamma_out);
   for (int i = 0; i < p.N; ++i)
     for (int s = 0; s < p.species; ++s) {
       const std::size_t k = static_cast<std::size_t>(i * p.species + s);

@@ -41,6 +41,12 @@ struct Vectors {
         a[p.R_index(i, k)] = d.atol * p.Q / p.v0;
         c[p.R_index(i, k)] = 1.0;  // R >= 0
       }
+      if (p.matrix) {  // the active layer's up fraction and the up grains below it
+        a[p.phi_index(i)] = d.atol;
+        c[p.phi_index(i)] = 0.0;
+        a[p.S_index(i)] = d.atol * p.L;
+        c[p.S_index(i)] = 0.0;
+      }
     }
     if (implicit) {
       A.reset(SUNBandMatrix(n, p.bandwidth(), p.bandwidth(), ctx));
@@ -68,6 +74,12 @@ class Cvode final : public TimeIntegrator {
   }
   void advance(double t_out) override {
     check_cvode(CVode(mem_.get(), t_out, v_.y.get(), &t_, CV_NORMAL), "CVode");
+    const double* a = N_VGetArrayPointer(v_.y.get());
+    std::copy(a, a + y_.size(), y_.begin());
+  }
+  void step(double t_stop) override {
+    check_cvode(CVodeSetStopTime(mem_.get(), t_stop), "CVodeSetStopTime");
+    check_cvode(CVode(mem_.get(), t_stop, v_.y.get(), &t_, CV_ONE_STEP), "CVode");
     const double* a = N_VGetArrayPointer(v_.y.get());
     std::copy(a, a + y_.size(), y_.begin());
   }
@@ -110,6 +122,12 @@ class ArkImex final : public TimeIntegrator {
     const double* a = N_VGetArrayPointer(v_.y.get());
     std::copy(a, a + y_.size(), y_.begin());
   }
+  void step(double t_stop) override {
+    check_arkode(ARKStepSetStopTime(mem_.get(), t_stop), "ARKStepSetStopTime");
+    check_arkode(ARKStepEvolve(mem_.get(), t_stop, v_.y.get(), &t_, ARK_ONE_STEP), "ARKStepEvolve");
+    const double* a = N_VGetArrayPointer(v_.y.get());
+    std::copy(a, a + y_.size(), y_.begin());
+  }
   SolverStats stats() const override {
     SolverStats s;
     s.method = "ARKODE ARK IMEX (order 4): advection explicit, exchange implicit with banded Jacobian";
@@ -144,6 +162,12 @@ class Erk final : public TimeIntegrator {
   }
   void advance(double t_out) override {
     check_arkode(ERKStepEvolve(mem_.get(), t_out, v_.y.get(), &t_, ARK_NORMAL), "ERKStepEvolve");
+    const double* a = N_VGetArrayPointer(v_.y.get());
+    std::copy(a, a + y_.size(), y_.begin());
+  }
+  void step(double t_stop) override {
+    check_arkode(ERKStepSetStopTime(mem_.get(), t_stop), "ERKStepSetStopTime");
+    check_arkode(ERKStepEvolve(mem_.get(), t_stop, v_.y.get(), &t_, ARK_ONE_STEP), "ERKStepEvolve");
     const double* a = N_VGetArrayPointer(v_.y.get());
     std::copy(a, a + y_.size(), y_.begin());
   }

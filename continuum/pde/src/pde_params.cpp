@@ -17,7 +17,7 @@ constexpr Names<Integrator, 3> kIntegrator{{{Integrator::cvode_bdf, "cvode-bdf"}
 constexpr Names<Advection, 2> kAdvection{
     {{Advection::conservative, "conservative"}, {Advection::nonconservative, "nonconservative"}}};
 constexpr Names<Exchange, 2> kExchange{{{Exchange::dynamic, "dynamic"}, {Exchange::pinned, "pinned"}}};
-constexpr Names<Closure, 2> kClosure{{{Closure::A, "A"}, {Closure::B, "B"}}};
+constexpr Names<Closure, 3> kClosure{{{Closure::A, "A"}, {Closure::B, "B"}, {Closure::matrix, "matrix"}}};
 constexpr Names<Method, 2> kMethod{{{Method::transient, "transient"}, {Method::newton, "newton"}}};
 
 template <class E, std::size_t n>

@@ -8,7 +8,8 @@
 
 namespace silofill::continuum::pde {
 
-int Problem::bandwidth() const { return (scheme == Scheme::upwind ? 2 : 3) * m; }
+// The matrix closure's phi and S rows read h_{i-2}: one block more.
+int Problem::bandwidth() const { return ((scheme == Scheme::upwind ? 2 : 3) + (matrix ? 1 : 0)) * m; }
 
 std::vector<double> geometric_faces(double L, int N, double dx_wall) {
   if (!(dx_wall > 0) || dx_wall * N >= L)
@@ -63,9 +64,9 @@ Problem make_problem(const TheoryParams& t, const PdeParams& d) {
   if (d.D < 0) fail("continuum.D: a diffusion coefficient cannot be negative");
   p.D = d.D;
   if (d.theta_max) {
-    if (t.mixture)
-      fail("continuum.theta_max: spontaneous erosion is for one species (a mixture would need the composition "
-           "of the eroded surface)");
+    if (t.mixture && d.closure != Closure::matrix)
+      fail("continuum.theta_max: spontaneous erosion of a mixture needs closure = \"matrix\" (the eroded "
+           "composition is that of the surface layer, which closures A and B do not keep)");
     p.erosion = true;
     p.theta_max = *d.theta_max;
     p.erosion_rate = d.erosion_rate;
@@ -77,8 +78,23 @@ Problem make_problem(const TheoryParams& t, const PdeParams& d) {
     p.Q_s = {t.mixture->Q_up, t.mixture->Q_dn};
     p.Q = t.mixture->Q_up + t.mixture->Q_dn;
     p.theta_s = {t.mixture->theta_up, t.mixture->theta_dn};
-    p.normalised = d.closure == Closure::A;
+    p.normalised = d.closure == Closure::A || (d.closure == Closure::matrix && d.matrix.thick);
     if (d.exchange == Exchange::pinned) fail("continuum.exchange: \"pinned\" is for one species only");
+    if (d.closure == Closure::matrix) {
+      p.matrix = true;
+      const char* names[2] = {"up", "dn"};
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) {
+          p.matrix_gamma[a][b] = d.matrix.gamma[a][b].value_or(t.gamma);
+          p.matrix_theta[a][b] = d.matrix.theta[a][b].value_or(p.theta_s[static_cast<std::size_t>(a)]);
+          if (!(p.matrix_gamma[a][b] >= 0))
+            fail(std::string("continuum.gamma_") + names[a] + "_" + names[b] + ": must be >= 0");
+        }
+      if (!(d.matrix.active_layer > 0)) fail("continuum.active_layer: must be > 0");
+      p.active_layer = d.matrix.active_layer;
+      p.phi_feed = t.mixture->Q_up / (t.mixture->Q_up + t.mixture->Q_dn);
+      p.buried_phi.assign(static_cast<std::size_t>(d.N), p.phi_feed);
+    }
   } else {
     p.species = 1;
     p.Q_s = {t.Q};
@@ -100,7 +116,7 @@ Problem make_problem(const TheoryParams& t, const PdeParams& d) {
         "state: the rolling speed vanishes at the turning point x* = " +
         std::to_string(rt_turning_point_x(rt)) + " (no R_t root below it); use lambda <= 0");
   }
-  p.m = 1 + p.species;
+  p.m = 1 + p.species + (p.matrix ? 2 : 0);
   return p;
 }
 

@@ -17,9 +17,12 @@ void evaluate(const System& system, Part part, double t, const double* y, double
     if (system.source) system.source(t, p, y, f);
   }
   if (part != Part::explicit_part) {
-    f_exchange(p, y, f);
+    if (p.matrix)
+      f_matrix_exchange(p, y, f);  // spontaneous erosion included (the surface's composition)
+    else
+      f_exchange(p, y, f);
     if (p.D > 0) f_diffusion(p, y, f);
-    if (p.erosion) f_erosion(p, y, f);
+    if (p.erosion && !p.matrix) f_erosion(p, y, f);
   }
 }
 
@@ -28,9 +31,12 @@ void jacobian(const System& system, Part part, const double* y, SUNMatrix J) {
   SUNMatZero(J);
   if (part != Part::implicit_part) J_advection(p, y, J);
   if (part != Part::explicit_part) {
-    J_exchange(p, y, J);
+    if (p.matrix)
+      J_matrix_exchange(p, y, J);
+    else
+      J_exchange(p, y, J);
     if (p.D > 0) J_diffusion(p, y, J);
-    if (p.erosion) J_erosion(p, y, J);
+    if (p.erosion && !p.matrix) J_erosion(p, y, J);
   }
 }
 

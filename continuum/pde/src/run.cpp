@@ -22,6 +22,27 @@ double mass(const Problem& p, const std::vector<double>& y) {
   return sum;
 }
 
+double up_mass(const Problem& p, const std::vector<double>& y) {
+  double sum = 0, carry = 0;
+  for (int i = 0; i < p.N; ++i) {
+    const double cell = y[static_cast<std::size_t>(p.S_index(i))] +
+                        p.active_layer * (y[static_cast<std::size_t>(p.phi_index(i))] - p.phi_feed) +
+                        y[static_cast<std::size_t>(p.R_index(i, 0))];
+    const double term = cell * p.dx[static_cast<std::size_t>(i)] - carry;
+    const double next = sum + term;
+    carry = (next - sum) - term;
+    sum = next;
+  }
+  return sum;
+}
+
+std::vector<double> empty_silo(const Problem& p) {
+  std::vector<double> y(static_cast<std::size_t>(p.size()), 0.0);
+  if (p.matrix)
+    for (int i = 0; i < p.N; ++i) y[static_cast<std::size_t>(p.phi_index(i))] = p.phi_feed;
+  return y;
+}
+
 Sample measure(const System& system, double t, const std::vector<double>& y, double mass0) {
   const Problem& p = *system.problem;
   std::vector<double> f(y.size());
@@ -44,6 +65,10 @@ Sample measure(const System& system, double t, const std::vector<double>& y, dou
       s.R_min = std::min(s.R_min, y[j]);
       R += y[j];
     }
+    if (p.matrix) {
+      const double fphi = f[static_cast<std::size_t>(p.phi_index(i))] * p.active_layer;
+      s.roll_residual = std::max(s.roll_residual, std::isfinite(fphi) ? std::abs(fphi) / rate : INFINITY);
+    }
     if (!front_found && R > 1e-6 * p.Q / p.v0) {
       s.front_x = p.xf[static_cast<std::size_t>(i)];
       front_found = true;
@@ -60,9 +85,16 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
   r.problem = make_problem(theory, params);
   const Problem& p = r.problem;
   const System system{&p, options.source};
-  std::vector<double> y = y0 ? *y0 : std::vector<double>(static_cast<std::size_t>(p.size()), 0.0);
+  std::vector<double> y = y0 ? *y0 : empty_silo(p);
   if (static_cast<int>(y.size()) != p.size()) throw std::invalid_argument("run: initial state of wrong size");
   const double mass0 = mass(p, y);
+  const double up0 = p.matrix ? up_mass(p, y) : 0.0;
+  if (p.matrix) {
+    r.stratigraphy = options.stratigraphy ? *options.stratigraphy : Stratigraphy(p);
+    for (int i = 0; i < p.N; ++i)
+      r.problem.buried_phi[static_cast<std::size_t>(i)] =
+          r.stratigraphy.top_phi(i, y[static_cast<std::size_t>(p.phi_index(i))]);
+  }
 
   SundialsContext context;
   auto integrator = make_integrator(system, params, y, 0.0, context);
@@ -73,8 +105,27 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
   while (t < t_end) {
     // Evenly spaced while the pile forms, then about 50 samples per decade of time.
     t = std::min(t_end, t + std::max(interval, 0.05 * t));
-    integrator->advance(t);
+    if (p.matrix) {
+      // Step by step: the stratigraphy takes each step's deposit or erosion and sets what lies below.
+      Problem& live = r.problem;
+      while (integrator->t() < t) {
+        const double t_before = integrator->t();
+        const std::vector<double> y_before = integrator->y();
+        integrator->step(t);
+        r.stratigraphy.record(p, t_before, y_before, integrator->t(), integrator->y());
+        for (int i = 0; i < p.N; ++i)
+          live.buried_phi[static_cast<std::size_t>(i)] =
+              r.stratigraphy.top_phi(i, y_before[static_cast<std::size_t>(p.phi_index(i))]);
+      }
+    } else {
+      integrator->advance(t);
+    }
     Sample s = measure(system, integrator->t(), integrator->y(), mass0);
+    if (p.matrix && s.t > 0) {
+      const double Q_up = p.Q_s[0];
+      r.species_balance_rel_err =
+          std::max(r.species_balance_rel_err, std::abs(up_mass(p, integrator->y()) - up0 - Q_up * s.t) / (Q_up * s.t));
+    }
     s.steps = integrator->stats().steps;
     r.samples.push_back(s);
     r.mass_balance_rel_err = std::max(r.mass_balance_rel_err, s.mass_rel_err);

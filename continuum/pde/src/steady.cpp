@@ -167,6 +167,10 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
         "continuum.method: \"newton\" needs continuum.advection = \"conservative\" (the non-conservative "
         "form loses mass, so the rise is not Q/L and the co-moving frame has no fixed point); use "
         "method = \"transient\"");
+  if (params.closure == Closure::matrix && theory.mixture)
+    throw std::invalid_argument(
+        "continuum.method: \"newton\" cannot solve the matrix closure: its stratigraphy is a history, with no "
+        "fixed point; use method = \"transient\"");
   std::vector<int> grids{params.N};
   while (grids.back() % 2 == 0 && grids.back() / 2 >= kMinSequencingCells) grids.push_back(grids.back() / 2);
   std::reverse(grids.begin(), grids.end());

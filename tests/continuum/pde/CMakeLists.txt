@@ -5,3 +5,4 @@ silofill_add_test(pde_mixture_run_test mixture_run_test.cpp LIBS silofill::conti
 silofill_add_test(pde_hard_cases_test hard_cases_test.cpp LIBS silofill::continuum)
 silofill_add_test(pde_convergence_test convergence_test.cpp LIBS silofill::continuum)
 silofill_add_test(pde_steady_test steady_test.cpp LIBS silofill::continuum)
+silofill_add_test(pde_matrix_test matrix_test.cpp LIBS silofill::continuum)

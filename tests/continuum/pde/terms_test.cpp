@@ -217,6 +217,73 @@ TEST(PdeTerms, ErosionBelowThresholdDoesNothing) {
   for (double v : out) EXPECT_EQ(v, 0.0);
 }
 
+// The collision matrix (thick and thin, with spontaneous erosion): its Jacobian, the band, and the
+// balance of its rows. Angles per pair spread around the test state's cell angles so that capture,
+// amplification and the rounded kinks all occur; phi spans (0, 1) and one cell each sits outside it
+// (the clamp); the buried composition differs from phi.
+Problem matrix_problem(bool thick, Scheme scheme) {
+  TheoryParams t;
+  t.L = 20.0;
+  t.gamma = 0.7;
+  t.mixture = MixtureParams{0.1, 0.2, 0.95, 0.8, std::nullopt};
+  PdeParams d;
+  d.N = 12;
+  d.scheme = scheme;
+  d.closure = Closure::matrix;
+  d.matrix.thick = thick;
+  d.matrix.theta[0][1] = 0.85;
+  d.matrix.theta[1][0] = 0.9;
+  d.matrix.gamma[1][1] = 0.4;
+  d.matrix.active_layer = 0.3;
+  d.R_c = 0.05;
+  d.theta_max = 0.87;
+  d.kink_width = 0.1;
+  Problem p = make_problem(t, d);
+  for (int i = 0; i < p.N; ++i) p.buried_phi[static_cast<std::size_t>(i)] = 0.1 + 0.05 * i;
+  return p;
+}
+
+std::vector<double> matrix_state(const Problem& p, unsigned seed) {
+  std::vector<double> y = state(p, seed);
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  for (int i = 0; i < p.N; ++i) {
+    y[static_cast<std::size_t>(p.phi_index(i))] = i == 3 ? -0.1 : i == 5 ? 1.1 : u(rng);
+    y[static_cast<std::size_t>(p.S_index(i))] = 10 * u(rng);
+  }
+  return y;
+}
+
+TEST(PdeTerms, MatrixJacobianMatchesDifferences) {
+  for (bool thick : {true, false})
+    for (Scheme s : {Scheme::upwind, Scheme::muscl}) {
+      const Problem p = matrix_problem(thick, s);
+      for (unsigned seed : {2u, 8u, 13u})
+        expect_jacobian_matches(p, matrix_state(p, seed), f_matrix_exchange, J_matrix_exchange,
+                                std::string("matrix ") + (thick ? "thick " : "thin ") +
+                                    std::string(to_string(s)));
+    }
+}
+
+// What the exchange takes from the rolling layer it adds to the pile (h rows), and what the active layer
+// gains in up grains plus what it passes down (S) is the up deposit: for any state.
+TEST(PdeTerms, MatrixRowsBalance) {
+  const Problem p = matrix_problem(true, Scheme::upwind);
+  const std::vector<double> y = matrix_state(p, 21);
+  std::vector<double> f(y.size(), 0.0);
+  f_matrix_exchange(p, y.data(), f.data());
+  std::vector<double> g(static_cast<std::size_t>(2 * p.N));
+  matrix_exchange_rates(p, y.data(), g.data());
+  for (int i = 0; i < p.N; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double Rsum = f[static_cast<std::size_t>(p.R_index(i, 0))] + f[static_cast<std::size_t>(p.R_index(i, 1))];
+    EXPECT_NEAR(f[static_cast<std::size_t>(p.h_index(i))] + p.Q / p.L, -Rsum, 1e-14);
+    EXPECT_NEAR(f[static_cast<std::size_t>(p.R_index(i, 0))], -g[2 * k], 1e-14);
+    EXPECT_NEAR(p.active_layer * f[static_cast<std::size_t>(p.phi_index(i))] + f[static_cast<std::size_t>(p.S_index(i))],
+                g[2 * k], 1e-14);
+  }
+}
+
 TEST(PdeTerms, GeometricGridSpansTheSiloWithTheRequestedWallCell) {
   const std::vector<double> xf = geometric_faces(200.0, 400, 1e-3);
   EXPECT_EQ(xf.front(), 0.0);

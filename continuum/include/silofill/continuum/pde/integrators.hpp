@@ -33,6 +33,8 @@ class TimeIntegrator {
   virtual ~TimeIntegrator() = default;
   // Integrates to t_out (interpolating; internal steps may pass it); throws SundialsError on failure.
   virtual void advance(double t_out) = 0;
+  // One internal step, never past t_stop (for updates between steps: the stratigraphy).
+  virtual void step(double t_stop) = 0;
   virtual SolverStats stats() const = 0;
   double t() const { return t_; }
   const std::vector<double>& y() const { return y_; }

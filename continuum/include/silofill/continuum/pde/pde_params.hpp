@@ -41,8 +41,20 @@ enum class Method {
 };
 
 enum class Closure {
-  A,  // thick: Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)
-  B,  // thin:  Gamma_a = gamma (theta_a - theta) R_a
+  A,       // thick: Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)
+  B,       // thin:  Gamma_a = gamma (theta_a - theta) R_a
+  matrix,  // the general collision matrix with an active surface layer and the stratigraphy (matrix_exchange.cpp)
+};
+
+// Entries of the collision matrix, index [a][b] for rolling species a on static species b (0 = up, 1 = dn).
+// An absent entry takes the preset's value: gamma_ab = theory.gamma, theta_ab = theta_a (the mixture's
+// angle of the rolling species), which with matrix_thick = true is closure A and with false closure B
+// wherever no species is eroded.
+struct CollisionMatrix {
+  std::optional<double> gamma[2][2];
+  std::optional<double> theta[2][2];
+  bool thick = true;           // rates divided by max(R, R_c), as closure A; false: as closure B
+  double active_layer = 1.0;   // thickness of the mixed surface layer whose composition the rates see
 };
 
 struct PdeParams {
@@ -58,6 +70,7 @@ struct PdeParams {
   Exchange exchange = Exchange::dynamic;
   double R_c = 1e-3;  // crossover of thick flow and closure A: Gamma proportional to R below R_c
   Closure closure = Closure::A;
+  CollisionMatrix matrix;  // closure = matrix only
   double D = 0;  // diffusion coefficient of the rolling layer (lattice constants^2 per step); 0 = off
   std::optional<double> theta_max;  // spontaneous erosion above this angle (rad); empty = off
   double erosion_rate = 1.0;        // its rate: height per update step per radian above theta_max

@@ -4,7 +4,10 @@
 // Unknowns, interleaved per cell i = 0..N-1 (so that the Jacobian is banded):
 //   y[i m]         = h_i - Q t / L   the static height in the co-moving frame (hard case 15)
 //   y[i m + 1 + s] = R_{s,i}         the rolling layer of species s (s = 0 alone, or up = 0, dn = 1)
-// with m = 1 + species. Cell 0 touches the far wall (x = 0), cell N-1 the pouring wall (x = L).
+//   y[i m + 3]     = phi_i           closure = matrix only: the up fraction of the active surface layer
+//   y[i m + 4]     = S_i             closure = matrix only: up grains below the active layer (a history,
+//                                    not part of the steady criterion; per-species mass balance)
+// with m = 1 + species (+ 2 for the matrix). Cell 0 touches the far wall (x = 0), cell N-1 the pouring wall (x = L).
 //
 // Where things live (physics.md §3 case 18): with the upwind scheme R_i is the value carried through the
 // left face x_{i-1/2} (flux v R_i), and the exchange slope of cell i is (h_i - h_{i-1})/(x_i - x_{i-1}),
@@ -32,6 +35,8 @@ struct Problem {
   int m = 2;  // unknowns per cell
   int h_index(int i) const { return i * m; }
   int R_index(int i, int s) const { return i * m + 1 + s; }
+  int phi_index(int i) const { return i * m + 3; }
+  int S_index(int i) const { return i * m + 4; }
   int size() const { return N * m; }
   int bandwidth() const;  // the same below and above the diagonal
 
@@ -50,6 +55,15 @@ struct Problem {
   double theta_max = 0;          // its threshold
   double erosion_rate = 0;       // e: height per update step per radian above theta_max
   double kink_width = 0;         // the rounding of the thresholds (smooth_ramp)
+
+  // closure = matrix: entries [a][b] for rolling a on static b, the active layer, and the composition of
+  // what lies below it (the stratigraphy's top layer, held fixed over one integrator step by run.cpp)
+  bool matrix = false;
+  double matrix_gamma[2][2] = {{0, 0}, {0, 0}};
+  double matrix_theta[2][2] = {{0, 0}, {0, 0}};
+  double active_layer = 1.0;
+  double phi_feed = 0.5;            // Q_up / Q: the composition of the initial active layer
+  std::vector<double> buried_phi;   // N: up fraction just below the active layer
 
   // The rolling velocity v(theta) = v0 + lambda (theta - theta_rep).
   template <class T>

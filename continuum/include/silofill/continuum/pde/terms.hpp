@@ -20,6 +20,11 @@ void J_advection(const Problem& p, const double* y, SUNMatrix J);
 void f_exchange(const Problem& p, const double* y, double* f);
 void J_exchange(const Problem& p, const double* y, SUNMatrix J);
 
+// closure = matrix (matrix_exchange.cpp): replaces f_exchange; also the active layer's phi and S rows.
+void f_matrix_exchange(const Problem& p, const double* y, double* f);
+void J_matrix_exchange(const Problem& p, const double* y, SUNMatrix J);
+void matrix_exchange_rates(const Problem& p, const double* y, double* gamma_out);
+
 void f_diffusion(const Problem& p, const double* y, double* f);
 void J_diffusion(const Problem& p, const double* y, SUNMatrix J);
 

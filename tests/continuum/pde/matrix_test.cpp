@@ -1,0 +1,151 @@
+// The general collision matrix with the active layer and the stratigraphy (matrix_exchange.cpp,
+// stratigraphy.hpp): the preset against closure A, the per-species mass balance, and erosion taking the
+// buried composition.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "silofill/continuum/pde/profiles.hpp"
+#include "silofill/continuum/pde/run.hpp"
+#include "silofill/continuum/pde/steady.hpp"
+
+namespace silofill::continuum::pde {
+namespace {
+
+constexpr double kThetaUp = 57.0 * M_PI / 180.0;
+
+TheoryParams mixture_silo(double gamma) {
+  TheoryParams t;  // L = 200, v0 = 0.9
+  t.gamma = gamma;
+  t.mixture = MixtureParams{0.15, 0.15, kThetaUp, kThetaUp - 0.15, std::nullopt};
+  t.Q = 0.3;
+  return t;
+}
+
+// gamma = 0.0075 gives r = gamma psi L / Q = 0.75 < 1: theta stays below both angles (no erosion), where
+// the preset is closure A exactly (up to the kink rounding, which is zero more than kink_width away).
+TEST(PdeMatrix, PresetIsClosureAWithoutErosion) {
+  const TheoryParams t = mixture_silo(0.0075);
+  PdeParams d;
+  d.N = 100;
+  d.R_c = 1e-4;
+  d.rtol = 1e-8;
+  d.steady_tol = 1e-6;
+  d.closure = Closure::A;
+  const SteadyResult a = solve_steady(t, d);
+  ASSERT_TRUE(a.run.steady);
+  d.closure = Closure::matrix;
+  const RunResult m = run(t, d);
+  ASSERT_TRUE(m.steady);
+  EXPECT_LT(m.mass_balance_rel_err, 1e-10);
+  EXPECT_LT(m.species_balance_rel_err, 1e-9);
+  const PdeProfiles pa = profiles(a.run.problem, a.run.y), pm = profiles(m.problem, m.y);
+  double df = 0, dphi = 0;
+  for (std::size_t k = 0; k < pa.x.size(); ++k) {
+    if (pa.x[k] < 10.0) continue;
+    df = std::max(df, std::abs(pm.R_up[k] / pm.R[k] - pa.R_up[k] / pa.R[k]));
+    dphi = std::max(dphi, std::abs(pm.phi_up[k] - pa.phi_up[k]));
+  }
+  std::printf("matrix preset vs closure A (N = 100): max |df| = %.3g, max |dPhi| = %.3g, t_steady = %g\n", df,
+              dphi, m.t_steady);
+  // The transient stops at a residual of 1e-6 of Q/L: differences of ~1e-5 in f; an O(0.1) change of f
+  // over the silo separates a wrong matrix from the preset.
+  EXPECT_LT(df, 1e-4);
+  EXPECT_LT(dphi, 1e-3);
+  // The active layer carries the deposit's composition in the steady state.
+  for (int i = 1; i < m.problem.N; ++i)
+    EXPECT_NEAR(m.y[static_cast<std::size_t>(m.problem.phi_index(i))], pm.phi_up[static_cast<std::size_t>(i) - 1],
+                1e-3);
+}
+
+// Spontaneous erosion of a pile built as dn below and a layer of up on top: the rolling layer first fills
+// with up grains, then, when the up layer is gone, with dn. Without the history the same pile (whose
+// surface is up) erodes up grains only. Both keep the per-species balance.
+RunResult erode(bool with_history, double* dn_rolling, double* up_rolling) {
+  TheoryParams t = mixture_silo(0.0);  // no collisions: erosion only
+  t.mixture->Q_up = t.mixture->Q_dn = 1e-6;
+  t.Q = 2e-6;
+  PdeParams d;
+  d.N = 40;
+  d.closure = Closure::matrix;
+  d.matrix.active_layer = 0.5;
+  d.theta_max = 1.1;
+  d.erosion_rate = 0.05;
+  d.t_max = 400.0;
+  const Problem p = make_problem(t, d);
+  std::vector<double> y0 = empty_silo(p);
+  Stratigraphy strata(p);
+  for (int i = 0; i < p.N; ++i) {
+    const double h = 1.2 * p.xc[static_cast<std::size_t>(i)];
+    y0[static_cast<std::size_t>(p.h_index(i))] = h;
+    y0[static_cast<std::size_t>(p.phi_index(i))] = 1.0;  // the surface is up
+    if (with_history) strata.set_layers(i, {{h - 1.0, 0.0}, {h, 1.0}});  // 1 of up on dn
+  }
+  RunOptions o;
+  o.stop_when_steady = false;
+  o.t_end = 400.0;  // e S(0.1) t = 0.05 * 0.1 * 400 = 2 of erosion: through the up layer into the dn
+  if (with_history) o.stratigraphy = strata;
+  const RunResult r = run(t, d, o, &y0);
+  *dn_rolling = *up_rolling = 0;
+  for (int i = 0; i < p.N; ++i) {
+    *up_rolling += r.y[static_cast<std::size_t>(p.R_index(i, 0))] * p.dx[static_cast<std::size_t>(i)];
+    *dn_rolling += r.y[static_cast<std::size_t>(p.R_index(i, 1))] * p.dx[static_cast<std::size_t>(i)];
+  }
+  return r;
+}
+
+TEST(PdeMatrix, ErosionTakesTheBuriedComposition) {
+  double dn_with, up_with, dn_without, up_without;
+  const RunResult with = erode(true, &dn_with, &up_with);
+  const RunResult without = erode(false, &dn_without, &up_without);
+  std::printf("rolling after erosion: with history up %.4g dn %.4g; without up %.4g dn %.4g\n", up_with, dn_with,
+              up_without, dn_without);
+  // The run's balances are relative to the fed Q t, tiny here (8e-4); the absolute imbalance must be
+  // round-off of the pile's content (sum h dx = 1.2 L^2 / 2 = 24000): below 1e-13 of it (measured 1e-14).
+  for (const RunResult* r : {&with, &without}) {
+    EXPECT_TRUE(r->finite);
+    const double fed = r->problem.Q * r->t, content = 1.2 * 200.0 * 200.0 / 2;
+    EXPECT_LT(r->mass_balance_rel_err * fed, 1e-13 * content);
+    EXPECT_LT(r->species_balance_rel_err * fed / 2, 1e-13 * content);
+  }
+  EXPECT_GT(dn_with, 0.2 * (dn_with + up_with));   // the buried dn came up
+  EXPECT_LT(dn_without, 1e-3 * (dn_without + up_without));  // only up (and the tiny feed)
+}
+
+TEST(PdeMatrix, StratigraphyRecordsDepositsAndErosion) {
+  TheoryParams t = mixture_silo(0.003);
+  PdeParams d;
+  d.N = 4;
+  d.closure = Closure::matrix;
+  d.matrix.active_layer = 1.0;  // resolution 0.1
+  const Problem p = make_problem(t, d);
+  Stratigraphy s(p);
+  std::vector<double> a = empty_silo(p), b = a;
+  const int h = p.h_index(2), S = p.S_index(2);
+  b[static_cast<std::size_t>(h)] = 2.0;  // 2 of deposit, of which 0.5 up
+  b[static_cast<std::size_t>(S)] = 0.5;
+  s.record(p, 0.0, a, 0.0, b);
+  EXPECT_DOUBLE_EQ(s.top_phi(2, -1), 0.25);
+  a = b;
+  b[static_cast<std::size_t>(h)] = 3.0;  // 1 of pure up
+  b[static_cast<std::size_t>(S)] = 1.5;
+  s.record(p, 0.0, a, 0.0, b);
+  EXPECT_DOUBLE_EQ(s.top_phi(2, -1), 1.0);
+  a = b;
+  b[static_cast<std::size_t>(h)] = 1.5;  // erode through the up layer into the first
+  s.record(p, 0.0, a, 0.0, b);
+  EXPECT_DOUBLE_EQ(s.top_phi(2, -1), 0.25);
+  ASSERT_EQ(s.cells()[2].size(), 1u);
+  EXPECT_DOUBLE_EQ(s.cells()[2][0].top, 1.5);
+  EXPECT_EQ(s.top_phi(1, -1), -1);  // untouched cell: the floor
+}
+
+TEST(PdeMatrix, NewtonRefusesTheMatrix) {
+  PdeParams d;
+  d.closure = Closure::matrix;
+  EXPECT_THROW(solve_steady(mixture_silo(0.003), d), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace silofill::continuum::pde
