@@ -128,6 +128,10 @@ int run_cli(int argc, const char* const* argv) {
   bench_continuum_cmd->add_option("--repeats", continuum_bench.repeats, "Runs per point (median wall time)")
       ->check(CLI::Range(1, 100));
   bench_continuum_cmd->add_flag("--quick", continuum_bench.quick, "A reduced grid (for tests)");
+  bench_continuum_cmd
+      ->add_option("--budget", continuum_bench.budget_seconds,
+                   "Seconds per point: a series stops growing N after the first point slower than this")
+      ->check(CLI::PositiveNumber);
 
   auto* version_cmd = app.add_subcommand("version", "Print the version, git commit and library versions");
   auto* schema_cmd = app.add_subcommand("scene-doc", "Print the scene-format reference (docs/scenes.md)");

@@ -241,6 +241,34 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   return r.steady ? kExitOk : kExitFailure;
 }
 
+namespace {
+
+// One series of the work-precision study: how the steady state is computed.
+struct BenchMethod {
+  pde::Method method;
+  pde::Integrator integrator;  // for newton: that of the coarse transient
+  std::string name;
+};
+
+// Pareto front over (wall, error): a point is on it when no other point is at least as fast and at least
+// as accurate, and strictly better in one. Only points with a finite error count.
+std::vector<double> pareto_flags(const std::vector<double>& wall, const std::vector<double>& err,
+                                 const std::vector<std::size_t>& members) {
+  std::vector<double> flag(wall.size(), 0.0);
+  for (std::size_t a : members) {
+    if (!std::isfinite(err[a]) || !std::isfinite(wall[a])) continue;
+    bool dominated = false;
+    for (std::size_t b : members)
+      if (b != a && std::isfinite(err[b]) && std::isfinite(wall[b]) && wall[b] <= wall[a] && err[b] <= err[a] &&
+          (wall[b] < wall[a] || err[b] < err[a]))
+        dominated = true;
+    flag[a] = dominated ? 0.0 : 1.0;
+  }
+  return flag;
+}
+
+}  // namespace
+
 int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& out, std::ostream& err) {
   std::optional<Scene> scene = load_selected_scene(options.scene, err);
   if (!scene) return kExitBadInput;
@@ -248,50 +276,83 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
   const std::vector<double> tols =
       options.quick ? std::vector<double>{1e-4, 1e-6} : std::vector<double>{1e-3, 1e-4, 1e-6, 1e-8, 1e-10};
   const std::vector<int> grids =
-      options.quick ? std::vector<int>{50, 100} : std::vector<int>{50, 100, 200, 400, 800};
-  const pde::Integrator integrators[] = {pde::Integrator::cvode_bdf, pde::Integrator::arkode_imex,
-                                         pde::Integrator::arkode_erk};
-  std::vector<double> c_N, c_tol, c_int, c_wall, c_rhs, c_jac, c_steps, c_err, c_steady, c_default;
-  std::vector<std::string> c_name;
-  for (pde::Integrator integ : integrators)
-    for (int N : grids)
-      for (double tol : tols) {
-        // Explicit advection is CFL-limited (dt ~ dx/v over ~1e5 steps of filling): only small grids.
-        if (integ != pde::Integrator::cvode_bdf && (N > 50 || tol < 1e-6)) continue;
-        Scene s = *scene;
-        s.pde.N = N;
-        s.pde.rtol = tol;
-        s.pde.integrator = integ;
-        s.pde.steady_tol = std::max(10 * tol, 1e-9);
-        std::vector<double> walls;
-        pde::RunResult r;
-        for (int k = 0; k < std::max(1, options.repeats); ++k) {
-          r = solve(s);
-          walls.push_back(r.wall_seconds);
-        }
-        std::sort(walls.begin(), walls.end());
-        const bool is_default = integ == scene->pde.integrator && N == scene->pde.N && tol == scene->pde.rtol;
-        c_name.push_back(std::string(pde::to_string(integ)));
-        c_N.push_back(N), c_tol.push_back(tol), c_int.push_back(static_cast<double>(integ));
-        c_wall.push_back(walls[walls.size() / 2]);
-        c_rhs.push_back(static_cast<double>(r.stats.rhs_evals + r.stats.rhs_evals_implicit));
-        c_jac.push_back(static_cast<double>(r.stats.jacobian_evals));
-        c_steps.push_back(static_cast<double>(r.stats.steps));
-        c_err.push_back(closed_form_error(s, r));
-        c_steady.push_back(r.steady ? 1 : 0);
-        c_default.push_back(is_default ? 1 : 0);
-        fmt::print(out, "  {} N={} rtol={:g}: {:.4f} s, error {:.3g}{}\n", c_name.back(), N, tol,
-                   c_wall.back(), c_err.back(), r.steady ? "" : " (not steady)");
+      options.quick ? std::vector<int>{50, 100} : std::vector<int>{50, 100, 200, 400, 800, 1600, 3200};
+  const std::vector<BenchMethod> methods = {
+      {pde::Method::transient, pde::Integrator::cvode_bdf, "cvode-bdf"},
+      {pde::Method::transient, pde::Integrator::arkode_imex, "arkode-imex"},
+      {pde::Method::transient, pde::Integrator::arkode_erk, "arkode-erk"},
+      {pde::Method::newton, pde::Integrator::cvode_bdf, "newton"}};
+  std::vector<double> c_N, c_tol, c_wall, c_rhs, c_jac, c_steps, c_err, c_steady, c_default;
+  std::vector<std::string> c_name, c_method;
+  // Runs one point and appends its row; false when it failed or was slower than the budget.
+  auto point = [&](const BenchMethod& m, int N, double tol) {
+    Scene s = *scene;
+    s.pde.method = m.method;
+    s.pde.N = N;
+    s.pde.rtol = tol;
+    s.pde.integrator = m.integrator;
+    s.pde.steady_tol = std::max(10 * tol, 1e-9);
+    std::vector<double> walls;
+    pde::RunResult r;
+    try {
+      for (int k = 0; k < std::max(1, options.repeats); ++k) {
+        r = solve(s);
+        walls.push_back(r.wall_seconds);
+        if (r.wall_seconds > options.budget_seconds) break;  // one run says enough
       }
+    } catch (const std::exception& e) {
+      fmt::print(out, "  {} N={} tol={:g}: failed: {}\n", m.name, N, tol, e.what());
+      return false;
+    }
+    std::sort(walls.begin(), walls.end());
+    const bool is_default = m.method == scene->pde.method && m.integrator == scene->pde.integrator &&
+                            N == scene->pde.N && tol == scene->pde.rtol;
+    c_name.push_back(m.name);
+    c_method.push_back(std::string(pde::to_string(m.method)));
+    c_N.push_back(N), c_tol.push_back(tol);
+    c_wall.push_back(walls[walls.size() / 2]);
+    c_rhs.push_back(static_cast<double>(r.stats.rhs_evals + r.stats.rhs_evals_implicit));
+    c_jac.push_back(static_cast<double>(r.stats.jacobian_evals));
+    c_steps.push_back(static_cast<double>(r.stats.steps));
+    c_err.push_back(closed_form_error(s, r));
+    c_steady.push_back(r.steady ? 1 : 0);
+    c_default.push_back(is_default ? 1 : 0);
+    fmt::print(out, "  {} N={} tol={:g}: {:.4f} s, error {:.3g}{}\n", m.name, N, tol, c_wall.back(), c_err.back(),
+               r.steady ? "" : " (not steady)");
+    return c_wall.back() <= options.budget_seconds;
+  };
+  for (const BenchMethod& m : methods)
+    for (double tol : tols)
+      for (int N : grids)
+        if (!point(m, N, tol)) break;  // finer grids would only be slower
+  // The scene's own setting is always measured, so that the plot can mark it.
+  if (std::find(c_default.begin(), c_default.end(), 1.0) == c_default.end()) {
+    const std::string name = scene->pde.method == pde::Method::newton
+                                 ? std::string("newton")
+                                 : std::string(pde::to_string(scene->pde.integrator));
+    point({scene->pde.method, scene->pde.integrator, name}, scene->pde.N, scene->pde.rtol);
+  }
+  // Fronts: among the transient integrations (the only way to get the approach to the steady state) and
+  // among every point.
+  std::vector<std::size_t> all(c_N.size()), transient;
+  for (std::size_t k = 0; k < c_N.size(); ++k) {
+    all[k] = k;
+    if (c_method[k] == "transient") transient.push_back(k);
+  }
+  const std::vector<double> front_transient = pareto_flags(c_wall, c_err, transient);
+  const std::vector<double> front_all = pareto_flags(c_wall, c_err, all);
+
   compare::ProfileTable t;
   t.comments = scene_header_lines(*scene, options.command_line);
-  t.comments.push_back(
-      fmt::format("work-precision: wall = median of {} runs from an empty silo to the steady "
-                  "state (steady_tol = max(10 rtol, 1e-9)); error = max relative error of R at the "
-                  "faces vs the closed form",
-                  options.repeats));
+  t.comments.push_back(fmt::format(
+      "work-precision: wall = median of {} runs (one when a run exceeded {:g} s) from an empty silo to the "
+      "steady state (steady_tol = max(10 tol, 1e-9)); tol is rtol for the transient, and for newton that of "
+      "its coarse transient; error = max relative error of R at the faces vs the closed form; a series "
+      "stops at the first N slower than the budget; pareto_transient / pareto_all: on the front of the "
+      "transient points / of all points",
+      options.repeats, options.budget_seconds));
   t.add_column("N", c_N);
-  t.add_column("rtol", c_tol);
+  t.add_column("tol", c_tol);
   t.add_column("wall_seconds", c_wall);
   t.add_column("rhs_evals", c_rhs);
   t.add_column("jacobian_evals", c_jac);
@@ -299,25 +360,42 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
   t.add_column("error", c_err);
   t.add_column("steady", c_steady);
   t.add_column("scene_default", c_default);
+  t.add_column("pareto_transient", front_transient);
+  t.add_column("pareto_all", front_all);
   t.add_text_column("integrator", c_name);
+  t.add_text_column("method", c_method);
   compare::write_csv(dir / "bench.csv", t);
+
   compare::Figure fig;
-  fig.title = "silofill bench continuum: work-precision";
+  fig.title = fmt::format("silofill bench continuum: work-precision ({})", scene->name);
   fig.columns = 1;
-  compare::Panel panel{"error vs wall time", "wall time (s)", "max relative error of R", {}};
+  fig.width = 1400;
+  compare::Panel panel{"error vs wall time (lines: one integrator and tolerance over N)", "wall time (s)",
+                       "max relative error of R vs the closed form", {}};
+  panel.log_x = panel.log_y = true;
+  panel.key = "outside right";
   for (std::size_t k = 0; k < c_N.size(); ++k) {
-    const std::string label = fmt::format("{} N={}", c_name[k], c_N[k]);
+    const std::string label = fmt::format("{} tol={:g}", c_name[k], c_tol[k]);
     auto it = std::find_if(panel.series.begin(), panel.series.end(),
                            [&](const compare::Series& s) { return s.label == label; });
-    if (it == panel.series.end())
-      it = panel.series.insert(panel.series.end(), {label, {}, {}, "linespoints"});
+    if (it == panel.series.end()) it = panel.series.insert(panel.series.end(), {label, {}, {}, "linespoints"});
     it->x.push_back(c_wall[k]);
     it->y.push_back(c_err[k]);
-    if (c_default[k] == 1)
-      panel.series.push_back({"scene default", {c_wall[k]}, {c_err[k]}, "points pt 7 ps 3"});
   }
+  compare::Series front{"Pareto front (all)", {}, {}, "points pt 6 ps 2.5 lc rgb 'black'"};
+  for (std::size_t k = 0; k < c_N.size(); ++k)
+    if (front_all[k] == 1) front.x.push_back(c_wall[k]), front.y.push_back(c_err[k]);
+  panel.series.push_back(front);
+  bool default_on_front = false;
+  for (std::size_t k = 0; k < c_N.size(); ++k)
+    if (c_default[k] == 1) {
+      panel.series.push_back({"scene default", {c_wall[k]}, {c_err[k]}, "points pt 7 ps 3 lc rgb 'red'"});
+      default_on_front = front_transient[k] == 1 || front_all[k] == 1;
+    }
   fig.panels.push_back(panel);
   compare::plot_png(dir / "bench.png", fig);
+  fmt::print(out, "  the scene default (N = {}, tol = {:g}) is {}on a Pareto front\n", scene->pde.N, scene->pde.rtol,
+             default_on_front ? "" : "NOT ");
   fmt::print(out, "  wrote {}\n  wrote {}\n", (dir / "bench.csv").string(), (dir / "bench.png").string());
   return kExitOk;
 }

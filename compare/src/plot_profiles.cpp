@@ -25,10 +25,12 @@ std::string quoted(const std::string& s) {
   return out + "'";
 }
 
-std::vector<std::pair<double, double>> finite_points(const Series& s) {
+std::vector<std::pair<double, double>> finite_points(const Series& s, const Panel& panel) {
   std::vector<std::pair<double, double>> points;
   for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
-    if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) points.emplace_back(s.x[i], s.y[i]);
+    if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!panel.log_x || s.x[i] > 0) &&
+        (!panel.log_y || s.y[i] > 0))
+      points.emplace_back(s.x[i], s.y[i]);
   return points;
 }
 
@@ -47,10 +49,13 @@ void plot_png(const std::filesystem::path& path, const Figure& figure) {
       for (const Panel& panel : figure.panels) {
         gp << "set title " << quoted(panel.title) << "\n";
         gp << "set xlabel " << quoted(panel.xlabel) << "\nset ylabel " << quoted(panel.ylabel) << "\n";
+        gp << (panel.log_x ? "set logscale x\n" : "unset logscale x\n");
+        gp << (panel.log_y ? "set logscale y\n" : "unset logscale y\n");
+        gp << "set key " << panel.key << "\n";
         std::vector<std::vector<std::pair<double, double>>> data;
         std::string plot = "plot ";
         for (std::size_t i = 0; i < panel.series.size(); ++i) {
-          data.push_back(finite_points(panel.series[i]));
+          data.push_back(finite_points(panel.series[i], panel));
           if (data.back().empty()) data.back().emplace_back(std::nan(""), std::nan(""));
           plot += fmt::format("{}'-' with {} title {}", i ? ", " : "", panel.series[i].style,
                               quoted(panel.series[i].label));

@@ -24,6 +24,7 @@ struct ContinuumBenchOptions {
   std::optional<std::filesystem::path> out_dir;  // default out/bench-continuum
   int repeats = 3;                               // wall time = median of this many runs
   bool quick = false;                            // a reduced grid of tolerances and N (for tests)
+  double budget_seconds = 20;  // a series (method, integrator, tolerance) stops at the first N slower than this
   std::string command_line;
 };
 int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& out, std::ostream& err);

@@ -17,6 +17,8 @@ struct Series {
 struct Panel {
   std::string title, xlabel, ylabel;
   std::vector<Series> series;
+  bool log_x = false, log_y = false;  // logarithmic axes (non-positive points are dropped)
+  std::string key = "top left";       // gnuplot key placement, e.g. "outside right"
 };
 
 struct Figure {
