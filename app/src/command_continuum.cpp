@@ -319,6 +319,7 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
     c_default.push_back(is_default ? 1 : 0);
     fmt::print(out, "  {} N={} tol={:g}: {:.4f} s, error {:.3g}{}\n", m.name, N, tol, c_wall.back(), c_err.back(),
                r.steady ? "" : " (not steady)");
+    out.flush();  // a long study shows its progress
     return c_wall.back() <= options.budget_seconds;
   };
   for (const BenchMethod& m : methods)

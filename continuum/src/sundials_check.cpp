@@ -9,25 +9,45 @@
 #include <memory>
 
 namespace silofill::continuum {
+namespace {
+
+// SUNDIALS 6.4's name functions answer "NONE" for a few flags of their own headers; these fill the gaps.
+struct FlagName {
+  int flag;
+  const char* name;
+};
+constexpr FlagName kCvodeGaps[] = {{-15, "CV_CONSTR_FAIL"}, {-28, "CV_VECTOROP_ERR"}};
+constexpr FlagName kArkodeGaps[] = {{-19, "ARK_CONSTR_FAIL"}};
+constexpr FlagName kKinsolGaps[] = {{-13, "KIN_SYSFUNC_FAIL"},     {-14, "KIN_FIRST_SYSFUNC_ERR"},
+                                    {-15, "KIN_REPTD_SYSFUNC_ERR"}, {-16, "KIN_VECTOROP_ERR"},
+                                    {-17, "KIN_CONTEXT_ERR"}};
+
+template <std::size_t n>
+std::string flag_name(char* from_library, int flag, const FlagName (&gaps)[n]) {
+  std::unique_ptr<char, decltype(&std::free)> owned(from_library, &std::free);  // SUNDIALS mallocs it
+  std::string name = owned ? owned.get() : "";
+  if (name.empty() || name == "NONE") {
+    name = "unknown flag";
+    for (const FlagName& g : gaps)
+      if (g.flag == flag) name = g.name;
+  }
+  return name + " (" + std::to_string(flag) + ")";
+}
+
+}  // namespace
+
+std::string cvode_flag_name(int flag) { return flag_name(CVodeGetReturnFlagName(flag), flag, kCvodeGaps); }
+std::string arkode_flag_name(int flag) { return flag_name(ARKStepGetReturnFlagName(flag), flag, kArkodeGaps); }
+std::string kinsol_flag_name(int flag) { return flag_name(KINGetReturnFlagName(flag), flag, kKinsolGaps); }
 
 void check_cvode(int flag, std::string_view function) {
   if (flag >= 0) return;
-  // SUNDIALS 6 returns a malloc'ed name that the caller frees.
-  std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
-  throw SundialsError(std::string(function) + " failed: " + (name ? name.get() : "unknown flag") + " (" +
-                      std::to_string(flag) + ")");
+  throw SundialsError(std::string(function) + " failed: " + cvode_flag_name(flag));
 }
 
 void check_arkode(int flag, std::string_view function) {
   if (flag >= 0) return;
-  std::unique_ptr<char, decltype(&std::free)> name(ARKStepGetReturnFlagName(flag), &std::free);
-  throw SundialsError(std::string(function) + " failed: " + (name ? name.get() : "unknown flag") + " (" +
-                      std::to_string(flag) + ")");
-}
-
-std::string kinsol_flag_name(int flag) {
-  std::unique_ptr<char, decltype(&std::free)> name(KINGetReturnFlagName(flag), &std::free);
-  return (name ? std::string(name.get()) : std::string("unknown flag")) + " (" + std::to_string(flag) + ")";
+  throw SundialsError(std::string(function) + " failed: " + arkode_flag_name(flag));
 }
 
 void check_kinsol(int flag, std::string_view function) {

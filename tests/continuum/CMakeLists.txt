@@ -5,3 +5,4 @@ silofill_add_test(rt_equation_test rt_equation_test.cpp LIBS silofill::continuum
 silofill_add_test(theory_profiles_test theory_profiles_test.cpp LIBS silofill::continuum)
 silofill_add_test(wright_omega_test wright_omega_test.cpp LIBS silofill::continuum Boost::headers)
 add_subdirectory(pde)
+silofill_add_test(sundials_check_test sundials_check_test.cpp LIBS silofill::continuum)

@@ -99,6 +99,11 @@ NewtonOutcome newton(const System& system, const PdeParams& d, std::vector<doubl
   void* k = mem.get();
   NewtonSystem ns{&system, y[static_cast<std::size_t>(p.h_index(0))]};
   check_kinsol(KINInit(k, residual, u.get()), "KINInit");
+  // A failure here is handled (the level falls back to the transient) and reported through the flag:
+  // KINSOL must not print it.
+  check_kinsol(KINSetErrHandlerFn(
+                   k, [](int, const char*, const char*, char*, void*) {}, nullptr),
+               "KINSetErrHandlerFn");
   check_kinsol(KINSetUserData(k, &ns), "KINSetUserData");
   check_kinsol(KINSetLinearSolver(k, LS.get(), A.get()), "KINSetLinearSolver");
   check_kinsol(KINSetJacFn(k, newton_jacobian), "KINSetJacFn");
@@ -181,6 +186,7 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
                    std::string(to_string(params.integrator)) + " transient";
   std::vector<double> y;
   Problem previous;
+  bool started = false;  // a transient has reached Newton's basin on some grid
   for (std::size_t level = 0; level < grids.size(); ++level) {
     const auto level_start = Clock::now();
     PdeParams d = params;
@@ -188,11 +194,22 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
     if (params.grid == Grid::geometric) d.dx_wall = params.dx_wall * params.N / d.N;
     SteadyLevel rec;
     rec.N = d.N;
-    if (level == 0) {
-      // From an empty silo, in time, until Newton can take over.
+    if (!started) {
+      // From an empty silo, in time, until Newton can take over. A grid too coarse for the integrator
+      // (a geometric grid of few cells has huge outer cells) hands the start to the next finer one.
       d.steady_tol = std::max(params.steady_tol, kCoarseSteadyTol);
       d.rtol = std::max(params.rtol, kCoarseRtol);
-      RunResult coarse = run(theory, d);
+      RunResult coarse;
+      try {
+        coarse = run(theory, d);
+      } catch (const SundialsError& e) {
+        if (level + 1 == grids.size()) throw;
+        rec.how = std::string("transient failed, start handed to the next grid (") + e.what() + ")";
+        rec.seconds = seconds_since(level_start);
+        out.levels.push_back(rec);
+        continue;
+      }
+      started = true;
       r.samples = coarse.samples;
       r.finite = coarse.finite;
       r.R_min = coarse.R_min;
@@ -214,7 +231,7 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
     r.stats.rhs_evals += nw.func_evals;
     r.stats.jacobian_evals += nw.jac_evals;
     rec.newton_iters = nw.iters;
-    if (level > 0) rec.how = "newton";
+    if (rec.how.empty()) rec.how = "newton";
     restore_mass(r.problem, y);
     if (!nw.converged) {
       // Newton could not finish this grid: integrate it in time from the interpolated state instead.

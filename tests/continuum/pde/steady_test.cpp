@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "silofill/continuum/mixture.hpp"
 #include "silofill/continuum/monodisperse.hpp"
@@ -113,6 +114,48 @@ TEST(PdeSteady, GeometricGridSequencesWithScaledWallCell) {
   ASSERT_TRUE(s.run.steady);
   EXPECT_NEAR(s.run.problem.dx[0], 1e-2, 1e-12);
   EXPECT_LT(max_rel_R_error(profiles(s.run.problem, s.run.y), t), 1e-9);
+}
+
+// The wall cell (exchange.cpp's [CHOICE]): whatever reaches it deposits at v0 R_0 / dx_0, so in the steady
+// state, where it rises at Q/L like every cell, R_0 = Q x_{1/2} / (v0 L): the flux through its face over v0,
+// for every exchange model, velocity law, diffusion and grid. Newton's residual (1e-12) is the error.
+TEST(PdeSteady, WallCellHoldsTheFluxThroughItsFace) {
+  struct Case {
+    const char* name;
+    TheoryParams t;
+    PdeParams d;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"thin", mono_silo(), {}});
+  cases.push_back({"thin lambda = 2", mono_silo(2.0), {}});
+  TheoryParams thick = mono_silo();
+  thick.flow = FlowModel::thick;
+  thick.theta_n = thick.theta_rep;
+  cases.push_back({"thick", thick, {}});
+  PdeParams diffusive;
+  diffusive.D = 0.5;
+  cases.push_back({"diffusion", mono_silo(), diffusive});
+  PdeParams geometric;
+  geometric.grid = Grid::geometric;
+  geometric.dx_wall = 0.01;
+  cases.push_back({"geometric", mono_silo(), geometric});
+  TheoryParams mix = mono_silo();
+  mix.gamma = 0.003;
+  mix.mixture = MixtureParams{0.15, 0.15, mix.theta_rep, mix.theta_rep - 0.15, std::nullopt};
+  PdeParams closure_a;
+  closure_a.R_c = 1e-4;
+  cases.push_back({"closure A", mix, closure_a});
+  for (Case& c : cases) {
+    c.d.N = 100;
+    c.d.steady_tol = 1e-11;
+    std::printf("wall cell: %s\n", c.name);
+    const SteadyResult s = solve_steady(c.t, c.d);
+    ASSERT_TRUE(s.run.steady) << c.name;
+    const Problem& p = s.run.problem;
+    double R0 = 0;
+    for (int k = 0; k < p.species; ++k) R0 += s.run.y[static_cast<std::size_t>(p.R_index(0, k))];
+    EXPECT_NEAR(R0 / (p.Q * p.xf[1] / (p.v0 * p.L)), 1.0, 1e-9) << c.name;
+  }
 }
 
 TEST(PdeSteady, NonConservativeFormIsRefusedWithTheKey) {

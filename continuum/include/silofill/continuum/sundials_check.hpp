@@ -27,6 +27,9 @@ void check_arkode(int flag, std::string_view function);
 // The same for KINSOL, and the name of a KINSOL flag (for a failure that is handled, not thrown).
 void check_kinsol(int flag, std::string_view function);
 std::string kinsol_flag_name(int flag);
+// Names of CVODE and ARKODE flags, e.g. "CV_CONSTR_FAIL (-15)" (including those SUNDIALS 6.4 calls NONE).
+std::string cvode_flag_name(int flag);
+std::string arkode_flag_name(int flag);
 // Throws SundialsError when a constructor returned null.
 void check_allocation(const void* pointer, std::string_view function);
 

@@ -9,8 +9,9 @@
 // assumed: the result is steady only when the full right-hand side meets the same criterion as a run,
 // max |dh/dt - Q/L| and max |dR/dt| <= steady_tol Q/L.
 //
-// A level where Newton fails (line search stalls, iteration limit) falls back to the time integration on
-// that grid from the interpolated state; the level record says so. Only the conservative forms have a
+// A level where Newton fails (line search stalls, iteration limit, a singular Jacobian) falls back to the
+// time integration on that grid from the interpolated state; a coarsest grid whose transient fails hands
+// the start to the next finer grid. The level records say which happened. Only the conservative forms have a
 // co-moving fixed point (the non-conservative form loses mass, so the rise is not Q/L): those scenes get
 // std::invalid_argument naming continuum.method.
 #pragma once
@@ -26,7 +27,8 @@ inline constexpr int kMinSequencingCells = 25;
 
 struct SteadyLevel {
   int N = 0;
-  std::string how;        // "transient" (the coarsest start), "newton", or "transient-fallback"
+  std::string how;        // "transient" (the start), "newton", "transient-fallback (...)", or "transient
+                          // failed, ..." (a grid too coarse to integrate: the next grid starts)
   long newton_iters = 0;  // KINSOL nonlinear iterations on this level
   long steps = 0;         // time steps on this level (transient only)
   double residual = 0;    // max(rise, roll residual) at the end of the level
