@@ -1,0 +1,65 @@
+// `silofill continuum` and `silofill bench continuum` as a user runs them: outputs, the summary's keys,
+// the Newton method, the matrix closure's stratigraphy, and errors.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "run_silofill.hpp"
+
+namespace {
+
+using silofill::testing::read_file;
+using silofill::testing::run_silofill;
+using silofill::testing::scratch_dir;
+
+const std::string kSource = SILOFILL_SOURCE_DIR;
+const std::string kMono = kSource + "/data/scenes/continuum-mono.toml";
+
+TEST(ContinuumCli, NewtonWritesTheProfilesAndALevelRecord) {
+  const auto dir = scratch_dir("continuum-newton");
+  const auto r = run_silofill("continuum " + kMono + " --set continuum.method=newton --no-plot --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = nlohmann::json::parse(read_file(dir / "summary.json"));
+  EXPECT_TRUE(s["steady"].get<bool>());
+  EXPECT_EQ(s["parameters"]["continuum.method"], "newton");
+  ASSERT_TRUE(s.contains("newton_levels"));
+  EXPECT_EQ(s["newton_levels"].back()["N"], 400);
+  EXPECT_LT(s["closed_form_R_max_rel_err"].get<double>(), 1e-9);
+  EXPECT_LT(s["conservation_rel_err"].get<double>(), 1e-12);
+  const std::string csv = read_file(dir / "profiles.csv");
+  EXPECT_NE(csv.find("\nx,h,theta,R,v\n"), std::string::npos);
+}
+
+TEST(ContinuumCli, MatrixClosureWritesTheStratigraphy) {
+  const auto dir = scratch_dir("continuum-matrix");
+  // A short matrix run: 50 cells, to t = 2e4 (the pile reaches the far wall; not yet steady, exit 1).
+  const auto r = run_silofill("continuum " + kSource +
+                              "/data/scenes/continuum-matrix.toml --set continuum.N=50 --set continuum.t_max=2e4 "
+                              "--no-plot --out " +
+                              dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.err;  // not steady by t_max: said, and the outputs are still written
+  const auto s = nlohmann::json::parse(read_file(dir / "summary.json"));
+  EXPECT_FALSE(s["steady"].get<bool>());
+  EXPECT_LT(s["species_balance_rel_err"].get<double>(), 1e-10);
+  const std::string strata = read_file(dir / "stratigraphy.csv");
+  EXPECT_NE(strata.find("\nx,z_bottom,z_top,phi_up\n"), std::string::npos);
+}
+
+TEST(ContinuumCli, NewtonRefusesTheNonConservativeFormWithTheKey) {
+  const auto dir = scratch_dir("continuum-newton-nc");
+  const auto r = run_silofill("continuum " + kMono +
+                              " --set continuum.method=newton --set continuum.advection=nonconservative --out " +
+                              dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("continuum.method"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+}
+
+TEST(ContinuumCli, UnknownMethodIsABadValue) {
+  const auto r = run_silofill("continuum " + kMono + " --set continuum.method=fast");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("continuum.method"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"transient\", \"newton\""), std::string::npos) << r.err;
+}
+
+}  // namespace
