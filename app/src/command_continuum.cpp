@@ -72,6 +72,31 @@ double closed_form_error(const Scene& scene, const pde::RunResult& r) {
   return e;
 }
 
+// The error of the profiles as functions of x, where the lattice is compared: the PDE profiles (given at
+// the points where the scheme's values live) interpolated linearly to x_j = 0.05 L + 1/3 + j < L (the outer
+// region; 1/3 so that no x_j is ever a grid point of N = 50 * 2^k), against the closed form: max of
+// |R/R_exact - 1| and |theta - theta_exact| / theta_rep. Unlike the error at the faces (exact for the
+// upwind scheme up to the solver, physics.md §3 case 18) it falls with N, as dx^2 theta'', so the
+// work-precision study shows what resolution costs. NaN without a closed form.
+double profile_error(const Scene& scene, const pde::RunResult& r) {
+  if (std::isnan(closed_form_error(scene, r))) return std::nan("");
+  const continuum::TheoryParams& t = scene.theory;
+  const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
+  double e = 0;
+  std::size_t k = 1;
+  for (double x = 0.05 * t.L + 1.0 / 3.0; x < t.L; x += 1.0) {
+    while (k + 1 < pr.x.size() && pr.x[k] < x) ++k;
+    if (x < pr.x[k - 1] || x > pr.x[k]) continue;  // beyond the last point: the pouring wall's cell
+    const double w = (x - pr.x[k - 1]) / (pr.x[k] - pr.x[k - 1]);
+    const double R = (1 - w) * pr.R[k - 1] + w * pr.R[k];
+    const double theta = (1 - w) * pr.theta[k - 1] + w * pr.theta[k];
+    const double R_exact = continuum::conservative_R(x, t.Q, t.v0, t.L, t.lambda, t.gamma);
+    const double theta_exact = continuum::conservative_theta(x, t.theta_rep, t.v0, t.lambda, t.gamma);
+    e = std::max({e, std::abs(R / R_exact - 1), std::abs(theta - theta_exact) / t.theta_rep});
+  }
+  return e;
+}
+
 // The scene's method: the transient from an empty silo, or the grid-sequenced Newton solve (levels then
 // records how each grid was solved).
 pde::RunResult solve(const Scene& scene, pde::SteadyResult* newton = nullptr) {
@@ -282,7 +307,7 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
       {pde::Method::transient, pde::Integrator::arkode_imex, "arkode-imex"},
       {pde::Method::transient, pde::Integrator::arkode_erk, "arkode-erk"},
       {pde::Method::newton, pde::Integrator::cvode_bdf, "newton"}};
-  std::vector<double> c_N, c_tol, c_wall, c_rhs, c_jac, c_steps, c_err, c_steady, c_default;
+  std::vector<double> c_N, c_tol, c_wall, c_rhs, c_jac, c_steps, c_err, c_face_err, c_steady, c_default;
   std::vector<std::string> c_name, c_method;
   // Runs one point and appends its row; false when it failed or was slower than the budget.
   auto point = [&](const BenchMethod& m, int N, double tol) {
@@ -314,7 +339,8 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
     c_rhs.push_back(static_cast<double>(r.stats.rhs_evals + r.stats.rhs_evals_implicit));
     c_jac.push_back(static_cast<double>(r.stats.jacobian_evals));
     c_steps.push_back(static_cast<double>(r.stats.steps));
-    c_err.push_back(closed_form_error(s, r));
+    c_err.push_back(profile_error(s, r));
+    c_face_err.push_back(closed_form_error(s, r));
     c_steady.push_back(r.steady ? 1 : 0);
     c_default.push_back(is_default ? 1 : 0);
     fmt::print(out, "  {} N={} tol={:g}: {:.4f} s, error {:.3g}{}\n", m.name, N, tol, c_wall.back(), c_err.back(),
@@ -348,7 +374,9 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
   t.comments.push_back(fmt::format(
       "work-precision: wall = median of {} runs (one when a run exceeded {:g} s) from an empty silo to the "
       "steady state (steady_tol = max(10 tol, 1e-9)); tol is rtol for the transient, and for newton that of "
-      "its coarse transient; error = max relative error of R at the faces vs the closed form; a series "
+      "its coarse transient; error = the profile error (profiles interpolated linearly to x = 0.05 L + 1/3 "
+      "+ j, vs the closed form: max of |R/R_exact - 1| and |theta - theta_exact|/theta_rep); "
+      "face_error = max |R/R_exact - 1| at the faces (exact for upwind up to the solver); a series "
       "stops at the first N slower than the budget; pareto_transient / pareto_all: on the front of the "
       "transient points / of all points",
       options.repeats, options.budget_seconds));
@@ -359,6 +387,7 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
   t.add_column("jacobian_evals", c_jac);
   t.add_column("steps", c_steps);
   t.add_column("error", c_err);
+  t.add_column("face_error", c_face_err);
   t.add_column("steady", c_steady);
   t.add_column("scene_default", c_default);
   t.add_column("pareto_transient", front_transient);
@@ -372,7 +401,7 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
   fig.columns = 1;
   fig.width = 1400;
   compare::Panel panel{"error vs wall time (lines: one integrator and tolerance over N)", "wall time (s)",
-                       "max relative error of R vs the closed form", {}};
+                       "profile error vs the closed form (R, theta for x >= 0.05 L)", {}};
   panel.log_x = panel.log_y = true;
   panel.key = "outside right";
   for (std::size_t k = 0; k < c_N.size(); ++k) {
