@@ -1,6 +1,7 @@
 #include "silofill/continuum/pde/profiles.hpp"
 
 #include <array>
+#include <cmath>
 
 #include "silofill/continuum/pde/cell_angle.hpp"
 #include "silofill/continuum/pde/terms.hpp"
@@ -36,8 +37,10 @@ PdeProfiles profiles(const Problem& p, const std::vector<double>& y) {
       out.R_up.push_back(y[static_cast<std::size_t>(p.R_index(i, 0))]);
       out.R_dn.push_back(y[static_cast<std::size_t>(p.R_index(i, 1))]);
       const double g_up = rates[iz * 2], g_dn = rates[iz * 2 + 1];
-      out.phi_up.push_back(g_up / (g_up + g_dn));
-      out.phi_dn.push_back(g_dn / (g_up + g_dn));
+      // physics.md §3 case 11: where (almost) nothing deposits the composition is 0/0: NaN, not noise.
+      const bool defined = std::abs(g_up + g_dn) > kDepositFloor * p.Q / p.L;
+      out.phi_up.push_back(defined ? g_up / (g_up + g_dn) : std::nan(""));
+      out.phi_dn.push_back(defined ? g_dn / (g_up + g_dn) : std::nan(""));
     }
   }
   return out;

@@ -87,5 +87,35 @@ TEST(PdeMixture, ClosureBGivesExponentialProfile) {
   }
 }
 
+// Hard case 11: ahead of the toe nothing deposits, so the deposit composition Gamma_s / sum Gamma is 0/0;
+// the profiles say NaN there instead of dividing round-off, and a finite composition in [0, 1] where the
+// pile is forming.
+TEST(PdeMixture, DepositCompositionIsUndefinedWhereNothingDeposits) {
+  const TheoryParams t = mixture_silo(0.003);
+  PdeParams d;
+  d.N = 100;
+  d.closure = Closure::A;
+  d.R_c = 1e-4;
+  RunOptions o;
+  o.t_end = 60.0;  // the toe has rolled ~54 of the 200
+  o.stop_when_steady = false;
+  const RunResult r = run(t, d, o);
+  const PdeProfiles pr = profiles(r.problem, r.y);
+  int undefined = 0, defined = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < 100.0) {
+      EXPECT_TRUE(std::isnan(pr.phi_up[k])) << pr.x[k];
+      ++undefined;
+    } else if (pr.x[k] > 190.0) {
+      EXPECT_GE(pr.phi_up[k], 0.0) << pr.x[k];
+      EXPECT_LE(pr.phi_up[k], 1.0) << pr.x[k];
+      EXPECT_NEAR(pr.phi_up[k] + pr.phi_dn[k], 1.0, 1e-12);
+      ++defined;
+    }
+  }
+  EXPECT_GT(undefined, 0);
+  EXPECT_GT(defined, 0);
+}
+
 }  // namespace
 }  // namespace silofill::continuum::pde

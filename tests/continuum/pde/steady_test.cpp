@@ -103,6 +103,34 @@ TEST(PdeSteady, NewtonClosureAPowerLaw) {
   }
 }
 
+// Hard case 13: r = 3, so r f > 1 near the pouring wall (f(L) = Q_up/Q = 1/2) and closure A erodes dn
+// there: Phi_dn = (1 - r f)(1 - f) < 0 for f > 1/3 (Eqs. 6-7). The PDE stays stable and reproduces it, the
+// sign included.
+TEST(PdeSteady, ClosureAWithRAboveOneErodesDnNearThePouringWall) {
+  TheoryParams t;
+  t.gamma = 0.03;  // r = gamma psi L / Q = 0.03 * 0.15 * 200 / 0.3 = 3
+  t.mixture = MixtureParams{0.15, 0.15, 57.0 * M_PI / 180.0, 57.0 * M_PI / 180.0 - 0.15, std::nullopt};
+  t.Q = 0.3;
+  PdeParams d;
+  d.N = 400;
+  d.closure = Closure::A;
+  d.R_c = 1e-4;
+  d.steady_tol = 1e-9;
+  const SteadyResult s = solve_steady(t, d);
+  ASSERT_TRUE(s.run.steady);
+  const PdeProfiles pr = profiles(s.run.problem, s.run.y);
+  const double r = closure_a_exponent(t.gamma, 0.15, t.L, t.Q);
+  ASSERT_NEAR(r, 3.0, 1e-12);
+  bool negative = false;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < 10.0) continue;
+    const MixtureFractions m = mixture_fractions(pr.x[k], t.L, 0.15, 0.15, r);
+    EXPECT_NEAR(pr.phi_dn[k], m.phi_dn, 0.02) << pr.x[k];  // as for r = 0.3 (mixture_run_test.cpp)
+    if (pr.phi_dn[k] < -0.05) negative = true;
+  }
+  EXPECT_TRUE(negative);  // Phi_dn(L) = (1 - 3/2)/2 = -0.25
+}
+
 TEST(PdeSteady, GeometricGridSequencesWithScaledWallCell) {
   const TheoryParams t = mono_silo();
   PdeParams d;

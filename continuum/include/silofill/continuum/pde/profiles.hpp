@@ -12,6 +12,10 @@
 
 namespace silofill::continuum::pde {
 
+// phi = Gamma_s / sum Gamma is reported only where |sum Gamma| > kDepositFloor Q/L; elsewhere (ahead of
+// the toe, or where deposition and erosion balance) it is NaN: the composition of nothing is undefined.
+inline constexpr double kDepositFloor = 1e-9;
+
 struct PdeProfiles {
   std::string located;  // "faces" or "centres"
   std::vector<double> x, h, theta, R, v;
