@@ -131,6 +131,31 @@ TEST(PdeSteady, ClosureAWithRAboveOneErodesDnNearThePouringWall) {
   EXPECT_TRUE(negative);  // Phi_dn(L) = (1 - 3/2)/2 = -0.25
 }
 
+// Hard case 9: with theory.slope = tan the exchange sees theta = arctan(dh/dx). The angle profile is the
+// same closed form (the theory is written in theta), so the heights differ: dh/dx = tan(theta), 1.54 rather
+// than 0.995 at theta_rep = 57 deg. Both at the faces, to Newton's precision.
+TEST(PdeSteady, TangentSlopeGivesTheSameAngleAndSteeperHeights) {
+  TheoryParams t = mono_silo();
+  t.slope = SlopeModel::tangent;
+  PdeParams d;
+  d.N = 200;
+  d.steady_tol = 1e-11;
+  const SteadyResult s = solve_steady(t, d);
+  ASSERT_TRUE(s.run.steady);
+  const Problem& p = s.run.problem;
+  const PdeProfiles pr = profiles(p, s.run.y);
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < 1.0) continue;
+    const double exact = thin_flow_theta(pr.x[k], t.theta_rep, t.v0, t.gamma);
+    EXPECT_NEAR(pr.theta[k], exact, 1e-9) << pr.x[k];
+    const int i = static_cast<int>(k) + 1;  // profile row k is the face x_{i-1/2} of cell i
+    const double slope = (s.run.y[static_cast<std::size_t>(p.h_index(i))] -
+                          s.run.y[static_cast<std::size_t>(p.h_index(i - 1))]) /
+                         (p.xc[static_cast<std::size_t>(i)] - p.xc[static_cast<std::size_t>(i) - 1]);
+    EXPECT_NEAR(slope, std::tan(exact), 1e-8 * (1 + std::abs(std::tan(exact)))) << pr.x[k];
+  }
+}
+
 TEST(PdeSteady, GeometricGridSequencesWithScaledWallCell) {
   const TheoryParams t = mono_silo();
   PdeParams d;
