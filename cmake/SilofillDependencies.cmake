@@ -50,3 +50,13 @@ find_library(QUADMATH_LIBRARY NAMES quadmath libquadmath.so.0 libquadmath.so
 if(NOT QUADMATH_LIBRARY)
   message(FATAL_ERROR "silofill needs libquadmath (part of GCC). Install the Debian package: apt-get install build-essential")
 endif()
+# GCC finds quadmath.h by itself; clang (the fuzz preset) gets GCC's copy alone in a directory of its own
+# (GCC's whole include directory would replace clang's intrinsics headers).
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  find_file(QUADMATH_HEADER quadmath.h HINTS /usr/lib/gcc/x86_64-linux-gnu/12/include)
+  if(NOT QUADMATH_HEADER)
+    message(FATAL_ERROR "silofill needs quadmath.h (part of GCC 12). Install the Debian package: apt-get install gcc-12")
+  endif()
+  set(QUADMATH_INCLUDE_DIR "${CMAKE_BINARY_DIR}/quadmath-include")
+  file(COPY "${QUADMATH_HEADER}" DESTINATION "${QUADMATH_INCLUDE_DIR}")
+endif()

@@ -16,4 +16,7 @@ target_include_directories(silofill_continuum PUBLIC include)
 target_link_libraries(silofill_continuum
   PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared GSL::gsl
   PRIVATE silofill_warnings Boost::headers ${QUADMATH_LIBRARY})
+if(QUADMATH_INCLUDE_DIR)
+  target_include_directories(silofill_continuum SYSTEM PRIVATE "${QUADMATH_INCLUDE_DIR}")
+endif()
 add_subdirectory(pde)

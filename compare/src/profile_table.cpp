@@ -65,9 +65,16 @@ void write_csv(const std::filesystem::path& path, const ProfileTable& table) {
 }
 
 ProfileTable read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot read");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_csv(text.str(), path.string());
+}
+
+ProfileTable parse_csv(std::string_view text, std::string_view source) {
   ProfileTable table;
+  std::istringstream in{std::string(text)};
   std::string line;
   int line_number = 0;
   bool have_header = false;
@@ -81,13 +88,14 @@ ProfileTable read_csv(const std::filesystem::path& path) {
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
     if (!have_header) {
+      if (cells.empty()) throw std::runtime_error(fmt::format("{}:{}: empty header line", source, line_number));
       table.columns = cells;
       table.numeric.assign(cells.size(), {});
       have_header = true;
       continue;
     }
     if (cells.size() != table.columns.size())
-      throw std::runtime_error(fmt::format("{}:{}: expected {} columns, got {}", path.string(), line_number,
+      throw std::runtime_error(fmt::format("{}:{}: expected {} columns, got {}", source, line_number,
                                            table.columns.size(), cells.size()));
     for (std::size_t c = 0; c < cells.size(); ++c) {
       double v = std::nan("");
@@ -98,7 +106,7 @@ ProfileTable read_csv(const std::filesystem::path& path) {
       table.numeric[c].push_back(v);
     }
   }
-  if (!have_header) throw std::runtime_error(path.string() + ": no header line");
+  if (!have_header) throw std::runtime_error(std::string(source) + ": no header line");
   return table;
 }
 

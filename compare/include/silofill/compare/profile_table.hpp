@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -28,5 +29,7 @@ void write_csv(const std::filesystem::path& path, const ProfileTable& table);  /
 // Reads back a CSV written by write_csv (comments skipped, numeric columns only parsed as doubles;
 // `nan` accepted). Throws std::runtime_error naming the line on malformed input.
 ProfileTable read_csv(const std::filesystem::path& path);
+// The same from text; source names it in the messages ("FILE:LINE: ..."). Throws std::runtime_error.
+ProfileTable parse_csv(std::string_view text, std::string_view source);
 
 }  // namespace silofill::compare

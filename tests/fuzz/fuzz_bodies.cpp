@@ -1,0 +1,61 @@
+#include "fuzz_bodies.hpp"
+
+#include <exception>
+#include <stdexcept>
+#include <vector>
+
+#include "silofill/app/scene.hpp"
+#include "silofill/compare/profile_table.hpp"
+
+namespace silofill::fuzz {
+
+std::string scene_loader(std::string_view data) {
+  const std::size_t nul = data.find('\0');
+  const std::string_view text = data.substr(0, nul);
+  std::vector<std::string> overrides;
+  if (nul != std::string_view::npos) {
+    std::string_view rest = data.substr(nul + 1);
+    while (!rest.empty()) {
+      const std::size_t eol = rest.find('\n');
+      overrides.emplace_back(rest.substr(0, eol));
+      if (eol == std::string_view::npos) break;
+      rest.remove_prefix(eol + 1);
+    }
+  }
+  try {
+    const app::LoadResult r = app::load_scene_text(text, "fuzz.toml", overrides);
+    if (r.scene.has_value() == !r.problems.empty()) return "a scene and problems together, or neither";
+    for (const app::Diagnostic& d : r.problems) {
+      if (d.message.empty()) return "a diagnostic without a message";
+      if (d.line < 1 || d.column < 1) return "a diagnostic without a position: " + d.format();
+      if (d.file.empty()) return "a diagnostic without a file: " + d.format();
+    }
+    if (r.scene) {
+      // Every resolved parameter has a key (a text value such as scene.description may be empty).
+      for (const auto& [key, value] : app::resolved_parameters(*r.scene))
+        if (key.empty()) return "a resolved parameter without a key";
+    }
+  } catch (const std::exception& e) {
+    return std::string("an exception escaped the loader: ") + e.what();
+  } catch (...) {
+    return "a non-standard exception escaped the loader";
+  }
+  return {};
+}
+
+std::string csv_reader(std::string_view data) {
+  try {
+    const compare::ProfileTable t = compare::parse_csv(data, "fuzz.csv");
+    if (t.numeric.size() != t.columns.size()) return "columns and data disagree";
+    for (const auto& column : t.numeric)
+      if (column.size() != t.numeric.front().size()) return "columns of different lengths";
+  } catch (const std::runtime_error& e) {
+    if (std::string_view(e.what()).rfind("fuzz.csv", 0) != 0)
+      return std::string("an error that does not name the file: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("an unexpected exception: ") + e.what();
+  }
+  return {};
+}
+
+}  // namespace silofill::fuzz

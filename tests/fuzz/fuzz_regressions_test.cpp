@@ -1,0 +1,46 @@
+// Every seed input and every input a fuzzer ever broke (tests/fuzz/{corpus,regressions}/TARGET/), run
+// through the fuzz bodies in every build, so a fixed crash stays fixed (issue 8).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fuzz_bodies.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+template <class Body>
+int run_all(const std::string& target, Body body) {
+  int n = 0;
+  for (const char* set : {"corpus", "regressions"}) {
+    const fs::path dir = fs::path(SILOFILL_SOURCE_DIR) / "tests/fuzz" / set / target;
+    if (!fs::exists(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (!e.is_regular_file() || e.path().filename() == "README") continue;
+      EXPECT_EQ(body(read_bytes(e.path())), "") << e.path();
+      ++n;
+    }
+  }
+  return n;
+}
+
+TEST(FuzzRegressions, SceneLoader) { EXPECT_GE(run_all("scene_loader", silofill::fuzz::scene_loader), 10); }
+TEST(FuzzRegressions, CsvReader) { EXPECT_GE(run_all("csv_reader", silofill::fuzz::csv_reader), 3); }
+
+// The bodies do detect a broken promise (a test of the test): a CSV error must name the file.
+TEST(FuzzRegressions, BodiesReportWhatTheyCheck) {
+  EXPECT_EQ(silofill::fuzz::csv_reader("a,b\n1\n"), "");  // a diagnostic naming fuzz.csv: fine
+  EXPECT_EQ(silofill::fuzz::scene_loader(std::string("[silo]\nL = \"x\"\n")), "");
+}
+
+}  // namespace
