@@ -15,5 +15,6 @@ add_subdirectory(continuum)
 add_subdirectory(compare)
 add_subdirectory(app)
 add_subdirectory(cli)
+add_subdirectory(fuzz)
 
 add_test(NAME layout_dependencies COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/check-layout")
