@@ -2,15 +2,23 @@
 // cost of each switchable effect (the same scene with and without it), and the cost of one member for
 // L = 100, 200, 400, 800 at a fixed height-to-width ratio (particles = 2.5 L^2, the ratio of mono.toml).
 //
+// Two species: one member of data/scenes/mixture-B.toml, and what the species bookkeeping costs — the same
+// scene run by the one-species instantiation and as two species of equal friction, whose histories are
+// identical particle for particle (tests/lattice/species_test.cpp), with and without the observables.
+//
 //   build/release/bench/lattice_bench --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
+#include "silofill/lattice/observables.hpp"
 #include "silofill/lattice/silo.hpp"
 
 namespace {
 
 using silofill::lattice::LatticeParams;
 using silofill::lattice::Silo;
+
+// The mu pair of data/scenes/mixture-B.toml (docs/calibration.md).
+constexpr double kMuUpB = 0.25, kMuDnB = 0.073;
 
 LatticeParams mono(int columns) {
   LatticeParams p;  // the calibrated defaults, as in data/scenes/mono.toml
@@ -81,6 +89,42 @@ void BM_FrictionCode(benchmark::State& s) {
   fill(s, p);
 }
 BENCHMARK(BM_FrictionCode)->ArgName("compiled")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+LatticeParams two_species(LatticeParams p, double mu_up, double mu_dn) {
+  p.two_species = true;
+  p.Q_up = p.Q_dn = 0.5 * p.Q;
+  p.mu_up = mu_up;
+  p.mu_dn = mu_dn;
+  return p;
+}
+
+// One member of mixture-B.toml (L = 200, Q_up = Q_dn = 0.15, 1e5 particles): the engine alone (0), and as
+// `silofill lattice` runs it, with the observables recorded every step (1).
+void BM_MixtureBMember(benchmark::State& s) {
+  const LatticeParams p = two_species(mono(200), kMuUpB, kMuDnB);
+  if (s.range(0) == 0) return fill(s, p);
+  for (auto _ : s) benchmark::DoNotOptimize(silofill::lattice::run_member(p, 0).R.data());
+  s.counters["particles"] = static_cast<double>(p.particles);
+}
+BENCHMARK(BM_MixtureBMember)->ArgName("observables")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The price of species bookkeeping: mono.toml's scene (1e5 particles) by the one-species instantiation
+// (species 1) and as two species of equal friction (species 2) — the same history, so the difference is the
+// code alone; engine only (observables 0) and with the observables (1).
+void BM_SpeciesCode(benchmark::State& s) {
+  LatticeParams p = mono(200);
+  if (s.range(0) == 2) p = two_species(p, p.mu, p.mu);
+  if (s.range(1) == 0) return fill(s, p);
+  for (auto _ : s) benchmark::DoNotOptimize(silofill::lattice::run_member(p, 0).R.data());
+  s.counters["particles"] = static_cast<double>(p.particles);
+}
+BENCHMARK(BM_SpeciesCode)
+    ->ArgNames({"species", "observables"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

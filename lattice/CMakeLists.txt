@@ -11,7 +11,9 @@ add_library(silofill_lattice
   src/connectivity.cpp
   src/streaming.cpp
   src/observables.cpp
+  src/snapshot.cpp
   src/ensemble.cpp
+  src/species_profiles.cpp
 )
 add_library(silofill::lattice ALIAS silofill_lattice)
 target_include_directories(silofill_lattice PUBLIC include)

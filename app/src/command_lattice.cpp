@@ -4,11 +4,14 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <thread>
+#include <utility>
 
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
@@ -19,6 +22,7 @@
 #include "silofill/compare/profile_table.hpp"
 #include "silofill/compare/snapshot_image.hpp"
 #include "silofill/lattice/ensemble.hpp"
+#include "silofill/lattice/geometry.hpp"
 
 namespace silofill::app {
 namespace {
@@ -57,6 +61,31 @@ compare::ProfileTable profiles_table(const Scene& scene, const lattice::Ensemble
   t.add_column("J_err", e.J_err);
   t.add_column("v", e.v);
   t.add_column("v_err", e.v_err);
+  if (e.two_species) {
+    const lattice::SpeciesProfiles& s = e.species;
+    t.comments.push_back(
+        "two species: R_a, J_a, v_a = J_a/R_a as R, J, v for the particles of species a (up: the stickier); "
+        "phi_a = the fraction of species a among the grains that became bulk in the column during the "
+        "window (nan where none did)");
+    for (auto [name, values] : std::initializer_list<std::pair<const char*, const std::vector<double>*>>{
+             {"R_up", &s.R_up},
+             {"R_up_err", &s.R_up_err},
+             {"R_dn", &s.R_dn},
+             {"R_dn_err", &s.R_dn_err},
+             {"J_up", &s.J_up},
+             {"J_up_err", &s.J_up_err},
+             {"J_dn", &s.J_dn},
+             {"J_dn_err", &s.J_dn_err},
+             {"v_up", &s.v_up},
+             {"v_up_err", &s.v_up_err},
+             {"v_dn", &s.v_dn},
+             {"v_dn_err", &s.v_dn_err},
+             {"phi_up", &s.phi_up},
+             {"phi_up_err", &s.phi_up_err},
+             {"phi_dn", &s.phi_dn},
+             {"phi_dn_err", &s.phi_dn_err}})
+      t.add_column(name, *values);
+  }
   return t;
 }
 
@@ -75,6 +104,50 @@ compare::Figure profiles_figure(const lattice::EnsembleProfiles& e, const std::s
       {"rolling particles", "x (lattice constants)", "R (particles per column)", {{"R(x)", e.x, e.R}}});
   f.panels.push_back(
       {"rolling velocity (leftward)", "x (lattice constants)", "v = J/R", {{"v(x)", e.x, e.v}}});
+  if (e.two_species) {
+    const lattice::SpeciesProfiles& s = e.species;
+    f.panels[2].series.push_back({"R_up(x)", e.x, s.R_up});
+    f.panels[2].series.push_back({"R_dn(x)", e.x, s.R_dn});
+    f.panels[3].series.push_back({"v_up(x)", e.x, s.v_up});
+    f.panels[3].series.push_back({"v_dn(x)", e.x, s.v_dn});
+    f.panels.push_back({"composition of what becomes bulk",
+                        "x (lattice constants)",
+                        "Phi",
+                        {{"Phi_up(x)", e.x, s.phi_up}, {"Phi_dn(x)", e.x, s.phi_dn}}});
+    f.height = 1300;
+  }
+  return f;
+}
+
+// The paper's Fig. 2b: every node holding particles, coloured by the species in the majority there.
+compare::Figure species_snapshot_figure(const std::vector<std::uint8_t>& cells, int columns,
+                                        const std::string& title) {
+  compare::Series up{"up (sticky) in the majority", {}, {}, "points pt 5 ps 0.35 lc rgb '#d62728'"};
+  compare::Series dn{"dn (slippery) in the majority", {}, {}, "points pt 5 ps 0.35 lc rgb '#202020'"};
+  compare::Series tied{"tied", {}, {}, "points pt 5 ps 0.35 lc rgb '#9a9a9a'"};
+  const std::size_t n = static_cast<std::size_t>(columns);
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const auto i = static_cast<int>(c % n), j = static_cast<int>(c / n);
+    const double x = i + 0.5 * (j & 1), y = j * lattice::kRowHeight;
+    compare::Series* target = cells[c] == lattice::kUpMajority   ? &up
+                              : cells[c] == lattice::kDnMajority ? &dn
+                              : cells[c] == lattice::kTied       ? &tied
+                                                                 : nullptr;
+    if (target) {
+      target->x.push_back(x);
+      target->y.push_back(y);
+    }
+  }
+  const int rows = columns > 0 ? static_cast<int>(cells.size() / n) : 0;
+  compare::Figure f;
+  f.title = title;
+  f.columns = 1;
+  f.width = std::clamp(columns * 3, 500, 2000);
+  f.height = std::clamp(static_cast<int>(rows * 3 * lattice::kRowHeight) + 120, 400, 2400);
+  f.panels.push_back({"majority species per node (paper Fig. 2b)",
+                      "x (lattice constants)",
+                      "height (lattice constants)",
+                      {dn, up, tied}});
   return f;
 }
 
@@ -97,6 +170,7 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::int64_t injected = 0, present = 0, lost = 0, blocked = 0, steady_members = 0, samples = 0;
+  std::int64_t injected_up = 0, present_up = 0, lost_up = 0, blocked_up = 0;
   double rolling_mean = 0.0, rolling_cv = 0.0;
   std::uint32_t window_start = 0, window_end = 0;
   for (const lattice::MemberProfiles& m : e.members) {
@@ -104,6 +178,10 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
     present += m.present;
     lost += m.counters.lost;
     blocked += m.counters.injection_blocked;
+    injected_up += m.counters.injected_up;
+    present_up += m.present_up;
+    lost_up += m.counters.lost_up;
+    blocked_up += m.counters.injection_blocked_up;
     steady_members += m.steady;
     samples += m.samples;
     rolling_mean += m.rolling_mean / static_cast<double>(e.members.size());
@@ -121,6 +199,37 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   summary["particles_present"] = present;
   summary["particles_lost"] = lost;
   summary["injection_blocked"] = blocked;
+  if (e.two_species) {
+    // Each species is conserved like the total: injected = present + lost, checked in every member.
+    summary["particles_injected_up"] = injected_up;
+    summary["particles_injected_dn"] = injected - injected_up;
+    summary["particles_present_up"] = present_up;
+    summary["particles_present_dn"] = present - present_up;
+    summary["particles_lost_up"] = lost_up;
+    summary["particles_lost_dn"] = lost - lost_up;
+    summary["injection_blocked_up"] = blocked_up;
+    summary["injection_blocked_dn"] = blocked - blocked_up;
+    const lattice::FrictionMatrix mu = lattice::friction_matrix(*params);
+    summary["friction_matrix"] = {{"up_on_up", mu[lattice::kUp][lattice::kUp]},
+                                  {"up_on_dn", mu[lattice::kUp][lattice::kDn]},
+                                  {"dn_on_up", mu[lattice::kDn][lattice::kUp]},
+                                  {"dn_on_dn", mu[lattice::kDn][lattice::kDn]},
+                                  {"meaning", "mover species on obstacle species (physics.md 1.1)"}};
+    const lattice::SpeciesProfiles& sp = e.species;
+    summary["segregation"] = {
+        {"phi_dn_far", sp.phi_dn_far.mean},
+        {"phi_dn_far_err", sp.phi_dn_far.err},
+        {"phi_dn_near", sp.phi_dn_near.mean},
+        {"phi_dn_near_err", sp.phi_dn_near.err},
+        {"phi_dn_rise", sp.phi_dn_rise.mean},
+        {"phi_dn_rise_err", sp.phi_dn_rise.err},
+        {"far_columns", {0, sp.far_last}},
+        {"near_columns", {sp.near_first, params->columns}},
+        {"meaning",
+         "fraction of dn among the grains that became bulk during the window, pooled over the columns next "
+         "to the far wall (far) and next to the pouring wall (near), per member; rise = far - near per "
+         "member; mean and standard error over the members"}};
+  }
   summary["theta_rep_deg"] = degrees(e.theta_rep);
   summary["theta_rep_deg_err"] = degrees(e.theta_rep_err);
   summary["outer_region_columns"] = {e.outer_first, e.outer_last};
@@ -142,8 +251,12 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
 
   std::vector<fs::path> written{dir / "profiles.csv", dir / "summary.json"};
   if (options.plot) {
-    compare::plot_snapshot(dir / "snapshot.png", e.members.front().snapshot, params->columns,
-                           fmt::format("{}: member 0 after {} particles", scene->name, params->particles));
+    const std::string title = fmt::format("{}: member 0 after {} particles", scene->name, params->particles);
+    if (e.two_species)
+      compare::plot_png(dir / "snapshot.png",
+                        species_snapshot_figure(e.members.front().species_snapshot, params->columns, title));
+    else
+      compare::plot_snapshot(dir / "snapshot.png", e.members.front().snapshot, params->columns, title);
     compare::plot_png(dir / "profiles.png",
                       profiles_figure(e, fmt::format("silofill lattice: {}", scene->name)));
     written.push_back(dir / "snapshot.png");
@@ -154,6 +267,11 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
              scene->source, scene->lattice.members, params->particles, scene->lattice.seed);
   fmt::print(out, "  theta_rep = {:.2f} +- {:.2f} deg (outer region), {} of {} members steady, {} lost\n",
              degrees(e.theta_rep), degrees(e.theta_rep_err), steady_members, e.members.size(), lost);
+  if (e.two_species)
+    fmt::print(
+        out, "  Phi_dn = {:.3f} +- {:.3f} next to the far wall, {:.3f} +- {:.3f} next to the pouring wall\n",
+        e.species.phi_dn_far.mean, e.species.phi_dn_far.err, e.species.phi_dn_near.mean,
+        e.species.phi_dn_near.err);
   fmt::print(out, "  {:.2f} s wall\n", wall_seconds);
   for (const fs::path& f : written) fmt::print(out, "  wrote {}\n", f.string());
   if (steady_members < static_cast<std::int64_t>(e.members.size()))
@@ -176,6 +294,13 @@ int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::o
       fmt::print(err, "silofill calibrate: --mu: {} is not a probability (expected 0 <= mu <= 1)\n", mu);
       return kExitBadInput;
     }
+  if (scene->is_mixture()) {
+    fmt::print(err,
+               "{}: mixture: calibrate sweeps the friction of one species (expected a scene without a "
+               "[mixture] table)\n",
+               scene->source);
+    return kExitBadInput;
+  }
   std::optional<lattice::LatticeParams> params = lattice_params_of(*scene, err);
   if (!params) return kExitBadInput;
   const fs::path dir = options.out_dir.value_or(fs::path("out") / "calibration");

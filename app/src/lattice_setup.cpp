@@ -8,6 +8,7 @@
 #include <cmath>
 #include <mutex>
 #include <sstream>
+#include <utility>
 
 namespace silofill::app {
 
@@ -26,18 +27,53 @@ std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std:
                scene.source, Q);
     ok = false;
   }
-  if (scene.is_mixture()) {
-    fmt::print(err,
-               "{}: mixture: the lattice runs one species for now (expected no [mixture] table; mixtures "
-               "on the lattice come with issue 5)\n",
-               scene.source);
-    ok = false;
+  const lattice::LatticeParams& l = scene.lattice;
+  const bool mixture = scene.is_mixture();
+  if (!mixture) {
+    for (const auto& [name, value] : {std::pair{"mu_up", l.mu_up},
+                                      {"mu_dn", l.mu_dn},
+                                      {"mu_up_dn", l.mu_up_dn},
+                                      {"mu_dn_up", l.mu_dn_up}})
+      if (!std::isnan(value)) {
+        fmt::print(err,
+                   "{}: lattice.{}: a friction of two species in a one-species scene (expected a [mixture] "
+                   "table, or lattice.mu alone)\n",
+                   scene.source, name);
+        ok = false;
+      }
+  } else {
+    for (const auto& [name, value] : {std::pair{"mu_up", l.mu_up}, {"mu_dn", l.mu_dn}})
+      if (std::isnan(value)) {
+        fmt::print(err,
+                   "{}: lattice.{}: missing; a mixture on the lattice needs the friction of each species "
+                   "(expected lattice.mu_up and lattice.mu_dn, probabilities; docs/calibration.md gives the "
+                   "angle of repose of each mu)\n",
+                   scene.source, name);
+        ok = false;
+      }
+    if (l.mu_up < l.mu_dn) {
+      fmt::print(err,
+                 "{}: lattice.mu_up: {} is less than lattice.mu_dn = {} (expected mu_up >= mu_dn: up is the "
+                 "stickier species, physics.md §0)\n",
+                 scene.source, l.mu_up, l.mu_dn);
+      ok = false;
+    }
   }
   if (!ok) return std::nullopt;
   lattice::LatticeParams p = scene.lattice;
   p.columns = static_cast<int>(L);
   p.Q = Q;
-  p.friction_on = p.mu > 0 || p.mu_wall > 0;
+  p.two_species = mixture;
+  bool any_friction = p.mu_wall > 0;
+  if (mixture) {
+    p.Q_up = scene.theory.mixture->Q_up;
+    p.Q_dn = scene.theory.mixture->Q_dn;
+    for (const auto& row : lattice::friction_matrix(p))
+      for (double mu : row) any_friction = any_friction || mu > 0;
+  } else {
+    any_friction = any_friction || p.mu > 0;
+  }
+  p.friction_on = any_friction;
   p.gravity_on = p.gravity_on && p.g > 0;
   return p;
 }

@@ -11,7 +11,8 @@
 
 namespace silofill::app {
 
-// silo.L must be a whole number of columns (>= 2) and silo.Q a probability; mixtures come with issue 5.
+// silo.L must be a whole number of columns (>= 2) and silo.Q a probability; a mixture needs lattice.mu_up
+// and lattice.mu_dn (mu_up >= mu_dn), a one-species scene none of the two-species frictions.
 // Prints one line per problem to err and returns nothing if there is any.
 std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std::ostream& err);
 

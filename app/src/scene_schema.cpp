@@ -32,6 +32,13 @@ const continuum::MixtureParams& mix(const Scene& s) {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
+// A collision-matrix entry: NaN (the key's default) leaves it to the preset.
+void set_entry(std::optional<double>& entry, double x) {
+  entry = std::isnan(x) ? std::nullopt : std::optional<double>(x);
+}
+std::string show_entry(const std::optional<double>& entry) { return entry ? show_double(*entry) : "preset"; }
+
+
 // One row per key, laid out for reading as a table rather than in the formatter's style.
 // clang-format off
 std::vector<TableSpec> build_tables() {
@@ -172,34 +179,6 @@ std::vector<TableSpec> build_tables() {
                     "friction effect off.",
      .apply = [](Scene& s, const Value& v) { s.lattice.mu_wall = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.mu_wall); }},
-    {.table = "lattice", .name = "mu_up", .type = Type::floating, .bound = Bound::probability,
-     .default_doc = "none (required with a [mixture])", .cross_rule = "with a [mixture] only; mu_up >= mu_dn",
-     .description = "Two species: friction mu_upup of an up mover at an up particle (the paper's mu_up); "
-                    "a mixture uses mu_up, mu_dn and the cross terms instead of mu.",
-     .apply = [](Scene& s, const Value& v) { s.lattice.mu_up = num(v); },
-     .show = [](const Scene& s) { return std::isnan(s.lattice.mu_up) ? std::string("none") : show_double(s.lattice.mu_up); }},
-    {.table = "lattice", .name = "mu_dn", .type = Type::floating, .bound = Bound::probability,
-     .default_doc = "none (required with a [mixture])", .cross_rule = "with a [mixture] only",
-     .description = "Two species: friction mu_dndn of a dn mover at a dn particle (the paper's mu_dn).",
-     .apply = [](Scene& s, const Value& v) { s.lattice.mu_dn = num(v); },
-     .show = [](const Scene& s) { return std::isnan(s.lattice.mu_dn) ? std::string("none") : show_double(s.lattice.mu_dn); }},
-    {.table = "lattice", .name = "mu_up_dn", .type = Type::floating, .bound = Bound::probability,
-     .default_doc = "mu_up", .cross_rule = "with a [mixture] only",
-     .description = "Two species: friction of an up mover at a dn particle; by default the mover's own mu_up "
-                    "(the paper's assumption theta_ab = theta_a).",
-     .apply = [](Scene& s, const Value& v) { s.lattice.mu_up_dn = num(v); },
-     .show = [](const Scene& s) {
-       const double v = std::isnan(s.lattice.mu_up_dn) && s.is_mixture() ? s.lattice.mu_up : s.lattice.mu_up_dn;
-       return std::isnan(v) ? std::string("none") : show_double(v);
-     }},
-    {.table = "lattice", .name = "mu_dn_up", .type = Type::floating, .bound = Bound::probability,
-     .default_doc = "mu_dn", .cross_rule = "with a [mixture] only",
-     .description = "Two species: friction of a dn mover at an up particle; by default the mover's own mu_dn.",
-     .apply = [](Scene& s, const Value& v) { s.lattice.mu_dn_up = num(v); },
-     .show = [](const Scene& s) {
-       const double v = std::isnan(s.lattice.mu_dn_up) && s.is_mixture() ? s.lattice.mu_dn : s.lattice.mu_dn_up;
-       return std::isnan(v) ? std::string("none") : show_double(v);
-     }},
     {.table = "lattice", .name = "g", .type = Type::floating, .bound = Bound::probability,
      .default_value = Value{lattice::LatticeParams{}.g}, .default_doc = "0.15 (calibrated)",
      .description = "Gravity: probability per step that a non-bulk particle turns toward down (or starts "
@@ -288,6 +267,38 @@ std::vector<TableSpec> build_tables() {
      .description = "Rest particles a dissipative collision or a friction stop may pile onto one node.",
      .apply = [](Scene& s, const Value& v) { s.lattice.rest_capacity = static_cast<int>(std::get<std::int64_t>(v)); },
      .show = [](const Scene& s) { return std::to_string(s.lattice.rest_capacity); }},
+    {.table = "lattice", .name = "mu_up", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "none (required with a [mixture])", .cross_rule = "with a [mixture] only; mu_up >= mu_dn",
+     .description = "Two species: friction mu_upup of an up mover at an up particle (the paper's mu_up); "
+                    "a mixture uses mu_up, mu_dn and the cross terms instead of mu.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_up = num(v); },
+     .show = [](const Scene& s) {
+       return std::isnan(s.lattice.mu_up) ? std::string("none") : show_double(s.lattice.mu_up);
+     }},
+    {.table = "lattice", .name = "mu_dn", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "none (required with a [mixture])", .cross_rule = "with a [mixture] only",
+     .description = "Two species: friction mu_dndn of a dn mover at a dn particle (the paper's mu_dn).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_dn = num(v); },
+     .show = [](const Scene& s) {
+       return std::isnan(s.lattice.mu_dn) ? std::string("none") : show_double(s.lattice.mu_dn);
+     }},
+    {.table = "lattice", .name = "mu_up_dn", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "mu_up", .cross_rule = "with a [mixture] only",
+     .description = "Two species: friction of an up mover at a dn particle; by default the mover's own mu_up "
+                    "(the paper's assumption theta_ab = theta_a).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_up_dn = num(v); },
+     .show = [](const Scene& s) {
+       const double v = std::isnan(s.lattice.mu_up_dn) && s.is_mixture() ? s.lattice.mu_up : s.lattice.mu_up_dn;
+       return std::isnan(v) ? std::string("none") : show_double(v);
+     }},
+    {.table = "lattice", .name = "mu_dn_up", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "mu_dn", .cross_rule = "with a [mixture] only",
+     .description = "Two species: friction of a dn mover at an up particle; by default the mover's own mu_dn.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.mu_dn_up = num(v); },
+     .show = [](const Scene& s) {
+       const double v = std::isnan(s.lattice.mu_dn_up) && s.is_mixture() ? s.lattice.mu_dn : s.lattice.mu_dn_up;
+       return std::isnan(v) ? std::string("none") : show_double(v);
+     }},
     {.table = "lattice", .name = "particles", .type = Type::integer, .bound = Bound::int_range,
      .default_value = Value{std::int64_t{20000}}, .default_doc = "20000", .unit = "particles", .min_int = 1,
      .max_int = 1'000'000'000, .description = "Particles fed per member: the length of a run.",
@@ -381,11 +392,74 @@ std::vector<TableSpec> build_tables() {
      .apply = [](Scene& s, const Value& v) { s.pde.R_c = num(v); },
      .show = [](const Scene& s) { return show_double(s.pde.R_c); }},
     {.table = "continuum", .name = "closure", .type = Type::choice, .default_value = Value{std::string("A")},
-     .default_doc = "\"A\"", .choices = {"A", "B"},
+     .default_doc = "\"A\"", .choices = {"A", "B", "matrix"},
      .description = "Mixtures: \"A\" gamma (theta_a - theta) R_a / max(R, R_c) (thick); \"B\" gamma (theta_a - "
-                    "theta) R_a (thin).",
+                    "theta) R_a (thin); \"matrix\" the general collision matrix (capture and amplification per "
+                    "pair) with an active surface layer and the stratigraphy. The matrix with every entry "
+                    "absent is the preset: closure A (matrix_flow thick) or B (thin) wherever no species is "
+                    "eroded.",
      .apply = [](Scene& s, const Value& v) { s.pde.closure = *continuum::pde::closure_from_string(str(v)); },
      .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.closure)); }},
+    {.table = "continuum", .name = "matrix_flow", .type = Type::choice, .default_value = Value{std::string("thick")},
+     .default_doc = "\"thick\"", .choices = {"thick", "thin"},
+     .description = "closure = \"matrix\": rates divided by max(R, R_c) (\"thick\", as closure A) or not "
+                    "(\"thin\", as closure B).",
+     .apply = [](Scene& s, const Value& v) { s.pde.matrix.thick = str(v) == "thick"; },
+     .show = [](const Scene& s) { return std::string(s.pde.matrix.thick ? "thick" : "thin"); }},
+    {.table = "continuum", .name = "active_layer", .type = Type::floating, .bound = Bound::positive,
+     .default_value = Value{1.0}, .default_doc = "1", .unit = "lattice constants",
+     .description = "closure = \"matrix\": thickness of the mixed surface layer whose composition the rolling "
+                    "grains meet; the stratigraphy below it is resolved to a tenth of it.",
+     .apply = [](Scene& s, const Value& v) { s.pde.matrix.active_layer = num(v); },
+     .show = [](const Scene& s) { return show_double(s.pde.matrix.active_layer); }},
+    {.table = "continuum", .name = "gamma_up_up", .type = Type::floating, .bound = Bound::flux,
+     .default_value = Value{kNan}, .default_doc = "theory.gamma", .unit = "per radian per update step",
+     .description = "closure = \"matrix\": rate of rolling up grains meeting static up grains (capture below "
+                    "theta_up_up, amplification above).",
+     .apply = [](Scene& s, const Value& v) { set_entry(s.pde.matrix.gamma[0][0], num(v)); },
+     .show = [](const Scene& s) { return show_entry(s.pde.matrix.gamma[0][0]); }},
+    {.table = "continuum", .name = "gamma_up_dn", .type = Type::floating, .bound = Bound::flux,
+     .default_value = Value{kNan}, .default_doc = "theory.gamma", .unit = "per radian per update step",
+     .description = "closure = \"matrix\": rate of rolling up grains meeting static dn grains (capture below "
+                    "theta_up_dn, amplification above).",
+     .apply = [](Scene& s, const Value& v) { set_entry(s.pde.matrix.gamma[0][1], num(v)); },
+     .show = [](const Scene& s) { return show_entry(s.pde.matrix.gamma[0][1]); }},
+    {.table = "continuum", .name = "gamma_dn_up", .type = Type::floating, .bound = Bound::flux,
+     .default_value = Value{kNan}, .default_doc = "theory.gamma", .unit = "per radian per update step",
+     .description = "closure = \"matrix\": rate of rolling dn grains meeting static up grains (capture below "
+                    "theta_dn_up, amplification above).",
+     .apply = [](Scene& s, const Value& v) { set_entry(s.pde.matrix.gamma[1][0], num(v)); },
+     .show = [](const Scene& s) { return show_entry(s.pde.matrix.gamma[1][0]); }},
+    {.table = "continuum", .name = "gamma_dn_dn", .type = Type::floating, .bound = Bound::flux,
+     .default_value = Value{kNan}, .default_doc = "theory.gamma", .unit = "per radian per update step",
+     .description = "closure = \"matrix\": rate of rolling dn grains meeting static dn grains (capture below "
+                    "theta_dn_dn, amplification above).",
+     .apply = [](Scene& s, const Value& v) { set_entry(s.pde.matrix.gamma[1][1], num(v)); },
+     .show = [](const Scene& s) { return show_entry(s.pde.matrix.gamma[1][1]); }},
+    {.table = "continuum", .name = "theta_up_up", .type = Type::angle, .bound = Bound::angle,
+     .default_value = Value{kNan}, .default_doc = "mixture.theta_up", .unit = "rad",
+     .description = "closure = \"matrix\": angle below which rolling up grains stop on static up grains, "
+                    "above which they dislodge them.",
+     .apply = [](Scene& s, const Value& v) { set_entry(s.pde.matrix.theta[0][0], num(v)); },
+     .show = [](const Scene& s) { return show_entry(s.pde.matrix.theta[0][0]); }},
+    {.table = "continuum", .name = "theta_up_dn", .type = Type::angle, .bound = Bound::angle,
+     .default_value = Value{kNan}, .default_doc = "mixture.theta_up", .unit = "rad",
+     .description = "closure = \"matrix\": angle below which rolling up grains stop on static dn grains, "
+                    "above which they dislodge them.",
+     .apply = [](Scene& s, const Value& v) { set_entry(s.pde.matrix.theta[0][1], num(v)); },
+     .show = [](const Scene& s) { return show_entry(s.pde.matrix.theta[0][1]); }},
+    {.table = "continuum", .name = "theta_dn_up", .type = Type::angle, .bound = Bound::angle,
+     .default_value = Value{kNan}, .default_doc = "mixture.theta_dn", .unit = "rad",
+     .description = "closure = \"matrix\": angle below which rolling dn grains stop on static up grains, "
+                    "above which they dislodge them.",
+     .apply = [](Scene& s, const Value& v) { set_entry(s.pde.matrix.theta[1][0], num(v)); },
+     .show = [](const Scene& s) { return show_entry(s.pde.matrix.theta[1][0]); }},
+    {.table = "continuum", .name = "theta_dn_dn", .type = Type::angle, .bound = Bound::angle,
+     .default_value = Value{kNan}, .default_doc = "mixture.theta_dn", .unit = "rad",
+     .description = "closure = \"matrix\": angle below which rolling dn grains stop on static dn grains, "
+                    "above which they dislodge them.",
+     .apply = [](Scene& s, const Value& v) { set_entry(s.pde.matrix.theta[1][1], num(v)); },
+     .show = [](const Scene& s) { return show_entry(s.pde.matrix.theta[1][1]); }},
     {.table = "continuum", .name = "D", .type = Type::floating, .bound = Bound::flux,
      .default_value = Value{0.0}, .default_doc = "0 (off)", .unit = "lattice constants^2 per update step",
      .description = "Diffusion of the rolling layer, D d2R/dx2 (BCRE); 0 leaves the term out.",

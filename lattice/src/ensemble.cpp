@@ -13,7 +13,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Mean and standard error of the finite values of one quantity over the members.
+}  // namespace
+
 void mean_and_error(const std::vector<std::vector<double>>& per_member, std::vector<double>& mean,
                     std::vector<double>& error) {
   const std::size_t n = per_member.empty() ? 0 : per_member.front().size();
@@ -34,7 +35,14 @@ void mean_and_error(const std::vector<std::vector<double>>& per_member, std::vec
   }
 }
 
-}  // namespace
+Estimate estimate_of(const std::vector<double>& per_member) {
+  std::vector<std::vector<double>> one_column;  // [member][0]
+  for (double v : per_member) one_column.push_back({v});
+  std::vector<double> mean, error;
+  mean_and_error(one_column, mean, error);
+  if (mean.empty()) return {kNaN, kNaN};
+  return {mean[0], error[0]};
+}
 
 void outer_region(int columns, int& first, int& last) {
   first = static_cast<int>(std::floor(0.5 * columns));
@@ -97,13 +105,11 @@ EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
   mean_and_error(R, out.R, out.R_err);
   mean_and_error(J, out.J, out.J_err);
   mean_and_error(v, out.v, out.v_err);
-  // theta_rep: one value per member, so transpose into a single "column".
-  std::vector<std::vector<double>> per_member;
-  for (double t : theta_rep.front()) per_member.push_back({t});
-  std::vector<double> mean, error;
-  mean_and_error(per_member, mean, error);
-  out.theta_rep = mean.empty() ? kNaN : mean[0];
-  out.theta_rep_err = error.empty() ? kNaN : error[0];
+  const Estimate rep = estimate_of(theta_rep.front());
+  out.theta_rep = rep.mean;
+  out.theta_rep_err = rep.err;
+  out.two_species = params.two_species;
+  if (params.two_species) out.species = species_profiles_of(out.members, params.columns);
   return out;
 }
 

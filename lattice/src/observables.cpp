@@ -1,6 +1,7 @@
 #include "silofill/lattice/observables.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -12,6 +13,15 @@ namespace {
 // Leftward velocity of channel k in halves: E, NE, NW, W, SW, SE.
 constexpr int kLeftwardHalves[6] = {-2, -1, 1, 2, 1, -1};
 
+int leftward_halves(std::uint8_t movers) {
+  int halves = 0;
+  for (int k = 0; k < 6; ++k)
+    if (movers & (1u << k)) halves += kLeftwardHalves[k];
+  return halves;
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 }  // namespace
 
 ProfileRecorder::ProfileRecorder(const LatticeParams& params) : params_(params) {
@@ -19,32 +29,48 @@ ProfileRecorder::ProfileRecorder(const LatticeParams& params) : params_(params) 
   out_.h.assign(n, 0.0);
   out_.R.assign(n, 0.0);
   out_.J.assign(n, 0.0);
+  if (params.two_species) {
+    out_.R_up.assign(n, 0.0);
+    out_.J_up.assign(n, 0.0);
+  }
+}
+
+template <bool Mixture>
+double ProfileRecorder::accumulate(const Silo& silo) {
+  const Grid& grid = silo.grid();
+  double rolling_total = 0.0;
+  for (NodeIndex n : silo.active()) {
+    const Node& node = grid[n];
+    const int rolling = node.mover_count() + (node.is(kBulk) ? 0 : node.rest);
+    if (rolling == 0) continue;
+    const auto b = static_cast<std::size_t>(grid.column(n));
+    out_.R[b] += rolling;
+    rolling_total += rolling;
+    out_.J[b] += 0.5 * leftward_halves(node.movers);
+    if constexpr (Mixture) {
+      out_.R_up[b] +=
+          std::popcount(static_cast<unsigned>(node.movers_up)) + (node.is(kBulk) ? 0 : node.rest_up);
+      out_.J_up[b] += 0.5 * leftward_halves(node.movers_up);
+    }
+  }
+  return rolling_total;
 }
 
 void ProfileRecorder::observe(const Silo& silo) {
   const std::uint32_t step = silo.steps();
   if (out_.reach_step == 0 && silo.top()[0] > 0) out_.reach_step = step;
   if (out_.reach_step == 0 || step < 2 * out_.reach_step) return;
-  const Grid& grid = silo.grid();
   if (!out_.steady) {
     out_.steady = true;
     out_.steady_step = step;
     next_sample_height_ = silo.mean_top();
+    if (params_.two_species) {
+      deposited_at_start_ = silo.deposits().total;
+      deposited_up_at_start_ = silo.deposits().up;
+    }
   }
   ++out_.window_steps;
-  double rolling_total = 0.0;
-  for (NodeIndex n : silo.active()) {
-    const Node& node = grid[n];
-    const auto b = static_cast<std::size_t>(grid.column(n));
-    const int rolling = node.mover_count() + (node.is(kBulk) ? 0 : node.rest);
-    if (rolling == 0) continue;
-    out_.R[b] += rolling;
-    rolling_total += rolling;
-    int halves = 0;
-    for (int k = 0; k < 6; ++k)
-      if (node.movers & (1u << k)) halves += kLeftwardHalves[k];
-    out_.J[b] += 0.5 * halves;
-  }
+  const double rolling_total = params_.two_species ? accumulate<true>(silo) : accumulate<false>(silo);
   rolling_sum_ += rolling_total;
   rolling_sum2_ += rolling_total * rolling_total;
   if (silo.mean_top() >= next_sample_height_) {
@@ -57,21 +83,34 @@ void ProfileRecorder::observe(const Silo& silo) {
 
 MemberProfiles ProfileRecorder::finish(const Silo& silo) {
   MemberProfiles out = out_;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t b = 0; b < out.h.size(); ++b) {
-    out.h[b] = out.samples > 0 ? out.h[b] / out.samples : nan;
-    out.R[b] = out.window_steps > 0 ? out.R[b] / static_cast<double>(out.window_steps) : nan;
-    out.J[b] = out.window_steps > 0 ? out.J[b] / static_cast<double>(out.window_steps) : nan;
+  const double steps = static_cast<double>(out.window_steps);
+  auto per_step = [&](std::vector<double>& v) {
+    for (double& x : v) x = out.window_steps > 0 ? x / steps : kNaN;
+  };
+  for (double& x : out.h) x = out.samples > 0 ? x / out.samples : kNaN;
+  per_step(out.R);
+  per_step(out.J);
+  per_step(out.R_up);
+  per_step(out.J_up);
+  if (params_.two_species) {
+    const Deposits& d = silo.deposits();
+    out.deposited.assign(d.total.size(), 0);
+    out.deposited_up.assign(d.up.size(), 0);
+    if (out.steady)
+      for (std::size_t b = 0; b < d.total.size(); ++b) {
+        out.deposited[b] = d.total[b] - deposited_at_start_[b];
+        out.deposited_up[b] = d.up[b] - deposited_up_at_start_[b];
+      }
   }
   if (out.window_steps > 0) {
-    const double n = static_cast<double>(out.window_steps);
-    out.rolling_mean = rolling_sum_ / n;
-    const double variance = std::max(0.0, rolling_sum2_ / n - out.rolling_mean * out.rolling_mean);
-    out.rolling_cv = out.rolling_mean > 0 ? std::sqrt(variance) / out.rolling_mean : nan;
+    out.rolling_mean = rolling_sum_ / steps;
+    const double variance = std::max(0.0, rolling_sum2_ / steps - out.rolling_mean * out.rolling_mean);
+    out.rolling_cv = out.rolling_mean > 0 ? std::sqrt(variance) / out.rolling_mean : kNaN;
   }
   out.end_step = silo.steps();
   out.counters = silo.counters();
   out.present = silo.particles_present();
+  out.present_up = silo.particles_present_up();
   out.final_mean_height_rows = silo.mean_top();
   return out;
 }
@@ -85,32 +124,11 @@ MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, boo
   }
   silo.check_conservation();
   MemberProfiles out = recorder.finish(silo);
-  if (keep_snapshot) out.snapshot = snapshot_cells(silo);
+  if (keep_snapshot) {
+    out.snapshot = snapshot_cells(silo);
+    if (params.two_species) out.species_snapshot = species_snapshot_cells(silo);
+  }
   return out;
-}
-
-std::vector<std::uint8_t> snapshot_cells(const Silo& silo) {
-  const Grid& grid = silo.grid();
-  int highest = 0;
-  for (int j = 1; j <= grid.rows(); ++j)
-    for (int i = 0; i < grid.columns(); ++i)
-      if (grid[grid.index(i, j)].particles() > 0) highest = j;
-  const int rows = std::min(grid.rows(), highest + 4);
-  std::vector<std::uint8_t> cells(static_cast<std::size_t>(rows) * static_cast<std::size_t>(grid.columns()),
-                                  0);
-  for (int j = 1; j <= rows; ++j)
-    for (int i = 0; i < grid.columns(); ++i) {
-      const Node& node = grid[grid.index(i, j)];
-      std::uint8_t v = 0;
-      if (node.movers)
-        v = 2;
-      else if (node.is(kBulk) && node.rest > 0)
-        v = 1;
-      else if (node.rest > 0)
-        v = 3;
-      cells[static_cast<std::size_t>((j - 1) * grid.columns() + i)] = v;
-    }
-  return cells;
 }
 
 double fitted_slope(const std::vector<double>& h, int first, int last) {
@@ -125,8 +143,17 @@ double fitted_slope(const std::vector<double>& h, int first, int last) {
     sxy += x * y;
     ++n;
   }
-  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  if (n < 2) return kNaN;
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+double deposited_up_fraction(const MemberProfiles& m, int first, int last) {
+  std::int64_t all = 0, up = 0;
+  for (int b = std::max(first, 0); b < last && b < static_cast<int>(m.deposited.size()); ++b) {
+    all += m.deposited[static_cast<std::size_t>(b)];
+    up += m.deposited_up[static_cast<std::size_t>(b)];
+  }
+  return all > 0 ? static_cast<double>(up) / static_cast<double>(all) : kNaN;
 }
 
 }  // namespace silofill::lattice

@@ -16,7 +16,19 @@ Rules::Rules(const LatticeParams& p)
       epsilon(threshold(p.epsilon)),
       mu(threshold(p.mu)),
       mu_wall(threshold(p.mu_wall)),
-      collisions(p.collision_set) {
+      collisions(p.collision_set),
+      feed(threshold(p.Q)),
+      feed_up(p.two_species ? threshold(p.Q_up) : 0) {
+  const FrictionMatrix m = friction_matrix(p);
+  for (int a : {kDn, kUp}) {
+    const std::uint64_t with_dn = threshold(m[a][kDn]), with_up = threshold(m[a][kUp]);
+    species_mu[a][0][0] = threshold(m[a][a]);
+    for (int rest = 1; rest <= kNodeCapacity; ++rest)
+      for (int up = 0; up <= rest; ++up)
+        species_mu[a][rest][up] =
+            (static_cast<std::uint64_t>(up) * with_up + static_cast<std::uint64_t>(rest - up) * with_dn) /
+            static_cast<std::uint64_t>(rest);
+  }
   if (p.gravity_rule == GravityRule::rotate)
     gravity_map = {SE, E, W, SW, SW, SE};  // 60 deg toward down; SW and SE are down already
   else

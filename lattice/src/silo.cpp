@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -9,7 +10,7 @@ namespace silofill::lattice {
 
 namespace detail {
 using StepFn = void (*)(Silo&);
-StepFn select_step(bool gravity, bool collisions, bool friction);  // silo_step.cpp
+StepFn select_step(bool gravity, bool collisions, bool friction, bool mixture);  // silo_step.cpp
 }  // namespace detail
 
 namespace {
@@ -17,6 +18,22 @@ namespace {
 // gravity with probability g per step, so climbing m rows has probability ~ (1 - g)^m: 20/g rows make a loss
 // a ~1e-9 event per particle.
 int headroom(double g) { return std::max(48, static_cast<int>(20.0 / std::max(g, 1e-3))); }
+
+bool probability(double p) { return p >= 0.0 && p <= 1.0; }
+
+void check_species_params(const LatticeParams& p) {
+  if (!p.two_species) return;
+  if (!(p.Q_up >= 0 && p.Q_dn >= 0 && std::abs(p.Q_up + p.Q_dn - p.Q) <= 1e-12 * std::max(1.0, p.Q)))
+    throw std::invalid_argument("Silo: two species need Q_up, Q_dn >= 0 with Q_up + Q_dn = Q");
+  for (const auto& row : friction_matrix(p))
+    for (double mu : row)
+      if (!probability(mu)) throw std::invalid_argument("Silo: every friction mu_ab must be a probability");
+}
+
+std::string counts(const char* what, std::int64_t injected, std::int64_t present, std::int64_t lost) {
+  return std::string(what) + ": injected " + std::to_string(injected) + " != present " +
+         std::to_string(present) + " + lost " + std::to_string(lost);
+}
 }  // namespace
 
 Silo::Silo(const LatticeParams& params, std::uint32_t member)
@@ -25,7 +42,10 @@ Silo::Silo(const LatticeParams& params, std::uint32_t member)
       grid_(params.columns, params.drop_height + headroom(params.g)),
       top_(static_cast<std::size_t>(params.columns), 0) {
   if (params.columns < 2) throw std::invalid_argument("Silo: at least 2 columns");
-  step_fn_ = detail::select_step(params.gravity_on, params.collisions_on, params.friction_on);
+  check_species_params(params);
+  step_fn_ =
+      detail::select_step(params.gravity_on, params.collisions_on, params.friction_on, params.two_species);
+  if (params.two_species) deposits_.resize(params.columns);
   grow_if_needed();
 }
 
@@ -44,11 +64,20 @@ void Silo::activate(NodeIndex n) {
   active_.push_back(n);
 }
 
-void Silo::add_particles(NodeIndex n, std::uint8_t movers, std::uint8_t rest) {
+void Silo::add_particles(NodeIndex n, std::uint8_t movers, std::uint8_t rest, std::uint8_t movers_up,
+                         std::uint8_t rest_up) {
+  if (!two_species() && (movers_up != 0 || rest_up != 0))
+    throw std::invalid_argument("Silo::add_particles: species bits in a one-species silo");
+  if ((movers_up & ~movers) != 0 || rest_up > rest)
+    throw std::invalid_argument("Silo::add_particles: more up particles than particles");
   Node& node = grid_[n];
-  counters_.injected += std::popcount(static_cast<unsigned>(movers & ~node.movers)) + rest;
+  const auto fresh = static_cast<std::uint8_t>(movers & ~node.movers);
+  counters_.injected += std::popcount(static_cast<unsigned>(fresh)) + rest;
+  counters_.injected_up += std::popcount(static_cast<unsigned>(fresh & movers_up)) + rest_up;
   node.movers = static_cast<std::uint8_t>(node.movers | movers);
+  node.movers_up = static_cast<std::uint8_t>(node.movers_up | (fresh & movers_up));
   node.rest = static_cast<std::uint8_t>(node.rest + rest);
+  node.rest_up = static_cast<std::uint8_t>(node.rest_up + rest_up);
   activate(n);
 }
 
@@ -59,7 +88,7 @@ void Silo::grow_if_needed() {
   const std::size_t size = static_cast<std::size_t>(grid_.index(-1, grid_.rows() + 1));
   if (incoming_.size() != size) {
     incoming_.resize(size, 0);
-    incoming_up_.resize(size, 0);
+    if (two_species()) incoming_up_.resize(size, 0);
     arrivals_.resize(size, 0);
   }
 }
@@ -71,13 +100,38 @@ std::int64_t Silo::particles_present() const {
   return total;
 }
 
+std::int64_t Silo::particles_present_up() const {
+  std::int64_t total = 0;
+  for (int j = 1; j <= grid_.rows(); ++j)
+    for (int i = 0; i < grid_.columns(); ++i) {
+      const Node& node = grid_[grid_.index(i, j)];
+      total += std::popcount(static_cast<unsigned>(node.movers_up)) + node.rest_up;
+    }
+  return total;
+}
+
 void Silo::check_conservation() const {
   const std::int64_t present = particles_present();
+  const std::string where = "particle conservation violated at step " + std::to_string(step_) +
+                            " of member " + std::to_string(member_) + ": ";
   if (present + counters_.lost != counters_.injected)
-    throw std::runtime_error("particle conservation violated at step " + std::to_string(step_) +
-                             " of member " + std::to_string(member_) + ": injected " +
-                             std::to_string(counters_.injected) + " != present " + std::to_string(present) +
-                             " + lost " + std::to_string(counters_.lost));
+    throw std::runtime_error(where + counts("all", counters_.injected, present, counters_.lost));
+  // A one-species silo must hold no up particle at all; a two-species one conserves each species.
+  for (int j = 1; j <= grid_.rows(); ++j)
+    for (int i = 0; i < grid_.columns(); ++i) {
+      const Node& node = grid_[grid_.index(i, j)];
+      if ((node.movers_up & ~node.movers) != 0 || node.rest_up > node.rest ||
+          node.particles() > kNodeCapacity)
+        throw std::runtime_error(where + "node (" + std::to_string(i) + ", " + std::to_string(j) +
+                                 ") holds an impossible state");
+    }
+  const std::int64_t up = particles_present_up();
+  if (up + counters_.lost_up != counters_.injected_up)
+    throw std::runtime_error(where + counts("species up", counters_.injected_up, up, counters_.lost_up));
+  const std::int64_t dn_injected = counters_.injected - counters_.injected_up;
+  const std::int64_t dn_lost = counters_.lost - counters_.lost_up;
+  if (present - up + dn_lost != dn_injected)
+    throw std::runtime_error(where + counts("species dn", dn_injected, present - up, dn_lost));
 }
 
 }  // namespace silofill::lattice

@@ -1,5 +1,6 @@
-// The step, compiled once per combination of switchable effects (gravity, collisions, friction): a scene
-// that switches an effect off runs an instantiation in which that effect's code does not exist.
+// The step, compiled once per combination of switchable effects (gravity, collisions, friction) and number
+// of species: a scene that switches an effect off runs an instantiation in which that effect's code does not
+// exist, and a one-species scene one in which no species bit is ever read or written.
 #include "silofill/lattice/effects/collisions.hpp"
 #include "silofill/lattice/effects/gravity.hpp"
 #include "silofill/lattice/effects/obstacles.hpp"
@@ -12,24 +13,40 @@ namespace {
 constexpr std::uint32_t kObstaclePurposeBit = 0x80000000u;  // a second stream per node and step
 }
 
-template <bool Gravity, bool Collisions, bool Friction>
+template <bool Gravity, bool Collisions, bool Friction, bool Mixture>
 void step_with(Silo& s) {
   s.inject();
   s.update_support();
   s.update_connectivity();
 
   const LatticeParams& p = s.rules_.params;
+  // Two species: an active bulk node (one that became bulk while holding movers) gains rest particles when
+  // its movers stop there; what it gains during the step is what it holds after the rules minus before.
+  auto record_active_bulk = [&](int sign) {
+    for (NodeIndex n : s.active_)
+      if (const Node& node = s.grid_[n]; node.is(kBulk))
+        s.deposits_.add(s.grid_.column(n), sign * node.rest, sign * node.rest_up);
+  };
+  if constexpr (Mixture) record_active_bulk(-1);
   for (NodeIndex n : s.active_) {
     Node& node = s.grid_[n];
     if (node.movers == 0 && (node.rest == 0 || node.is(kBulk))) continue;
     RandomStream rng(p.seed, s.member_, s.step_, n, Purpose::node_update);
-    if constexpr (Gravity) effects::apply_gravity(node, rng, s.rules_);
-    if constexpr (Collisions) effects::apply_collisions(node, rng, s.rules_, s.counters_);
-    effects::apply_rest_rule(node, rng, s.rules_);
+    if constexpr (Mixture) {
+      // Constructing a stream computes nothing; a block is drawn only when a species decision needs one.
+      RandomStream species(p.seed, s.member_, s.step_, n, Purpose::species);
+      if constexpr (Gravity) effects::apply_gravity<true>(node, rng, &species, s.rules_);
+      if constexpr (Collisions) effects::apply_collisions<true>(node, rng, &species, s.rules_, s.counters_);
+      effects::apply_rest_rule<true>(node, &species, s.rules_);
+    } else {
+      if constexpr (Gravity) effects::apply_gravity<false>(node, rng, nullptr, s.rules_);
+      if constexpr (Collisions) effects::apply_collisions<false>(node, rng, nullptr, s.rules_, s.counters_);
+    }
   }
+  Deposits* deposits = Mixture ? &s.deposits_ : nullptr;
   auto resolve = [&](NodeIndex n) {
     RandomStream rng(p.seed, s.member_, s.step_, n ^ kObstaclePurposeBit, Purpose::node_update);
-    effects::resolve_obstacles<Friction>(s.grid_, n, rng, s.rules_, s.counters_);
+    effects::resolve_obstacles<Friction, Mixture>(s.grid_, n, rng, s.rules_, s.counters_, deposits);
   };
   for (NodeIndex n : s.active_) resolve(n);
 
@@ -64,19 +81,25 @@ void step_with(Silo& s) {
             if (s.grid_.inside(source) && s.grid_[source].is(kActive)) resolve(source);
           }
   }
-  s.stream();
+  if constexpr (Mixture) record_active_bulk(+1);
+  s.stream_with<Mixture>();
 }
 
 namespace detail {
 using StepFn = void (*)(Silo&);
 
-StepFn select_step(bool gravity, bool collisions, bool friction) {
-  static constexpr StepFn table[8] = {
-      &step_with<false, false, false>, &step_with<false, false, true>, &step_with<false, true, false>,
-      &step_with<false, true, true>,   &step_with<true, false, false>, &step_with<true, false, true>,
-      &step_with<true, true, false>,   &step_with<true, true, true>,
+StepFn select_step(bool gravity, bool collisions, bool friction, bool mixture) {
+  static constexpr StepFn table[16] = {
+      &step_with<false, false, false, false>, &step_with<false, false, true, false>,
+      &step_with<false, true, false, false>,  &step_with<false, true, true, false>,
+      &step_with<true, false, false, false>,  &step_with<true, false, true, false>,
+      &step_with<true, true, false, false>,   &step_with<true, true, true, false>,
+      &step_with<false, false, false, true>,  &step_with<false, false, true, true>,
+      &step_with<false, true, false, true>,   &step_with<false, true, true, true>,
+      &step_with<true, false, false, true>,   &step_with<true, false, true, true>,
+      &step_with<true, true, false, true>,    &step_with<true, true, true, true>,
   };
-  return table[(gravity ? 4 : 0) + (collisions ? 2 : 0) + (friction ? 1 : 0)];
+  return table[(mixture ? 8 : 0) + (gravity ? 4 : 0) + (collisions ? 2 : 0) + (friction ? 1 : 0)];
 }
 }  // namespace detail
 

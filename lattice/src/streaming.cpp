@@ -1,6 +1,7 @@
 // Streaming (physics.md §1.4.6): every mover moves one bond, all in parallel (double-buffered through the
 // incoming masks). A mover leaving the allocated rows through the open top is lost (counted). Afterwards the
-// active list is rebuilt from the nodes that still hold movers or non-bulk rest particles.
+// active list is rebuilt from the nodes that still hold movers or non-bulk rest particles. Two species: the
+// species bits travel along (a second incoming mask); one species never touches them.
 #include <bit>
 
 #include "silofill/lattice/silo.hpp"
@@ -8,6 +9,14 @@
 namespace silofill::lattice {
 
 void Silo::stream() {
+  if (two_species())
+    stream_with<true>();
+  else
+    stream_with<false>();
+}
+
+template <bool Mixture>
+void Silo::stream_with() {
   touched_.clear();
   for (NodeIndex n : active_) {
     Node& node = grid_[n];
@@ -19,15 +28,18 @@ void Silo::stream() {
       ++counters_.moves;
       if (!grid_.inside(t)) {
         ++counters_.lost;
+        if constexpr (Mixture)
+          if (node.movers_up & (1u << k)) ++counters_.lost_up;
         continue;
       }
       if (incoming_[t] == 0) touched_.push_back(t);
       incoming_[t] = static_cast<std::uint8_t>(incoming_[t] | (1u << k));
-      if (node.movers_up & (1u << k))
-        incoming_up_[t] = static_cast<std::uint8_t>(incoming_up_[t] | (1u << k));
+      if constexpr (Mixture)
+        if (node.movers_up & (1u << k))
+          incoming_up_[t] = static_cast<std::uint8_t>(incoming_up_[t] | (1u << k));
     }
     node.movers = 0;
-    node.movers_up = 0;
+    if constexpr (Mixture) node.movers_up = 0;
   }
 
   next_active_.clear();
@@ -41,9 +53,11 @@ void Silo::stream() {
   for (NodeIndex t : touched_) {
     Node& node = grid_[t];
     node.movers = incoming_[t];
-    node.movers_up = incoming_up_[t];
     incoming_[t] = 0;
-    incoming_up_[t] = 0;
+    if constexpr (Mixture) {
+      node.movers_up = incoming_up_[t];
+      incoming_up_[t] = 0;
+    }
   }
   auto keep = [&](NodeIndex n) {
     Node& node = grid_[n];
@@ -56,5 +70,8 @@ void Silo::stream() {
   for (NodeIndex t : touched_) keep(t);
   active_.swap(next_active_);
 }
+
+template void Silo::stream_with<false>();
+template void Silo::stream_with<true>();
 
 }  // namespace silofill::lattice

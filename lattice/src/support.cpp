@@ -34,6 +34,8 @@ void Silo::make_bulk(NodeIndex n) {
   Node& node = grid_[n];
   node.flags = static_cast<std::uint8_t>(node.flags | kBulk | kConnected);
   const auto column = static_cast<std::size_t>(grid_.column(n));
+  // Once per new bulk node, not per node and step: the record of Phi(x) for two species.
+  if (two_species()) deposits_.add(static_cast<int>(column), node.rest, node.rest_up);
   const int row = grid_.row(n);
   if (row > top_[column]) {
     top_sum_ += row - top_[column];

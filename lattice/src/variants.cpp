@@ -1,6 +1,19 @@
+#include <cmath>
+
 #include "silofill/lattice/lattice_params.hpp"
 
 namespace silofill::lattice {
+
+FrictionMatrix friction_matrix(const LatticeParams& p) {
+  auto given = [](double value, double fallback) { return std::isnan(value) ? fallback : value; };
+  const double up = given(p.mu_up, p.mu), dn = given(p.mu_dn, p.mu);
+  FrictionMatrix m{};
+  m[kUp][kUp] = up;
+  m[kUp][kDn] = given(p.mu_up_dn, up);
+  m[kDn][kDn] = dn;
+  m[kDn][kUp] = given(p.mu_dn_up, dn);
+  return m;
+}
 
 std::string_view to_string(InjectionState v) { return v == InjectionState::sw_mover ? "sw_mover" : "rest"; }
 std::string_view to_string(GravityRule v) { return v == GravityRule::rotate ? "rotate" : "reflect"; }

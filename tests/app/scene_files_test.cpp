@@ -95,6 +95,37 @@ TEST(scene_files, PaperMixturesHaveThePapersAngleDifferencesAndExponents) {
   EXPECT_EQ(a.theory.mixture->r, 0.19);
 }
 
+// The lattice mixtures (issue 5): the paper's pair for A, the calibrated pair for B (docs/calibration.md),
+// half and half, at the paper's scale; the cross frictions resolve to the mover's own value.
+TEST(scene_files, LatticeMixtureScenes) {
+  for (const char* name : {"mixture-A.toml", "mixture-B.toml", "mixture-small.toml"}) {
+    const Scene s = load_shipped(name);
+    ASSERT_TRUE(s.is_mixture()) << name;
+    EXPECT_EQ(s.lattice.mu_up, 0.25) << name;
+    EXPECT_EQ(s.theory.mixture->Q_up, s.theory.mixture->Q_dn) << name;
+    const auto params = silofill::app::resolved_parameters(s);
+    auto value = [&](const std::string& key) {
+      for (const auto& [k, v] : params)
+        if (k == key) return v;
+      return std::string("<missing>");
+    };
+    EXPECT_EQ(value("lattice.mu_up_dn"), "0.25") << name;
+    EXPECT_EQ(value("lattice.mu_dn_up"), value("lattice.mu_dn")) << name;
+  }
+  const Scene a = load_shipped("mixture-A.toml"), b = load_shipped("mixture-B.toml");
+  EXPECT_EQ(a.lattice.mu_dn, 0.152);
+  EXPECT_EQ(b.lattice.mu_dn, 0.073);
+  for (const Scene* s : {&a, &b}) {
+    EXPECT_EQ(s->lattice.particles, 100000);
+    EXPECT_GE(s->lattice.members, 20);
+  }
+  // A one-species scene has no species frictions.
+  for (const auto& [k, v] : silofill::app::resolved_parameters(load_shipped("mono.toml")))
+    if (k.rfind("lattice.mu_up", 0) == 0 || k.rfind("lattice.mu_dn", 0) == 0) {
+      EXPECT_EQ(v, "none") << k;
+    }
+}
+
 TEST(scene_files, ThickFlowScene) {
   const Scene t = load_shipped("thick-flow.toml");
   EXPECT_EQ(t.theory.flow, silofill::continuum::FlowModel::thick);
@@ -158,6 +189,7 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
       "lattice.epsilon", "lattice.mu",        "lattice.mu_wall",  "lattice.g",     "lattice.gravity",
       "lattice.collisions", "lattice.reflection", "lattice.stop_site", "lattice.support", "lattice.wall_support",
       "lattice.injection", "lattice.rest_rule", "lattice.drop_height", "lattice.rest_capacity",
+      "lattice.mu_up", "lattice.mu_dn", "lattice.mu_up_dn", "lattice.mu_dn_up",
       "lattice.particles", "lattice.members", "lattice.seed", "lattice.sample_rows", "lattice.slope_window"};
   // The tables before [continuum] exactly, in schema order; [continuum] (the PDE integration) comes last.
   const std::vector<std::string> keys = keys_of(params);

@@ -5,6 +5,8 @@
 
 #include <bit>
 
+#include "silofill/lattice/effects/collisions.hpp"
+
 namespace silofill::lattice {
 namespace {
 
@@ -68,6 +70,40 @@ TEST(CollisionTable, RotateMask) {
   EXPECT_EQ(rotate_mask(0b100000, 1), 0b000001);
   EXPECT_EQ(rotate_mask(0b001001, 3), 0b001001);
   for (int m = 0; m < 64; ++m) EXPECT_EQ(rotate_mask(rotate_mask(static_cast<std::uint8_t>(m), 2), 4), m);
+}
+
+// Species through every elastic outcome of both tables, for every assignment of species to the movers: the
+// up movers land on channels of the outcome, as many as there were; an outcome that is a rotation of the
+// configuration turns the up movers with it (by +-60 degrees when that rotation maps it).
+TEST(CollisionTable, EveryOutcomeCarriesEverySpeciesAssignment) {
+  std::int64_t checked = 0;
+  for (CollisionSet set : {CollisionSet::fhp1, CollisionSet::all}) {
+    const CollisionTable table(set);
+    for (int m = 0; m < 64; ++m) {
+      const auto mask = static_cast<std::uint8_t>(m);
+      const CollisionOutcomes& o = table[mask];
+      for (int i = 0; i < o.elastic_count; ++i)
+        for (int up = m;; up = (up - 1) & m) {
+          RandomStream species(5, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(i),
+                               static_cast<std::uint32_t>(up), Purpose::species);
+          const std::uint8_t to = o.elastic[i];
+          const std::uint8_t carried =
+              effects::carry_species(mask, static_cast<std::uint8_t>(up), to, species);
+          EXPECT_EQ(carried & ~to, 0) << m << " -> " << int(to);
+          EXPECT_EQ(count(carried), count(up)) << m << " -> " << int(to);
+          const bool plus = rotate_mask(mask, 1) == to, minus = rotate_mask(mask, 5) == to;
+          const auto turned_plus = rotate_mask(static_cast<std::uint8_t>(up), 1);
+          const auto turned_minus = rotate_mask(static_cast<std::uint8_t>(up), 5);
+          if (plus || minus) {
+            EXPECT_TRUE((plus && carried == turned_plus) || (minus && carried == turned_minus))
+                << m << " -> " << int(to) << " up " << up;
+          }
+          ++checked;
+          if (up == 0) break;
+        }
+    }
+  }
+  EXPECT_GT(checked, 100);
 }
 
 }  // namespace

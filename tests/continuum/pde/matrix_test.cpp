@@ -96,7 +96,7 @@ RunResult erode(bool with_history, double* dn_rolling, double* up_rolling) {
 }
 
 TEST(PdeMatrix, ErosionTakesTheBuriedComposition) {
-  double dn_with, up_with, dn_without, up_without;
+  double dn_with = 0, up_with = 0, dn_without = 0, up_without = 0;
   const RunResult with = erode(true, &dn_with, &up_with);
   const RunResult without = erode(false, &dn_without, &up_without);
   std::printf("rolling after erosion: with history up %.4g dn %.4g; without up %.4g dn %.4g\n", up_with, dn_with,

@@ -10,11 +10,30 @@
 
 namespace silofill::lattice {
 
+struct Estimate {
+  double mean = 0.0, err = 0.0;  // mean and standard error over the members
+};
+
+// Two species: per-species profiles, each a mean over the members with its standard error. R_dn = R - R_up
+// and J_dn = J - J_up per member, v_a = J_a / R_a per member, Phi_a = deposited_a / deposited per member
+// (columns where nothing became bulk during a member's window are left out of that column's mean).
+struct SpeciesProfiles {
+  std::vector<double> R_up, R_up_err, R_dn, R_dn_err, J_up, J_up_err, J_dn, J_dn_err;
+  std::vector<double> v_up, v_up_err, v_dn, v_dn_err, phi_up, phi_up_err, phi_dn, phi_dn_err;
+  // Segregation in one number each: Phi_dn pooled over the columns of the region next to the far wall
+  // [0, L/4) and of the region next to the pouring wall [3L/4, L), and their difference per member
+  // (far - near; > 0 when the slippery species gathers at the far wall).
+  int near_first = 0, far_last = 0;
+  Estimate phi_dn_far, phi_dn_near, phi_dn_rise;
+};
+
 struct EnsembleProfiles {
   std::vector<double> x;                                                         // column centres b + 1/2
   std::vector<double> h, h_err, theta, theta_err, R, R_err, J, J_err, v, v_err;  // mean and standard error
   double theta_rep = 0.0, theta_rep_err = 0.0;  // slope angle of the outer region, radians
   int outer_first = 0, outer_last = 0;          // columns [first, last) of the outer region
+  bool two_species = false;
+  SpeciesProfiles species;  // two species only
   std::vector<MemberProfiles> members;
 };
 
@@ -31,5 +50,16 @@ std::vector<double> windowed_angle(const std::vector<double>& h, int window);
 // at the far wall (which reaches about 0.4 L on the lattice) and from the free flight next to the pouring
 // wall.
 void outer_region(int columns, int& first, int& last);
+
+// Mean and standard error of the finite values among one number per member (NaN when there is none; the
+// error is NaN for a single value).
+Estimate estimate_of(const std::vector<double>& per_member);
+
+// The same per column: per_member[m][b] -> mean[b], error[b].
+void mean_and_error(const std::vector<std::vector<double>>& per_member, std::vector<double>& mean,
+                    std::vector<double>& error);
+
+// The two-species profiles of an ensemble's members (species_profiles.cpp).
+SpeciesProfiles species_profiles_of(const std::vector<MemberProfiles>& members, int columns);
 
 }  // namespace silofill::lattice

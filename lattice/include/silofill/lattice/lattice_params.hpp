@@ -4,10 +4,16 @@
 // they give theta_rep(mu = 0.25) = 57.0 deg and theta_rep(0.152) = 47.9 deg at L = 200 (paper: 57 and 48).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <string_view>
 
 namespace silofill::lattice {
+
+// The two species of a mixture (physics.md §0): `up` is the stickier one (larger mu), `dn` the other. A
+// node's species bits mark its up particles, so a one-species run, which never sets one, is all `dn`.
+enum Species : int { kDn = 0, kUp = 1 };
 
 // What a fed particle is when it enters next to the pouring wall.
 enum class InjectionState { sw_mover, rest };
@@ -57,6 +63,18 @@ struct LatticeParams {
   WallSupport wall_support = WallSupport::floor;
   RestRule rest_rule = RestRule::pass;
 
+  // Two species (physics.md §1.1, §1.3). The feed is one particle per step with probability Q = Q_up + Q_dn
+  // (one entry slot), of species up with probability Q_up / Q. Friction is the matrix mu_ab: the probability
+  // that a mover of species a stops at an obstacle holding a particle of species b. NaN means "not given":
+  // mu_up and mu_dn (mu_upup and mu_dndn) fall back to mu, the cross terms mu_up_dn and mu_dn_up to the
+  // mover's own value (the paper's assumption theta_ab = theta_a). A one-species run ignores all of these.
+  bool two_species = false;
+  double Q_up = 0.0, Q_dn = 0.0;
+  double mu_up = std::numeric_limits<double>::quiet_NaN();
+  double mu_dn = std::numeric_limits<double>::quiet_NaN();
+  double mu_up_dn = std::numeric_limits<double>::quiet_NaN();  // an up mover at a dn particle
+  double mu_dn_up = std::numeric_limits<double>::quiet_NaN();  // a dn mover at an up particle
+
   // Effects a scene can switch off (each off costs nothing: it selects another compiled stepper).
   bool gravity_on = true;
   bool collisions_on = true;
@@ -69,6 +87,10 @@ struct LatticeParams {
   int sample_rows = 2;   // sample the profiles each time the mean height grows this many rows
   int slope_window = 5;  // columns in the windowed fit of dh/dx for theta(x)
 };
+
+// The resolved friction matrix, [mover species][obstacle species] (NaN fallbacks above applied).
+using FrictionMatrix = std::array<std::array<double, 2>, 2>;
+FrictionMatrix friction_matrix(const LatticeParams& p);
 
 std::string_view to_string(InjectionState);
 std::string_view to_string(GravityRule);

@@ -7,6 +7,8 @@
 //   - R(x): non-bulk particles (movers and unsupported rest particles) in column x, averaged over every
 //     step of the window; J(x): their net leftward velocity sum (W = +1, NW/SW = +1/2, E = -1, NE/SE = -1/2),
 //     so that v(x) = J/R is the mean leftward rolling velocity.
+//   - two species: R_up(x) and J_up(x) the same for the up particles (dn = all - up), and the grains that
+//     became bulk in column x during the window, in all and up (Phi_up(x) = deposited_up / deposited).
 // Column b holds nodes (b, j) of both row parities and sits at x = b + 1/2 (x = 0: far wall, x = L: pouring).
 #pragma once
 
@@ -15,6 +17,7 @@
 
 #include "silofill/lattice/lattice_params.hpp"
 #include "silofill/lattice/rules.hpp"
+#include "silofill/lattice/snapshot.hpp"
 
 namespace silofill::lattice {
 
@@ -24,6 +27,9 @@ struct MemberProfiles {
   std::vector<double> h;  // co-moving height, lattice constants, mean over columns subtracted
   std::vector<double> R;  // rolling particles per column
   std::vector<double> J;  // leftward velocity sum per column
+  // Two species only (empty otherwise): the up part of R and J, and what became bulk during the window.
+  std::vector<double> R_up, J_up;
+  std::vector<std::int64_t> deposited, deposited_up;
   int samples = 0;
   std::int64_t window_steps = 0;
   // All non-bulk particles of the silo, per step of the window: mean and coefficient of variation. A large
@@ -34,11 +40,10 @@ struct MemberProfiles {
   std::uint32_t end_step = 0;
   bool steady = false;
   Counters counters;
-  std::int64_t present = 0;
+  std::int64_t present = 0, present_up = 0;
   double final_mean_height_rows = 0.0;
-  // The final state, one cell per node (row 0 = first row above the floor), when asked for:
-  // 0 empty, 1 bulk, 2 moving, 3 unsupported rest.
-  std::vector<std::uint8_t> snapshot;
+  // The final state, when asked for (snapshot.hpp): node categories, and for two species the majority.
+  std::vector<std::uint8_t> snapshot, species_snapshot;
 };
 
 class ProfileRecorder {
@@ -48,20 +53,25 @@ class ProfileRecorder {
   MemberProfiles finish(const Silo& silo);
 
  private:
+  template <bool Mixture>
+  double accumulate(const Silo& silo);  // adds this step's R, J (and R_up, J_up); returns all rolling
+
   LatticeParams params_;
   MemberProfiles out_;
   double next_sample_height_ = 0.0;
   double rolling_sum_ = 0.0, rolling_sum2_ = 0.0;
+  std::vector<std::int64_t> deposited_at_start_, deposited_up_at_start_;
 };
 
-// Fills one silo to params.particles fed particles and returns its profiles. Checks particle conservation at
-// the end (throws std::runtime_error with the counts on a mismatch).
+// Fills one silo to params.particles fed particles and returns its profiles. Checks particle conservation
+// (in all and per species) at the end: throws std::runtime_error with the counts on a mismatch.
 MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, bool keep_snapshot = false);
-
-// The node categories of a silo's current state, rows 1 .. highest occupied row + a margin.
-std::vector<std::uint8_t> snapshot_cells(const Silo& silo);
 
 // Slope dh/dx of a least-squares line through h over the columns [first, last) (x = b + 1/2).
 double fitted_slope(const std::vector<double>& h, int first, int last);
+
+// Two species: the up fraction of what became bulk in columns [first, last) during one member's window
+// (NaN if nothing did).
+double deposited_up_fraction(const MemberProfiles& m, int first, int last);
 
 }  // namespace silofill::lattice

@@ -17,7 +17,10 @@ inline std::uint64_t threshold(double p) {
   return static_cast<std::uint64_t>(p * static_cast<double>(kOne32));
 }
 
-enum class Purpose : std::uint32_t { node_update = 1, injection = 2 };
+// `species`: the draws that only decide which particle of a node is of which species (two-species runs).
+// They have a stream of their own, so the dynamics of a mixture whose species have equal frictions are the
+// one-species dynamics, draw for draw.
+enum class Purpose : std::uint32_t { node_update = 1, injection = 2, species = 3 };
 
 class RandomStream {
  public:

@@ -7,6 +7,7 @@
 
 #include "silofill/lattice/collision_table.hpp"
 #include "silofill/lattice/lattice_params.hpp"
+#include "silofill/lattice/node.hpp"
 
 namespace silofill::lattice {
 
@@ -21,6 +22,16 @@ struct Rules {
   // neighbours of the reflected direction (+-60 deg, +-120 deg).
   std::array<std::array<std::uint8_t, 5>, 6> reflect_candidates{};
   CollisionTable collisions;
+
+  // Two species. Feed: a draw u < feed enters a particle, of species up when u < feed_up.
+  std::uint64_t feed = 0, feed_up = 0;
+  // Friction of a mover of species a at an obstacle node holding `rest` particles, `up` of them up:
+  // mu_ab averaged over the node's particles — the stopping probability when the particle b it meets is
+  // drawn with the node's composition — as an integer average of the thresholds, so that equal frictions
+  // give exactly the one-species threshold. A node without particles (none should be an obstacle) uses
+  // mu_aa.
+  std::array<std::array<std::array<std::uint64_t, kNodeCapacity + 1>, kNodeCapacity + 1>, 2> species_mu{};
+  std::uint64_t friction(int mover, int rest, int up) const { return species_mu[mover][rest][up]; }
 };
 
 // Per-member event counters; all but `lost` are diagnostics.
@@ -28,6 +39,8 @@ struct Counters {
   std::int64_t injected = 0;
   std::int64_t injection_blocked = 0;  // feed attempts whose entry slot was full (not injected, counted)
   std::int64_t lost = 0;               // left through the open top
+  // The up species' share of the three (two-species runs; dn = total - up).
+  std::int64_t injected_up = 0, injection_blocked_up = 0, lost_up = 0;
   std::int64_t elastic = 0, dissipative = 0;
   std::int64_t friction_stops = 0, reflections = 0, forced_stops = 0;
   std::int64_t full_marks = 0;  // free rest nodes treated as obstacles because arrivals would overfill them

@@ -6,12 +6,14 @@
 //
 // One step, in the order of physics.md §1.4: injection, support, wall connectivity, then per active node
 // gravity, collisions and the mover-rest rule, then obstacles (friction or reflection), then streaming.
-// The effects a scene switches off select another compiled instantiation of the step (silo_step.cpp).
+// The effects a scene switches off select another compiled instantiation of the step (silo_step.cpp), and so
+// does the number of species: a one-species run steps through code that has no species bookkeeping at all.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "silofill/lattice/deposits.hpp"
 #include "silofill/lattice/grid.hpp"
 #include "silofill/lattice/rules.hpp"
 
@@ -31,21 +33,30 @@ class Silo {
   // Highest bulk row per column (0: only the floor).
   const std::vector<int>& top() const { return top_; }
   double mean_top() const { return static_cast<double>(top_sum_) / static_cast<double>(top_.size()); }
-  std::int64_t particles_present() const;  // counted over the whole grid (slow; for checks)
-  // Throws std::runtime_error naming the counts when injected != present + lost.
+  std::int64_t particles_present() const;     // counted over the whole grid (slow; for checks)
+  std::int64_t particles_present_up() const;  // the same for the up species
+  // Throws std::runtime_error naming the counts when injected != present + lost, in all and (two species)
+  // for each species.
   void check_conservation() const;
+  bool two_species() const { return rules_.params.two_species; }
+  // Two species: what has become bulk so far, per column and species.
+  const Deposits& deposits() const { return deposits_; }
 
   // Effects (each in its own file); public for the tests of one effect at a time.
   void inject();               // injection.cpp
   void update_support();       // support.cpp
   void update_connectivity();  // connectivity.cpp
-  void stream();               // streaming.cpp
-  // Puts particles on a node (tests, and the injection): the node joins the active list.
-  void add_particles(NodeIndex n, std::uint8_t movers, std::uint8_t rest);
+  void stream();               // streaming.cpp (the instantiation for the run's number of species)
+  // Puts particles on a node (tests, and the injection): the node joins the active list. `movers_up` (a
+  // subset of `movers`) and `rest_up` (at most `rest`) are the up ones, for a two-species silo only.
+  void add_particles(NodeIndex n, std::uint8_t movers, std::uint8_t rest, std::uint8_t movers_up = 0,
+                     std::uint8_t rest_up = 0);
 
  private:
-  template <bool Gravity, bool Collisions, bool Friction>
+  template <bool Gravity, bool Collisions, bool Friction, bool Mixture>
   friend void step_with(Silo&);
+  template <bool Mixture>
+  void stream_with();
 
   void activate(NodeIndex n);  // joins the active list now
   void make_bulk(NodeIndex n);
@@ -65,6 +76,7 @@ class Silo {
   std::vector<NodeIndex> touched_;
   std::vector<NodeIndex> work_;  // support / connectivity scratch
   std::vector<std::uint8_t> arrivals_;
+  Deposits deposits_;
   void (*step_fn_)(Silo&) = nullptr;
 };
 

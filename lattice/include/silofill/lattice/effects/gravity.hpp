@@ -1,6 +1,9 @@
 // Gravity (physics.md §1.4.4): each non-bulk particle feels it with probability g per step. A mover turns
 // toward down by the rule's map (rotate or reflect); a rest particle of a non-bulk node starts falling SW or
 // SE (at random). A particle whose new channel is taken stays as it is.
+//
+// Species (Mixture = true): a turning mover keeps its species; which rest particle starts falling is drawn
+// with the node's composition from the species stream (`species`, unused and null for one species).
 #pragma once
 
 #include "silofill/lattice/node.hpp"
@@ -9,20 +12,23 @@
 
 namespace silofill::lattice::effects {
 
-inline void move_channel(Node& n, int from, int to) {
+template <bool Mixture>
+void move_channel(Node& n, int from, int to) {
   const auto f = static_cast<std::uint8_t>(1u << from), t = static_cast<std::uint8_t>(1u << to);
   n.movers = static_cast<std::uint8_t>((n.movers & ~f) | t);
-  if (n.movers_up & f) n.movers_up = static_cast<std::uint8_t>((n.movers_up & ~f) | t);
+  if constexpr (Mixture)
+    if (n.movers_up & f) n.movers_up = static_cast<std::uint8_t>((n.movers_up & ~f) | t);
 }
 
-inline void apply_gravity(Node& n, RandomStream& rng, const Rules& rules) {
+template <bool Mixture>
+void apply_gravity(Node& n, RandomStream& rng, RandomStream* species, const Rules& rules) {
   // Channels nearest to down first, so that a turning mover never blocks one that turns after it needlessly.
   constexpr int kOrder[4] = {0, 3, 1, 2};  // E, W, NE, NW (SW and SE are down already)
   for (int k : kOrder) {
     if (!(n.movers & (1u << k))) continue;
     if (!rng.bernoulli(rules.g)) continue;
     const int to = rules.gravity_map[k];
-    if (!(n.movers & (1u << to))) move_channel(n, k, to);
+    if (!(n.movers & (1u << to))) move_channel<Mixture>(n, k, to);
   }
   if (n.rest == 0 || n.is(kBulk)) return;
   for (int particle = n.rest; particle > 0; --particle) {
@@ -30,12 +36,15 @@ inline void apply_gravity(Node& n, RandomStream& rng, const Rules& rules) {
     const int first = rng.below(2) ? 4 : 5;  // SW or SE
     const int to = (n.movers & (1u << first)) ? 9 - first : first;
     if (n.movers & (1u << to)) continue;
-    // The particle that starts falling is up with the rest's composition.
-    const bool up = n.rest_up > 0 && rng.below(n.rest) < n.rest_up;
     --n.rest;
-    if (up) --n.rest_up;
     n.movers = static_cast<std::uint8_t>(n.movers | (1u << to));
-    if (up) n.movers_up = static_cast<std::uint8_t>(n.movers_up | (1u << to));
+    if constexpr (Mixture) {
+      const bool up = n.rest_up > 0 && (n.rest_up > n.rest || species->below(n.rest + 1) < n.rest_up);
+      if (up) {
+        --n.rest_up;
+        n.movers_up = static_cast<std::uint8_t>(n.movers_up | (1u << to));
+      }
+    }
   }
 }
 

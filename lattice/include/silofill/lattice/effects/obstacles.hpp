@@ -5,29 +5,38 @@
 // target is an obstacle too tries bounce-back, then the channels next to its reflected direction; if
 // nothing is free it stops where it is (a node never holds more than six particles, and stopping changes no
 // count).
+//
+// Species (Mixture = true): the mover of species a stops with mu_ab, b the species of the obstacle's
+// particle it meets, drawn with the obstacle's composition — in one draw, with the averaged threshold
+// Rules::friction (the same draw as for one species). The wall friction mu_wall is the same for both species.
+// A mover that stops on an inactive bulk node is recorded in `deposits` (two species only; null otherwise).
 #pragma once
 
+#include "silofill/lattice/deposits.hpp"
 #include "silofill/lattice/grid.hpp"
 #include "silofill/lattice/random.hpp"
 #include "silofill/lattice/rules.hpp"
 
 namespace silofill::lattice::effects {
 
-template <bool Friction>
-void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules& rules, Counters& counters) {
+template <bool Friction, bool Mixture>
+void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules& rules, Counters& counters,
+                       Deposits* deposits) {
   Node& n = grid[at];
   std::uint8_t pending = n.movers;
   if (pending == 0) return;
-  const std::uint8_t up_bits = n.movers_up;
+  const std::uint8_t up_bits = Mixture ? n.movers_up : 0;
   std::uint8_t result = 0, result_up = 0;
   auto place = [&](int channel, bool up) {
     result = static_cast<std::uint8_t>(result | (1u << channel));
-    if (up) result_up = static_cast<std::uint8_t>(result_up | (1u << channel));
+    if constexpr (Mixture)
+      if (up) result_up = static_cast<std::uint8_t>(result_up | (1u << channel));
   };
   auto blocked = [&](NodeIndex t) { return grid.inside(t) && grid[t].obstacle(); };
   auto rest_here = [&](bool up) {
     ++n.rest;
-    if (up) ++n.rest_up;
+    if constexpr (Mixture)
+      if (up) ++n.rest_up;
   };
 
   for (int k = 0; k < 6; ++k) {
@@ -43,11 +52,17 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
     Node& hit = grid[target];
     if constexpr (Friction) {
       const bool wall = hit.is(kWall);
-      if (rng.bernoulli(wall ? rules.mu_wall : rules.mu)) {
+      std::uint64_t mu = rules.mu;
+      if constexpr (Mixture) mu = rules.friction(up ? kUp : kDn, hit.rest, hit.rest_up);
+      if (rng.bernoulli(wall ? rules.mu_wall : mu)) {
         if (rules.params.stop_site == StopSite::on_obstacle && !wall && hit.is(kBulk) &&
             hit.particles() < kNodeCapacity && hit.rest < rules.params.rest_capacity) {
           ++hit.rest;
-          if (up) ++hit.rest_up;
+          if constexpr (Mixture) {
+            if (up) ++hit.rest_up;
+            // An active bulk node's gains are recorded by the step (silo_step.cpp), others here.
+            if (!hit.is(kActive)) deposits->add(grid.column(target), 1, up ? 1 : 0);
+          }
           ++counters.friction_stops;
           continue;
         }
@@ -76,7 +91,7 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
     }
   }
   n.movers = result;
-  n.movers_up = result_up;
+  if constexpr (Mixture) n.movers_up = result_up;
 }
 
 }  // namespace silofill::lattice::effects
