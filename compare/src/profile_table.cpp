@@ -88,7 +88,8 @@ ProfileTable parse_csv(std::string_view text, std::string_view source) {
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
     if (!have_header) {
-      if (cells.empty()) throw std::runtime_error(fmt::format("{}:{}: empty header line", source, line_number));
+      if (cells.empty())
+        throw std::runtime_error(fmt::format("{}:{}: empty header line", source, line_number));
       table.columns = cells;
       table.numeric.assign(cells.size(), {});
       have_header = true;
