@@ -12,3 +12,13 @@ target_link_libraries(silofill_compare
   PUBLIC silofill::lattice silofill::continuum Eigen3::Eigen
   PRIVATE silofill_warnings Boost::iostreams Boost::filesystem fmt::fmt)
 target_compile_definitions(silofill_compare PRIVATE SILOFILL_GNUPLOT="${GNUPLOT_EXECUTABLE}")
+target_sources(silofill_compare PRIVATE
+  src/nonlinear_fit.cpp
+  src/outer_angle_fit.cpp
+  src/velocity_fit.cpp
+  src/linearity_fit.cpp
+  src/rt_transform_fit.cpp
+  src/mixture_exponent.cpp
+  src/bootstrap.cpp
+  src/model_selection.cpp
+)
