@@ -1,11 +1,21 @@
 file(READ "${PROJECT_SOURCE_DIR}/data/scenes/default.toml" SILOFILL_DEFAULT_SCENE_TEXT)
 configure_file(src/default_scene.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp" @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/data/scenes/default.toml")
+file(READ "${PROJECT_SOURCE_DIR}/data/scenes/mixture-small.toml" SILOFILL_RUN_DEFAULT_SCENE_TEXT)
+file(READ "${PROJECT_SOURCE_DIR}/data/reference/paper-values.toml" SILOFILL_PAPER_VALUES_TEXT)
+file(READ "${PROJECT_SOURCE_DIR}/data/scenes/mono.toml" SILOFILL_SCENE_MONO_TEXT)
+file(READ "${PROJECT_SOURCE_DIR}/data/scenes/mixture-A.toml" SILOFILL_SCENE_MIXTURE_A_TEXT)
+file(READ "${PROJECT_SOURCE_DIR}/data/scenes/mixture-B.toml" SILOFILL_SCENE_MIXTURE_B_TEXT)
+configure_file(src/run_defaults.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/run_defaults.cpp" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/data/scenes/mixture-small.toml"
+             "${PROJECT_SOURCE_DIR}/data/reference/paper-values.toml" "${PROJECT_SOURCE_DIR}/data/scenes/mono.toml"
+             "${PROJECT_SOURCE_DIR}/data/scenes/mixture-A.toml" "${PROJECT_SOURCE_DIR}/data/scenes/mixture-B.toml")
 configure_file(src/build_info.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp" @ONLY)
 
 add_library(silofill_app
   "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp"
+  "${CMAKE_CURRENT_BINARY_DIR}/run_defaults.cpp"
   src/scene_schema.cpp
   src/scene_loader.cpp
   src/scene_overrides.cpp
@@ -14,16 +24,18 @@ add_library(silofill_app
   src/output_header.cpp
   src/command_check.cpp
   src/command_theory.cpp
+  src/command_run.cpp
   src/command_rt.cpp
   src/command_version.cpp
   src/command_continuum.cpp
   src/command_lattice.cpp
   src/lattice_setup.cpp
+  src/lattice_checkpoint.cpp
   src/command_support.cpp
   src/cli.cpp
 )
 add_library(silofill::app ALIAS silofill_app)
-target_include_directories(silofill_app PUBLIC include)
+target_include_directories(silofill_app PUBLIC include PRIVATE src)
 target_link_libraries(silofill_app
   PUBLIC silofill::compare
   PRIVATE silofill_warnings tomlplusplus::tomlplusplus fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -21,4 +21,6 @@ target_sources(silofill_compare PRIVATE
   src/mixture_exponent.cpp
   src/bootstrap.cpp
   src/model_selection.cpp
+  src/study.cpp
+  src/figure_files.cpp
 )

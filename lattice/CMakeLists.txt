@@ -13,6 +13,7 @@ add_library(silofill_lattice
   src/observables.cpp
   src/snapshot.cpp
   src/ensemble.cpp
+  src/member_io.cpp
   src/species_profiles.cpp
 )
 add_library(silofill::lattice ALIAS silofill_lattice)

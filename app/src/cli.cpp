@@ -2,13 +2,16 @@
 #include "silofill/app/cli.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "command_run.hpp"
 #include "silofill/app/command_continuum.hpp"
 #include "silofill/app/command_lattice.hpp"
 #include "silofill/app/commands.hpp"
+#include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/scene.hpp"
 
 namespace silofill::app {
@@ -63,12 +66,44 @@ int run_cli(int argc, const char* const* argv) {
   check_cmd->add_option("--set", check.overrides, "Override a scene key before validating (repeatable)")
       ->type_name("KEY=VALUE");
 
-  TheoryOptions theory, run;
-  theory.command_line = run.command_line = command_line;
+  TheoryOptions theory;
+  theory.command_line = command_line;
   auto* theory_cmd = add_scene_subcommand(
       app, "theory", "Write the closed-form steady-state profiles of a scene (DIR/profiles.csv)", theory);
-  auto* run_cmd = add_scene_subcommand(
-      app, "run", "Run the main job of a scene (for now: its closed-form theory, plot and summary)", run);
+
+  RunOptions run;
+  run.command_line = command_line;
+  auto* run_cmd = app.add_subcommand(
+      "run",
+      "The main job: lattice ensemble + continuum + comparison (fits, bootstrap, model selection, figures, "
+      "DIR/report.md, DIR/summary.json); no scene: the built-in mixture-small into ./silofill-out");
+  run_cmd
+      ->add_option("scene", run.scene.file, "Scene file (TOML, see docs/scenes.md); default: mixture-small")
+      ->check(CLI::ExistingFile);
+  run_cmd
+      ->add_option("--set", run.scene.overrides, "Override a scene key, e.g. --set silo.L=300 (repeatable)")
+      ->type_name("KEY=VALUE");
+  run_cmd->add_option("--out", run.out_dir,
+                      "Output directory (default ./silofill-out without a scene, out/<scene name> with one)");
+  add_ensemble_options(run_cmd, run.members, run.threads);
+  run_cmd->add_option("--seed", run.seed, "Random seed (overrides lattice.seed; also seeds the bootstrap)");
+  run_cmd->add_option("--bootstrap", run.bootstrap,
+                      "Bootstrap resamples over members (0: none; default 200)");
+  run_cmd->add_flag("!--no-plot", run.plot, "Do not write the figures");
+
+  ReproduceOptions reproduce;
+  reproduce.command_line = command_line;
+  auto* reproduce_cmd = app.add_subcommand(
+      "reproduce",
+      "Run the paper's scenes (mono, mixture-A, mixture-B) at paper scale: DIR/<scene>/ and DIR/report.md");
+  reproduce_cmd->add_option("--out", reproduce.out_dir, "Output directory (default ./silofill-reproduce)");
+  reproduce_cmd->add_option("--set", reproduce.overrides, "Override a key of every scene (repeatable)")
+      ->type_name("KEY=VALUE");
+  reproduce_cmd->add_option("--threads", reproduce.threads, "Worker threads (results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  reproduce_cmd->add_option("--bootstrap", reproduce.bootstrap,
+                            "Bootstrap resamples over members (default 200)");
+  reproduce_cmd->add_flag("!--no-plot", reproduce.plot, "Do not write the figures");
 
   RtOptions rt;
   rt.command_line = command_line;
@@ -97,6 +132,23 @@ int run_cli(int argc, const char* const* argv) {
   add_ensemble_options(lattice_cmd, lattice.members, lattice.threads);
   lattice_cmd->add_option("--seed", lattice.seed, "Random seed (overrides lattice.seed)");
   lattice_cmd->add_flag("!--no-plot", lattice.plot, "Do not write DIR/snapshot.png and DIR/profiles.png");
+  lattice_cmd
+      ->add_option("--checkpoint-every", lattice.checkpoint_every,
+                   "Write DIR/checkpoint/ after every N finished members (SIGINT/SIGTERM always write one)")
+      ->check(CLI::NonNegativeNumber);
+  lattice_cmd
+      ->add_flag("--resume", lattice.resume, "Continue from DIR/checkpoint/ (used by `silofill resume`)")
+      ->group("");  // hidden
+  for (int i = 1; i < argc; ++i)
+    if (std::string_view(argv[i]) != "--resume") lattice.args.emplace_back(argv[i]);
+
+  std::filesystem::path resume_dir;
+  auto* resume_cmd = app.add_subcommand(
+      "resume",
+      "Continue an interrupted `silofill lattice` run from DIR/checkpoint/ (byte-identical outputs)");
+  resume_cmd->add_option("dir", resume_dir, "Output directory of the interrupted run")
+      ->required()
+      ->check(CLI::ExistingDirectory);
 
   CalibrateOptions calibrate;
   calibrate.command_line = command_line;
@@ -151,12 +203,28 @@ int run_cli(int argc, const char* const* argv) {
 
   if (check_cmd->parsed()) return check_command(check, std::cout, std::cerr);
   if (theory_cmd->parsed()) return theory_command(theory, std::cout, std::cerr);
-  if (run_cmd->parsed()) return run_command(run, std::cout, std::cerr);
+  if (run_cmd->parsed()) return run_pipeline_command(run, std::cout, std::cerr);
+  if (reproduce_cmd->parsed()) return reproduce_command(reproduce, std::cout, std::cerr);
   if (rt_cmd->parsed()) {
     rt.form = *continuum::rt_form_from_string(form_name);
     return rt_command(rt, std::cout, std::cerr);
   }
   if (lattice_cmd->parsed()) return lattice_command(lattice, std::cout, std::cerr);
+  if (resume_cmd->parsed()) {
+    std::optional<ResumeCommand> again = read_resume_file(resume_dir, std::cerr);
+    if (!again) return kExitBadInput;
+    // The command runs again where it ran first (its scene and --out paths may be relative).
+    std::error_code ec;
+    std::filesystem::current_path(again->cwd, ec);
+    if (ec) {
+      fmt::print(std::cerr, "silofill resume: cannot enter {}: {}\n", again->cwd.string(), ec.message());
+      return kExitBadInput;
+    }
+    std::vector<const char*> args{"silofill"};
+    for (const std::string& a : again->args) args.push_back(a.c_str());
+    args.push_back("--resume");
+    return run_cli(static_cast<int>(args.size()), args.data());
+  }
   if (calibrate_cmd->parsed()) return calibrate_command(calibrate, std::cout, std::cerr);
   if (continuum_cmd->parsed()) return continuum_command(continuum, std::cout, std::cerr);
   if (bench_continuum_cmd->parsed()) return continuum_bench_command(continuum_bench, std::cout, std::cerr);

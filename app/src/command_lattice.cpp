@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "command_support.hpp"
+#include "silofill/app/lattice_checkpoint.hpp"
 #include "lattice_setup.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/output_header.hpp"
@@ -23,6 +24,7 @@
 #include "silofill/compare/snapshot_image.hpp"
 #include "silofill/lattice/ensemble.hpp"
 #include "silofill/lattice/geometry.hpp"
+#include "silofill/lattice/member_io.hpp"
 
 namespace silofill::app {
 namespace {
@@ -165,8 +167,37 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
 
   const auto start = std::chrono::steady_clock::now();
   Progress progress("silofill lattice");
-  const lattice::EnsembleProfiles e =
-      lattice::run_ensemble(*params, thread_count(options.threads), std::ref(progress));
+  lattice::EnsembleControl control;
+  if (options.resume) {
+    try {
+      control.finished = read_member_checkpoint(dir, params->members, params->columns);
+    } catch (const lattice::CheckpointError& e) {
+      fmt::print(err, "silofill lattice: cannot resume: {}\n", e.what());
+      return kExitBadInput;
+    }
+  }
+  const StopSignal stop;
+  control.stop = &stop.flag();
+  int since_checkpoint = 0;
+  control.member_done = [&](int) {  // under the ensemble's lock
+    if (options.checkpoint_every > 0 && ++since_checkpoint >= options.checkpoint_every) {
+      since_checkpoint = 0;
+      write_member_checkpoint(dir, control.finished, params->columns);
+    }
+  };
+  if (options.checkpoint_every > 0) write_resume_file(dir, options.args);
+  try {
+    lattice::run_members(*params, thread_count(options.threads), control, std::ref(progress));
+  } catch (const lattice::Interrupted& stopped) {
+    write_resume_file(dir, options.args);
+    write_member_checkpoint(dir, control.finished, params->columns);
+    fmt::print(err, "silofill lattice: {}; checkpoint in {}; continue with `silofill resume {}`\n", stopped.what(),
+               checkpoint_dir(dir).string(), dir.string());
+    return kExitInterrupted;
+  }
+  std::vector<lattice::MemberProfiles> members;
+  for (auto& m : control.finished) members.push_back(std::move(*m));
+  const lattice::EnsembleProfiles e = lattice::combine_members(*params, std::move(members));
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::int64_t injected = 0, present = 0, lost = 0, blocked = 0, steady_members = 0, samples = 0;
@@ -244,12 +275,19 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
                                   {"meaning",
                                    "all non-bulk particles per step of the window, member average; a "
                                    "large coefficient of variation is intermittent (avalanche) growth"}};
-  summary["wall_seconds"] = wall_seconds;
   summary["scene"] = {
       {"name", scene->name}, {"source", scene->source}, {"parameters", resolved_parameters_json(*scene)}};
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
 
-  std::vector<fs::path> written{dir / "profiles.csv", dir / "summary.json"};
+  // The one output that differs between identical runs: kept out of summary.json so that the same seed
+  // gives byte-identical outputs (issue 8).
+  compare::write_file_atomically(dir / "timing.json",
+                                 ordered_json{{"wall_seconds", wall_seconds},
+                                              {"threads", thread_count(options.threads)},
+                                              {"resumed", options.resume}}
+                                         .dump(2) +
+                                     "\n");
+  std::vector<fs::path> written{dir / "profiles.csv", dir / "summary.json", dir / "timing.json"};
   if (options.plot) {
     const std::string title = fmt::format("{}: member 0 after {} particles", scene->name, params->particles);
     if (e.two_species)
@@ -274,6 +312,7 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
         e.species.phi_dn_near.err);
   fmt::print(out, "  {:.2f} s wall\n", wall_seconds);
   for (const fs::path& f : written) fmt::print(out, "  wrote {}\n", f.string());
+  remove_checkpoint(dir);  // complete: nothing left to resume
   if (steady_members < static_cast<std::int64_t>(e.members.size()))
     fmt::print(err,
                "silofill lattice: warning: {} members never reached the steady state; feed more particles "

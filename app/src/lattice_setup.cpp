@@ -82,11 +82,13 @@ std::string result_relevant_command_line(const std::string& command_line) {
   std::istringstream in(command_line);
   std::string word, out;
   while (in >> word) {
-    if (word == "--threads") {
+    // Options that do not change the results: the thread count, checkpointing, resuming.
+    if (word == "--threads" || word == "--checkpoint-every") {
       in >> word;
       continue;
     }
-    if (word.rfind("--threads=", 0) == 0) continue;
+    if (word.rfind("--threads=", 0) == 0 || word.rfind("--checkpoint-every=", 0) == 0 || word == "--resume")
+      continue;
     out += (out.empty() ? "" : " ") + word;
   }
   return out;

@@ -6,6 +6,8 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace silofill::lattice {
@@ -59,20 +61,29 @@ std::vector<double> windowed_angle(const std::vector<double>& h, int window) {
   return theta;
 }
 
-EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
-                              const std::function<void(int, int)>& progress) {
+void run_members(const LatticeParams& params, int threads, EnsembleControl& control,
+                 const std::function<void(int, int)>& progress) {
   const int members = params.members;
-  EnsembleProfiles out;
-  out.members.resize(static_cast<std::size_t>(members));
-  std::atomic<int> next{0}, done{0};
+  control.finished.resize(static_cast<std::size_t>(members));
+  std::vector<int> todo;
+  for (int m = 0; m < members; ++m)
+    if (!control.finished[static_cast<std::size_t>(m)]) todo.push_back(m);
+  const int already = members - static_cast<int>(todo.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{already};
   std::exception_ptr failure;
-  std::mutex failure_mutex;
+  std::mutex mutex;  // guards failure, control.finished and member_done
+  auto stopped = [&] { return control.stop && control.stop->load(); };
   auto worker = [&] {
-    for (int m = next++; m < members; m = next++) {
+    for (std::size_t k = next++; k < todo.size() && !stopped(); k = next++) {
+      const int m = todo[k];
       try {
-        out.members[static_cast<std::size_t>(m)] = run_member(params, static_cast<std::uint32_t>(m), m == 0);
+        MemberProfiles result = run_member(params, static_cast<std::uint32_t>(m), m == 0);
+        std::lock_guard lock(mutex);
+        control.finished[static_cast<std::size_t>(m)] = std::move(result);
+        if (control.member_done) control.member_done(m);
       } catch (...) {
-        std::lock_guard lock(failure_mutex);
+        std::lock_guard lock(mutex);
         if (!failure) failure = std::current_exception();
       }
       const int finished = ++done;
@@ -80,10 +91,30 @@ EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, std::min(threads, members)); ++t) pool.emplace_back(worker);
+  const int workers = std::max(1, std::min(threads, static_cast<int>(todo.size())));
+  for (int t = 0; t < workers && !todo.empty(); ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  for (const auto& m : control.finished)
+    if (!m) throw Interrupted("interrupted: " + std::to_string(done.load()) + " of " + std::to_string(members) +
+                              " members finished");
+}
 
+EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
+                              const std::function<void(int, int)>& progress) {
+  EnsembleControl control;
+  run_members(params, threads, control, progress);
+  std::vector<MemberProfiles> members;
+  for (auto& m : control.finished) members.push_back(std::move(*m));
+  return combine_members(params, std::move(members));
+}
+
+EnsembleProfiles combine_members(const LatticeParams& params, std::vector<MemberProfiles> members) {
+  if (static_cast<int>(members.size()) != params.members)
+    throw std::invalid_argument("combine_members: " + std::to_string(members.size()) + " members for an ensemble of " +
+                                std::to_string(params.members));
+  EnsembleProfiles out;
+  out.members = std::move(members);
   const auto columns = static_cast<std::size_t>(params.columns);
   for (std::size_t b = 0; b < columns; ++b) out.x.push_back(static_cast<double>(b) + 0.5);
   outer_region(params.columns, out.outer_first, out.outer_last);

@@ -6,3 +6,7 @@ silofill_add_test(lattice_mixture_cli_test lattice_mixture_cli_test.cpp LIBS nlo
 add_dependencies(lattice_mixture_cli_test silofill)
 silofill_add_test(continuum_cli_test continuum_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(continuum_cli_test silofill)
+silofill_add_test(resume_cli_test resume_cli_test.cpp LIBS)
+add_dependencies(resume_cli_test silofill)
+silofill_add_test(run_cli_test run_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(run_cli_test silofill)

@@ -32,8 +32,8 @@ std::vector<std::string> data_lines(const std::string& csv) {
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "check", "theory", "run", "rt", "version", "scene-doc", "lattice", "calibrate",
-                          "continuum", "bench", "bench continuum"}) {
+  for (const char* sub : {"", "check", "theory", "run", "reproduce", "rt", "version", "scene-doc", "lattice",
+                          "calibrate", "continuum", "bench", "bench continuum"}) {
     const auto r = run_silofill(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -173,12 +173,14 @@ TEST(Cli, CheckReportsProblemsWithPositionAndExitTwo) {
 
 TEST(Cli, RunOnTheDefaultSceneWritesEverything) {
   const fs::path dir = scratch_dir("run");
-  const auto r = run_silofill("run --out " + dir.string());
+  // `silofill run` without a scene: the built-in run default, mixture-small (lattice + continuum + compare).
+  const auto r = run_silofill("run --threads 2 --bootstrap 20 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"profiles.csv", "profiles.png", "run.json"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
-  const std::string json = read_file(dir / "run.json");
-  EXPECT_NE(json.find("\"silo.L\": \"200\""), std::string::npos) << json;
-  EXPECT_NE(r.out.find("scene 'default'"), std::string::npos);
+  for (const char* f : {"summary.json", "report.md", "fig3a.png", "fig5.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const std::string json = read_file(dir / "summary.json");
+  EXPECT_NE(json.find("\"silo.L\": \"60\""), std::string::npos) << json;
+  EXPECT_NE(r.out.find("scene 'mixture-small'"), std::string::npos);
   fs::remove_all(dir);
 }
 

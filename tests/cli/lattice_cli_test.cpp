@@ -23,15 +23,6 @@ std::string first_data_line(const std::string& csv) {
   return "";
 }
 
-// summary.json without its one timing line
-std::string without_wall_seconds(const std::string& json) {
-  std::stringstream in(json);
-  std::string out;
-  for (std::string line; std::getline(in, line);)
-    if (line.find("\"wall_seconds\"") == std::string::npos) out += line + "\n";
-  return out;
-}
-
 TEST(LatticeCli, WritesProfilesSummaryAndSnapshot) {
   const fs::path dir = scratch_dir("lattice");
   const auto r = run_silofill("lattice " + kSmall + " --out " + dir.string() + " --members 2 --seed 7");
@@ -45,8 +36,11 @@ TEST(LatticeCli, WritesProfilesSummaryAndSnapshot) {
   for (const char* key :
        {"\"seed\": 7", "\"members\": 2", "\"particles_injected\": 16000", "\"particles_present\": 16000",
         "\"particles_lost\": 0", "\"theta_rep_deg\"", "\"theta_rep_deg_err\"", "\"steady_window\"",
-        "\"wall_seconds\"", "\"lattice.wall_support\""})
+        "\"lattice.wall_support\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  // The wall time, the one thing that differs between identical runs, is kept out of summary.json.
+  EXPECT_EQ(json.find("\"wall_seconds\""), std::string::npos);
+  EXPECT_NE(read_file(dir / "timing.json").find("\"wall_seconds\""), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "snapshot.png"));
   EXPECT_TRUE(fs::exists(dir / "profiles.png"));
   fs::remove_all(dir);
@@ -60,7 +54,7 @@ TEST(LatticeCli, ThreadCountGivesByteIdenticalOutputs) {
   auto body = [](const std::string& csv) { return csv.substr(csv.find("\n# scene:")); };
   EXPECT_EQ(body(read_file(one / "profiles.csv")), body(read_file(two / "profiles.csv")));
   auto summary = [](const fs::path& d) {
-    std::string s = without_wall_seconds(read_file(d / "summary.json"));
+    std::string s = read_file(d / "summary.json");  // no wall time in it: identical
     return s.substr(s.find("\"seed\""));
   };
   EXPECT_EQ(summary(one), summary(two));

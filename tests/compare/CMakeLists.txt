@@ -9,3 +9,5 @@ silofill_add_test(rt_transform_fit_test rt_transform_fit_test.cpp LIBS silofill:
 silofill_add_test(mixture_exponent_test mixture_exponent_test.cpp LIBS silofill::compare)
 silofill_add_test(bootstrap_test bootstrap_test.cpp LIBS silofill::compare)
 silofill_add_test(model_selection_test model_selection_test.cpp LIBS silofill::compare)
+silofill_add_test(figure_files_test figure_files_test.cpp LIBS silofill::compare)
+target_compile_definitions(figure_files_test PRIVATE SILOFILL_GNUPLOT_TEST="${GNUPLOT_EXECUTABLE}")

@@ -2,10 +2,13 @@
 
 #include <exception>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
+#include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/scene.hpp"
 #include "silofill/compare/profile_table.hpp"
+#include "silofill/lattice/member_io.hpp"
 
 namespace silofill::fuzz {
 
@@ -54,6 +57,31 @@ std::string csv_reader(std::string_view data) {
       return std::string("an error that does not name the file: ") + e.what();
   } catch (const std::exception& e) {
     return std::string("an unexpected exception: ") + e.what();
+  }
+  return {};
+}
+
+std::string resume_file(std::string_view data) {
+  try {
+    const app::ResumeCommand c = app::parse_resume_file(data);
+    if (c.args.empty() || c.args.front() != "lattice") return "accepted a command that is not `lattice`";
+  } catch (const std::exception&) {
+    // nlohmann's parse and type errors and our own are all std::exception: a clear message, no crash.
+  }
+  return {};
+}
+
+std::string member_checkpoint(std::string_view data) {
+  for (const auto& [members, columns] : {std::pair{3, 30}, std::pair{1, 1}}) {
+    try {
+      const auto m = lattice::decode_members(data, members, columns);
+      if (static_cast<int>(m.size()) != members) return "decoded a different number of members";
+      for (const auto& member : m)
+        if (member && static_cast<int>(member->h.size()) != columns) return "accepted a profile of the wrong length";
+    } catch (const lattice::CheckpointError&) {
+    } catch (const std::exception& e) {
+      return std::string("an unexpected exception: ") + e.what();
+    }
   }
   return {};
 }

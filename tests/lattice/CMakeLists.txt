@@ -3,3 +3,4 @@ silofill_add_test(collision_table_test collision_table_test.cpp LIBS silofill::l
 silofill_add_test(node_rules_test node_rules_test.cpp LIBS silofill::lattice)
 silofill_add_test(silo_test silo_test.cpp LIBS silofill::lattice)
 silofill_add_test(species_test species_test.cpp LIBS silofill::lattice)
+silofill_add_test(member_io_test member_io_test.cpp LIBS silofill::lattice)

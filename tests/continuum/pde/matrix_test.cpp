@@ -85,7 +85,7 @@ RunResult erode(bool with_history, double* dn_rolling, double* up_rolling) {
   RunOptions o;
   o.stop_when_steady = false;
   o.t_end = 400.0;  // e S(0.1) t = 0.05 * 0.1 * 400 = 2 of erosion: through the up layer into the dn
-  if (with_history) o.stratigraphy = strata;
+  if (with_history) o.stratigraphy = &strata;
   const RunResult r = run(t, d, o, &y0);
   *dn_rolling = *up_rolling = 0;
   for (int i = 0; i < p.N; ++i) {

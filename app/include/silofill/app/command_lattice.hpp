@@ -20,6 +20,9 @@ struct LatticeOptions {
   std::optional<int> threads;                    // default: hardware concurrency
   std::optional<std::uint64_t> seed;             // overrides lattice.seed
   bool plot = true;
+  int checkpoint_every = 0;       // write DIR/checkpoint/ after every this many members (0: only when stopped)
+  bool resume = false;            // continue from DIR/checkpoint/members.bin (set by `silofill resume`)
+  std::vector<std::string> args;  // the command's arguments after `silofill`, for DIR/checkpoint/resume.json
   std::string command_line;
 };
 int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostream& err);

@@ -3,6 +3,10 @@
 // of threads in any order and the combined result is the same, bit for bit.
 #pragma once
 
+#include <atomic>
+#include <optional>
+#include <stdexcept>
+
 #include <functional>
 #include <vector>
 
@@ -41,6 +45,24 @@ struct EnsembleProfiles {
 // its final snapshot.
 EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
                               const std::function<void(int, int)>& progress = {});
+
+// Checkpoints and interruption (issue 8). `finished` has one slot per member: members already there (a
+// resumed run) are not run again; every member that finishes is stored there and reported to
+// `member_done` (called under a lock, so it may write a checkpoint of `finished`). Once `stop` is set no
+// new member starts; when the running ones are done run_members throws Interrupted. Since every member is
+// a pure function of (params, index), a resumed ensemble equals an uninterrupted one bit for bit.
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct EnsembleControl {
+  std::vector<std::optional<MemberProfiles>> finished;
+  std::function<void(int member)> member_done;
+  const std::atomic<bool>* stop = nullptr;
+};
+void run_members(const LatticeParams& params, int threads, EnsembleControl& control,
+                 const std::function<void(int, int)>& progress = {});
+// The ensemble profiles of a complete set of members (in member order).
+EnsembleProfiles combine_members(const LatticeParams& params, std::vector<MemberProfiles> members);
 
 // theta(x) of one member's h(x): arctan of a least-squares slope over `window` columns centred on x.
 std::vector<double> windowed_angle(const std::vector<double>& h, int window);

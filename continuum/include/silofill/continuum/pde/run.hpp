@@ -35,7 +35,7 @@ struct RunOptions {
   bool stop_when_steady = true;
   std::optional<double> t_end;  // stop here (default: params.t_max)
   Source source;                // manufactured source (tests)
-  std::optional<Stratigraphy> stratigraphy;  // matrix closure: the pile's history below y0 (default: none)
+  const Stratigraphy* stratigraphy = nullptr;  // matrix closure: the pile's history below y0 (default: none)
 };
 
 struct RunResult {

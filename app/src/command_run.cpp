@@ -1,0 +1,783 @@
+// `silofill run`: one scene through the whole pipeline — the lattice ensemble, the comparison fits with the
+// bootstrap over members, model selection, the continuum steady state with the fitted parameters — into
+// DIR/summary.json, DIR/report.md and the figures (docs/compare.md).
+#include "command_run.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "command_support.hpp"
+#include "lattice_setup.hpp"
+#include "silofill/app/build_info.hpp"
+#include "silofill/app/commands.hpp"
+#include "silofill/compare/atomic_file.hpp"
+#include "silofill/compare/figure_files.hpp"
+#include "silofill/compare/plot_profiles.hpp"
+#include "silofill/compare/snapshot_image.hpp"
+#include "silofill/compare/study.hpp"
+#include "silofill/lattice/ensemble.hpp"
+#include "silofill/lattice/geometry.hpp"
+#include "silofill/lattice/snapshot.hpp"
+
+namespace silofill::app {
+namespace {
+
+namespace fs = std::filesystem;
+using compare::FigureSpec;
+using compare::Measurement;
+using compare::PlotPanel;
+using compare::PlotSeries;
+using nlohmann::ordered_json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const char* const kX = "x (lattice constants, from the far wall)";
+const char* const kPoints = "points pt 7 ps 0.6";
+
+std::string read_text_file(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw compare::OutputError("cannot read " + p.string());
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The paper's values and the deviation of ours.
+
+struct Reference {
+  std::string name;                   // "r", "v0", ...
+  double value = kNaN, error = kNaN;  // error NaN: the paper gives none
+  std::string source;
+};
+
+std::vector<Reference> paper_references(const Scene& scene) {
+  std::vector<Reference> refs;
+  const toml::table t =
+      toml::parse(paper_values_text(), std::string_view("data/reference/paper-values.toml"));
+  auto num = [&](std::string_view path) { return t.at_path(path).value_or(kNaN); };
+  refs.push_back({"v0", num("mixture.velocity_v0"), num("mixture.velocity_v0_err"), "v_a(x) ~ v0 - a/x"});
+  refs.push_back({"a", num("mixture.velocity_a"), num("mixture.velocity_a_err"), "v_a(x) ~ v0 - a/x"});
+  if (scene.is_mixture()) {
+    const double psi = scene.theory.mixture->theta_up - scene.theory.mixture->theta_dn;
+    const double psi_a = num("mixture.psi_A"), psi_b = num("mixture.psi_B");
+    const bool a = std::abs(psi - psi_a) < std::abs(psi - psi_b);
+    refs.push_back({"r", num(a ? "mixture.r_A" : "mixture.r_B"),
+                    num(a ? "mixture.r_A_err" : "mixture.r_B_err"),
+                    fmt::format("mixture {} (psi = {:.3g} rad; this scene psi = {:.3g} rad)", a ? "A" : "B",
+                                a ? psi_a : psi_b, psi)});
+  } else {
+    refs.push_back({"lambda", num("monodisperse.lambda_fit"), kNaN, "Fig. 3a inset (paper form)"});
+    if (const toml::array* pairs = t.at_path("monodisperse.friction_to_angle_deg").as_array())
+      for (const toml::node& pair : *pairs)
+        if (const toml::array* p = pair.as_array(); p && p->size() == 2) {
+          const double mu = (*p)[0].value_or(kNaN), angle = (*p)[1].value_or(kNaN);
+          if (std::abs(mu - scene.lattice.mu) < 1e-9)
+            refs.push_back({"theta_rep_deg", angle, kNaN, fmt::format("angle of repose of mu = {}", mu)});
+        }
+  }
+  return refs;
+}
+
+double deviation_sigmas(Measurement ours, const Reference& ref) {
+  const double e2 = ours.error * ours.error + (std::isfinite(ref.error) ? ref.error * ref.error : 0.0);
+  return e2 > 0 ? (ours.value - ref.value) / std::sqrt(e2) : kNaN;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Headline numbers: the fit on all members with the bootstrap standard error beside the fit's own.
+
+struct Headline {
+  std::string name, unit;
+  Measurement fit;  // value and the fit's (unscaled) error
+  double bootstrap_se = kNaN;
+  int bootstrap_undefined = 0;
+  Measurement best() const {  // the error reported: bootstrap when there is one
+    return {fit.value, std::isfinite(bootstrap_se) ? bootstrap_se : fit.error};
+  }
+};
+
+std::vector<Headline> headlines(const compare::Study& st) {
+  const compare::OneSpeciesStudy& o = st.one;
+  std::vector<Headline> h;
+  h.push_back({"theta_rep_deg", "degrees",
+               o.outer.fit.points
+                   ? Measurement{degrees(o.outer.theta_rep.value), degrees(o.outer.theta_rep.error)}
+                   : Measurement{kNaN, kNaN}});
+  h.push_back({"gamma", "per radian per step", o.gamma.value > 0 ? o.gamma : Measurement{kNaN, kNaN}});
+  h.push_back(
+      {"v0", "lattice constants per step", o.velocity.fit.points ? o.velocity.v0 : Measurement{kNaN, kNaN}});
+  h.push_back(
+      {"a", "lattice constants^2 per step", o.velocity.fit.points ? o.velocity.a : Measurement{kNaN, kNaN}});
+  const char* forms[] = {"lambda_paper", "lambda_minus", "lambda_conservative"};
+  for (std::size_t f = 0; f < 3; ++f)
+    h.push_back({forms[f], "lattice constants per step per radian",
+                 f < o.rt.size() && o.rt[f].usable() ? o.rt[f].lambda : Measurement{kNaN, kNaN}});
+  h.push_back({"r", "dimensionless", st.mix.ok ? st.mix.exponent.r : Measurement{kNaN, kNaN}});
+  for (std::size_t i = 0; i < h.size() && i < st.bootstrap.estimates.size(); ++i) {
+    double se = st.bootstrap.estimates[i].standard_error;
+    if (i == 0) se = degrees(se);
+    // A value without an error of its own (lambda pinned at its bound) gets no bootstrap error either.
+    h[i].bootstrap_se = std::isfinite(h[i].fit.error) ? se : kNaN;
+    h[i].bootstrap_undefined = st.bootstrap.estimates[i].undefined;
+  }
+  return h;
+}
+
+ordered_json measurement_json(double value, double error) {
+  return {{"value", std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr)},
+          {"err", std::isfinite(error) ? ordered_json(error) : ordered_json(nullptr)}};
+}
+
+ordered_json finite_or_null(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+ordered_json table_json(const compare::ModelTable& t) {
+  ordered_json rows = ordered_json::array();
+  for (const compare::ModelRow& r : t.rows)
+    rows.push_back({{"model", r.name},
+                    {"k", r.k},
+                    {"chi2", finite_or_null(r.chi2)},
+                    {"dof", r.dof},
+                    {"chi2_per_dof", finite_or_null(r.chi2_per_dof)},
+                    {"aic", finite_or_null(r.aic)},
+                    {"delta_aic", finite_or_null(r.delta_aic)},
+                    {"weight", finite_or_null(r.weight)},
+                    {"valid", r.valid},
+                    {"note", r.note}});
+  ordered_json j = {{"rows", rows}};
+  j["best"] = t.best >= 0 ? ordered_json(t.best_name()) : ordered_json(nullptr);
+  j["verdict"] = t.best >= 0 ? t.verdict() : std::string("no valid model");
+  return j;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Figures.
+
+// Linear interpolation of (xs, ys) at x (NaN outside).
+double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  for (std::size_t i = 1; i < xs.size(); ++i)
+    if (x >= xs[i - 1] && x <= xs[i]) {
+      const double t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+      return ys[i - 1] + t * (ys[i] - ys[i - 1]);
+    }
+  return kNaN;
+}
+
+compare::Figure species_snapshot_figure(const std::vector<std::uint8_t>& cells, int columns,
+                                        const std::string& title) {
+  compare::Series up{"up (sticky) in the majority", {}, {}, "points pt 5 ps 0.35 lc rgb '#d62728'"};
+  compare::Series dn{"dn (slippery) in the majority", {}, {}, "points pt 5 ps 0.35 lc rgb '#202020'"};
+  const std::size_t n = static_cast<std::size_t>(columns);
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const auto i = static_cast<int>(c % n), j = static_cast<int>(c / n);
+    compare::Series* target = cells[c] == lattice::kUpMajority   ? &up
+                              : cells[c] == lattice::kDnMajority ? &dn
+                                                                 : nullptr;
+    if (target) {
+      target->x.push_back(i + 0.5 * (j & 1));
+      target->y.push_back(j * lattice::kRowHeight);
+    }
+  }
+  const int rows = columns > 0 ? static_cast<int>(cells.size() / n) : 0;
+  compare::Figure f;
+  f.title = title;
+  f.columns = 1;
+  f.width = std::clamp(columns * 6, 600, 2000);
+  f.height = std::clamp(static_cast<int>(rows * 6 * lattice::kRowHeight) + 150, 400, 2400);
+  f.panels.push_back(
+      {"majority species per node (paper Fig. 2b)", kX, "height (lattice constants)", {dn, up}});
+  return f;
+}
+
+std::vector<fs::path> write_figures(const fs::path& dir, const Scene& scene,
+                                    const lattice::EnsembleProfiles& e, const compare::Study& st,
+                                    const std::vector<std::string>& provenance, int columns,
+                                    std::int64_t particles) {
+  std::vector<fs::path> files;
+  auto add = [&](const std::vector<fs::path>& f) { files.insert(files.end(), f.begin(), f.end()); };
+  const compare::OneSpeciesStudy& o = st.one;
+  const compare::ContinuumOverlay& ov = st.overlay;
+  const std::string snap_title = fmt::format("{}: member 0 after {} particles", scene.name, particles);
+  if (!e.members.front().snapshot.empty()) {
+    compare::plot_snapshot(dir / "fig2a.png", e.members.front().snapshot, columns, snap_title);
+    files.push_back(dir / "fig2a.png");
+  }
+  if (e.two_species && !e.members.front().species_snapshot.empty()) {
+    compare::plot_png(dir / "fig2b.png",
+                      species_snapshot_figure(e.members.front().species_snapshot, columns, snap_title));
+    files.push_back(dir / "fig2b.png");
+  }
+
+  // fig3a: R(x) with the linear fit and the continuum; inset: the R_t transform.
+  {
+    FigureSpec f;
+    f.comments = provenance;
+    f.title = fmt::format("{}: rolling layer R(x) (paper Fig. 3a), {} members", scene.name, st.members);
+    f.main = {
+        "R(x): lattice, fit R = b x on the profile window, continuum (Newton) with the fitted parameters",
+        kX,
+        "R (rolling particles per column)",
+        {},
+        "top left"};
+    f.main.series.push_back({"lattice (mean +- standard error)", e.x, e.R, e.R_err, kPoints});
+    if (o.linearity.proportional.points > 0) {
+      const double b = o.linearity.proportional.parameters(0);
+      f.main.series.push_back({fmt::format("fit R = b x, b = {:.4g}, chi2/dof = {:.3g}", b,
+                                           o.linearity.proportional.chi2_per_dof()),
+                               {o.x_lo, o.x_hi},
+                               {b * o.x_lo, b * o.x_hi},
+                               {},
+                               "lines lw 2 lc rgb '#1f77b4'"});
+    }
+    if (ov.ok)
+      f.main.series.push_back({"continuum (Newton, fitted parameters)",
+                               ov.profiles.x,
+                               ov.profiles.R,
+                               {},
+                               "lines lw 2 dt 2 lc rgb '#d62728'"});
+    PlotPanel inset{"R_t transform (Fig. 3a inset)", "x", "R_t", {}, "top left"};
+    bool line = false;
+    for (const compare::RtFormFit& r : o.rt) {
+      if (!r.usable()) continue;
+      inset.series.push_back(
+          {fmt::format("{} (lambda = {:.3g})", continuum::to_string(r.form), r.lambda.value), r.x, r.R_t,
+           r.R_t_err, "points pt 7 ps 0.4"});
+      if (!line) {
+        inset.series.push_back({"Q x/(v0 L)", r.x, r.R_t_line, {}, "lines lw 2 lc rgb 'black'"});
+        line = true;
+      }
+    }
+    if (!inset.series.empty()) f.inset = inset;
+    add(compare::write_figure(dir, "fig3a", f));
+  }
+  // fig3b: h(x).
+  {
+    FigureSpec f;
+    f.comments = provenance;
+    f.title = fmt::format("{}: pile height h(x) (paper Fig. 3b)", scene.name);
+    f.main = {"h(x), mean over the columns subtracted", kX, "h (lattice constants)", {}, "top left"};
+    f.main.series.push_back({"lattice (mean +- standard error)", e.x, e.h, e.h_err, kPoints});
+    if (ov.ok) {
+      std::vector<double> hc;
+      double mean = 0;
+      int n = 0;
+      for (double x : e.x) {
+        hc.push_back(interpolate(ov.profiles.x, ov.profiles.h, x));
+        if (std::isfinite(hc.back())) {
+          mean += hc.back();
+          ++n;
+        }
+      }
+      for (double& v : hc) v -= n ? mean / n : 0.0;
+      f.main.series.push_back(
+          {"continuum (Newton, fitted parameters)", e.x, hc, {}, "lines lw 2 dt 2 lc rgb '#d62728'"});
+    }
+    if (o.outer.fit.points > 0) {
+      std::vector<double> theta_deg, theta_err, fx, fy;
+      for (std::size_t i = 0; i < e.x.size(); ++i) {
+        theta_deg.push_back(degrees(e.theta[i]));
+        theta_err.push_back(degrees(e.theta_err[i]));
+      }
+      PlotPanel inset{
+          "theta(x) and theta_rep - c/x on the outer region", "x", "theta (degrees)", {}, "bottom right"};
+      inset.series.push_back({"lattice", e.x, theta_deg, theta_err, "points pt 7 ps 0.3"});
+      for (double x = o.outer_lo; x <= o.outer_hi + 1e-9; x += (o.outer_hi - o.outer_lo) / 40) {
+        fx.push_back(x);
+        fy.push_back(degrees(o.outer.theta_rep.value - o.outer.c.value / x));
+      }
+      inset.series.push_back({fmt::format("fit, theta_rep = {:.2f} deg", degrees(o.outer.theta_rep.value)),
+                              fx,
+                              fy,
+                              {},
+                              "lines lw 2 lc rgb 'black'"});
+      f.inset = inset;
+    }
+    add(compare::write_figure(dir, "fig3b", f));
+  }
+  if (!e.two_species) return files;
+  const compare::MixtureStudy& m = st.mix;
+  const lattice::SpeciesProfiles& sp = e.species;
+  // fig4a: R_up, R_dn, R with the fits; inset: J = v_up R_up + v_dn R_dn and R against b x.
+  {
+    FigureSpec f;
+    f.comments = provenance;
+    f.title = fmt::format("{}: rolling layer per species (paper Fig. 4a)", scene.name);
+    f.main = {"R_a(x); lines: R_up = R f and R_dn = R (1 - f), f from the closure-A fit, on the r range",
+              kX,
+              "R (rolling particles per column)",
+              {},
+              "top left"};
+    f.main.series.push_back({"R (all)", e.x, e.R, e.R_err, "points pt 7 ps 0.6 lc rgb 'black'"});
+    f.main.series.push_back(
+        {"R_up (sticky)", e.x, sp.R_up, sp.R_up_err, "points pt 5 ps 0.6 lc rgb '#d62728'"});
+    f.main.series.push_back(
+        {"R_dn (slippery)", e.x, sp.R_dn, sp.R_dn_err, "points pt 9 ps 0.6 lc rgb '#1f77b4'"});
+    if (m.ok && m.flux_ok) {
+      // The composition model on the r range: R_up = R f, R_dn = R (1 - f), f from the closure-A fit.
+      const double a = m.exponent.global.parameters(0), r = m.exponent.global.parameters(1);
+      std::vector<double> xs, Ru, Rd;
+      for (std::size_t i = 0; i < e.x.size(); ++i) {
+        const double x = e.x[i];
+        if (x < m.exponent.range.x_lo || x > m.exponent.range.x_hi) continue;
+        const double fu = 1 / (1 + std::exp(-(a + r * std::log(x / st.L))));
+        xs.push_back(x);
+        Ru.push_back(e.R[i] * fu);
+        Rd.push_back(e.R[i] * (1 - fu));
+      }
+      f.main.series.push_back({fmt::format("R f, logit f = a + r ln(x/L), r = {:.3g}", r),
+                               xs,
+                               Ru,
+                               {},
+                               "lines lw 2 lc rgb '#d62728'"});
+      f.main.series.push_back({"R (1 - f)", xs, Rd, {}, "lines lw 2 lc rgb '#1f77b4'"});
+      PlotPanel inset{"relative deviation from b x (Fig. 4a inset)", "x", "(y - b x)/(b x)", {}, "top right"};
+      inset.series.push_back(
+          {fmt::format("v_up R_up + v_dn R_dn (chi2/dof {:.3g})",
+                       m.flux_linearity.proportional.chi2_per_dof()),
+           m.flux_linearity.proportional_deviation.x, m.flux_linearity.proportional_deviation.relative,
+           m.flux_linearity.proportional_deviation.relative_err, "points pt 7 ps 0.4 lc rgb '#2ca02c'"});
+      inset.series.push_back(
+          {fmt::format("R (chi2/dof {:.3g})", m.R_linearity.proportional.chi2_per_dof()),
+           m.R_linearity.proportional_deviation.x, m.R_linearity.proportional_deviation.relative,
+           m.R_linearity.proportional_deviation.relative_err, "points pt 6 ps 0.4 lc rgb 'black'"});
+      f.inset = inset;
+    }
+    add(compare::write_figure(dir, "fig4a", f));
+  }
+  // fig4b: Phi_dn measured and predicted from r.
+  {
+    FigureSpec f;
+    f.comments = provenance;
+    f.title = fmt::format("{}: composition of the deposit (paper Fig. 4b)", scene.name);
+    f.main = {"Phi_dn(x): lattice, predicted from the fitted r (closure A, Eqs. 4-7) with its +-1 sigma band",
+              kX,
+              "Phi_dn (fraction of slippery grains)",
+              {},
+              "top right"};
+    f.main.extra = "set yrange [-0.05:1.05]";  // the continuum's erosion (Phi_dn < 0) at the top is off scale
+    f.main.series.push_back({"lattice (mean +- standard error)", e.x, sp.phi_dn, sp.phi_dn_err, kPoints});
+    if (m.ok && !m.phi.x.empty()) {
+      std::vector<double> lo, hi;
+      for (std::size_t i = 0; i < m.phi.x.size(); ++i) {
+        lo.push_back(m.phi.predicted_dn[i] - m.phi.band[i]);
+        hi.push_back(m.phi.predicted_dn[i] + m.phi.band[i]);
+      }
+      f.main.series.push_back(
+          {fmt::format("from r = {:.3g}: chi2/points = {:.3g}", m.exponent.r.value, m.phi.chi2_per_point()),
+           m.phi.x,
+           m.phi.predicted_dn,
+           {},
+           "lines lw 2 lc rgb '#d62728'"});
+      f.main.series.push_back({"+-1 sigma_r", m.phi.x, lo, {}, "lines lw 1 dt 2 lc rgb '#d62728'"});
+      f.main.series.push_back({"", m.phi.x, hi, {}, "lines lw 1 dt 2 lc rgb '#d62728'"});
+    }
+    if (ov.ok && !ov.profiles.phi_dn.empty())
+      f.main.series.push_back(
+          {"continuum (Newton)", ov.profiles.x, ov.profiles.phi_dn, {}, "lines lw 2 dt 4 lc rgb '#2ca02c'"});
+    add(compare::write_figure(dir, "fig4b", f));
+  }
+  // fig5: local r(x).
+  {
+    FigureSpec f;
+    f.comments = provenance;
+    f.title = fmt::format("{}: segregation exponent r(x) (paper Fig. 5)", scene.name);
+    f.main = {"local r(x) = d ln(R_up/R_dn)/d ln x over 7 columns; filled: inside the automatic range",
+              kX,
+              "r (dimensionless)",
+              {},
+              "top left"};
+    if (m.exponent.local.x.size() == m.exponent.local.r.size()) {
+      const compare::LocalExponent& l = m.exponent.local;
+      PlotSeries in{"in range", {}, {}, {}, "points pt 7 ps 0.7 lc rgb '#d62728'"},
+          out{"outside the range", {}, {}, {}, "points pt 6 ps 0.7 lc rgb '#7f7f7f'"};
+      for (std::size_t i = 0; i < l.x.size(); ++i) {
+        PlotSeries& s = i < l.in_range.size() && l.in_range[i] ? in : out;
+        s.x.push_back(l.x[i]);
+        s.y.push_back(l.r[i]);
+        s.err.push_back(l.r_err[i]);
+      }
+      f.main.series.push_back(out);
+      f.main.series.push_back(in);
+      // y range from the 5-95 % quantiles of the local r: the steep values at the top of the pile (the feed
+      // boundary) would squash the rest; they stay in fig5.csv.
+      std::vector<double> finite;
+      for (double v : l.r)
+        if (std::isfinite(v)) finite.push_back(v);
+      if (finite.size() >= 5) {
+        std::sort(finite.begin(), finite.end());
+        const double q5 = finite[finite.size() / 20], q95 = finite[finite.size() - 1 - finite.size() / 20];
+        const double pad = 0.3 * (q95 - q5) + 0.1;
+        f.main.extra =
+            fmt::format("set xrange [0:{}]\nset yrange [{}:{}]", st.L, std::min(0.0, q5 - pad), q95 + pad);
+        f.main.title += " (y range: 5-95 % of the values; the rest in fig5.csv)";
+      }
+    }
+    if (m.ok) {
+      const double lo = m.exponent.range.x_lo, hi = m.exponent.range.x_hi, r = m.exponent.r.value,
+                   se = m.exponent.r.error;
+      f.main.series.push_back({fmt::format("global r = {:.3f} +- {:.3f}", r, se),
+                               {lo, hi},
+                               {r, r},
+                               {},
+                               "lines lw 2 lc rgb 'black'"});
+      f.main.series.push_back({"+-1 sigma",
+                               {lo, hi, kNaN, lo, hi},
+                               {r - se, r - se, kNaN, r + se, r + se},
+                               {},
+                               "lines lw 1 dt 2 lc rgb 'black'"});
+    }
+    add(compare::write_figure(dir, "fig5", f));
+  }
+  return files;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The report.
+
+std::string fmt_value(double v, double e) {
+  if (!std::isfinite(v)) return "—";
+  if (!std::isfinite(e)) return fmt::format("{:.4g}", v);
+  return fmt::format("{:.4g} ± {:.2g}", v, e);
+}
+
+std::string report_markdown(const Scene& scene, const compare::Study& st, const std::vector<Headline>& heads,
+                            const std::vector<Reference>& refs, const std::vector<fs::path>& figures,
+                            const std::string& command_line, double lattice_seconds, double total_seconds) {
+  std::string md;
+  md += fmt::format("# silofill run: {}\n\n", scene.name);
+  md += fmt::format("{}\n\n", scene.description);
+  md += fmt::format(
+      "- command: `{}`\n- scene source: {}\n- silofill {} ({})\n- seed {}, {} members, bootstrap: {} "
+      "resamples (seed {})\n- lattice {:.1f} s, whole run {:.1f} s\n\n",
+      command_line, scene.source, version(), git_describe(), scene.lattice.seed, st.members,
+      st.bootstrap.resamples, st.bootstrap.seed, lattice_seconds, total_seconds);
+  md += "## Fitted values against the paper\n\n";
+  md +=
+      "Errors: the bootstrap standard error over members (σ_boot) where there is one, else the fit's own "
+      "(σ_fit, from the ensemble standard errors). Deviation = (ours − paper)/√(σ² + σ_paper²); no deviation "
+      "where neither side has an error.\n\n";
+  md +=
+      "| quantity | unit | ours (fit ± σ_fit) | σ_boot | paper | deviation (σ) "
+      "|\n|---|---|---|---|---|---|\n";
+  for (const Headline& h : heads) {
+    std::string paper = "—", dev = "—";
+    std::string key = h.name == "lambda_paper" ? "lambda" : h.name;
+    for (const Reference& r : refs)
+      if (r.name == key && std::isfinite(r.value)) {
+        paper = fmt_value(r.value, r.error) + " (" + r.source + ")";
+        const double d = deviation_sigmas(h.best(), r);
+        if (std::isfinite(d)) dev = fmt::format("{:+.2f}", d);
+      }
+    md +=
+        fmt::format("| {} | {} | {} | {} | {} | {} |\n", h.name, h.unit, fmt_value(h.fit.value, h.fit.error),
+                    std::isfinite(h.bootstrap_se) ? fmt::format("{:.2g}", h.bootstrap_se) : "—", paper, dev);
+  }
+  const compare::OneSpeciesStudy& o = st.one;
+  md += fmt::format(
+      "\nWindows: outer region x ∈ [{:.1f}, {:.1f}] (θ_rep, γ = v/c with v = {:.4g} ± {:.2g} its "
+      "mean velocity); profile window x ∈ [{:.1f}, {:.1f}] (R, v, R_t).\n",
+      o.outer_lo, o.outer_hi, o.v_outer.value, o.v_outer.error, o.x_lo, o.x_hi);
+  if (o.linearity.line.points > 0)
+    md += fmt::format(
+        "Linearity of R(x): R = b x + c gives c/b = {:.3g} ± {:.2g} lattice constants (c/σ_c = "
+        "{:.2f}); R = b x has χ²/dof = {:.3g}, largest |pull| {:.2f} at x = {:.1f}. "
+        "λ from v(x) = v0 − a/x: {}.\n",
+        o.linearity.offset.value, o.linearity.offset.error, o.linearity.intercept_pull(),
+        o.linearity.proportional.chi2_per_dof(), o.linearity.proportional_deviation.max_abs_pull,
+        o.linearity.proportional_deviation.max_abs_pull_x,
+        fmt_value(o.lambda_velocity.value, o.lambda_velocity.error));
+  if (st.mixture) {
+    const compare::MixtureStudy& m = st.mix;
+    md += "\n## Mixture\n\n";
+    if (m.ok) {
+      md += fmt::format(
+          "- r = {:.4g} ± {:.2g} (fit; χ²/dof-scaled {:.2g}) on x ∈ [{:.1f}, {:.1f}]; logit f at L = "
+          "{:.3g} ± {:.2g} against ln(Q_up/Q_dn) = {:.3g}.\n",
+          m.exponent.r.value, m.exponent.r.error, m.exponent.r_scaled.error, m.exponent.range.x_lo,
+          m.exponent.range.x_hi, m.exponent.logit_at_L.value, m.exponent.logit_at_L.error,
+          std::log(scene.theory.mixture->Q_up / scene.theory.mixture->Q_dn));
+      md += "- range criterion (automatic, docs/fits.md): " + m.exponent.range.reason + "\n";
+      md += fmt::format(
+          "- Φ_up predicted from r against the measured Φ_up on the range: χ² = {:.4g} over {} points "
+          "(p = {:.3g}).\n",
+          m.phi.chi2, m.phi.points, m.phi.p_value());
+      if (m.flux_ok)
+        md += fmt::format(
+            "- v_up R_up + v_dn R_dn = b x: χ²/dof = {:.3g}; R = b x: χ²/dof = {:.3g} (same range; "
+            "the paper finds the flux closer to proportional).\n",
+            m.flux_linearity.proportional.chi2_per_dof(), m.R_linearity.proportional.chi2_per_dof());
+    } else {
+      md += "- no well-defined range for r.\n";
+    }
+  }
+  md += "\n## Model selection\n\nVelocity-correction forms (R(x) on the profile window):\n\n```\n";
+  md += o.velocity_forms.rows.empty() ? std::string("not fitted\n") : compare::to_text(o.velocity_forms);
+  md += "```\n";
+  if (st.mixture) {
+    md += "\nExchange closures (logit f on the closure range, first-pass errors):\n\n```\n";
+    md += st.mix.closures_ok ? compare::to_text(st.mix.closure_table) : std::string("not fitted\n");
+    md += "```\n";
+  }
+  md += "\n## Continuum overlay\n\n" + st.overlay.note +
+        fmt::format(" ({}, {:.3f} s).\n",
+                    st.overlay.ok ? (st.overlay.steady ? "steady" : "not steady") : "failed",
+                    st.overlay.seconds);
+  std::vector<std::string> notes = o.notes;
+  notes.insert(notes.end(), st.mix.notes.begin(), st.mix.notes.end());
+  if (!notes.empty()) {
+    md += "\n## Notes\n\n";
+    for (const std::string& n : notes) md += "- " + n + "\n";
+  }
+  md +=
+      "\n## Figures\n\nEach PNG has its data (.csv) and gnuplot script (.gp) beside it (`gnuplot "
+      "fig3a.gp`).\n\n";
+  for (const fs::path& f : figures)
+    if (f.extension() == ".png") md += fmt::format("![{0}]({0})\n\n", f.filename().string());
+  md += "## Resolved parameters\n\n| key | value |\n|---|---|\n";
+  for (const auto& [k, v] : resolved_parameters(scene)) md += fmt::format("| {} | {} |\n", k, v);
+  return md;
+}
+
+}  // namespace
+
+int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  const auto start = std::chrono::steady_clock::now();
+  LoadResult loaded =
+      options.scene_text
+          ? load_scene_text(options.scene_text->first, options.scene_text->second, options.scene.overrides)
+      : options.scene.file
+          ? load_scene_file(*options.scene.file, options.scene.overrides)
+          : load_scene_text(run_default_scene_text(), "<built-in run default: mixture-small>",
+                            options.scene.overrides);
+  for (const Diagnostic& d : loaded.problems) fmt::print(err, "{}\n", d.format());
+  if (!loaded.scene) return kExitBadInput;
+  Scene scene = *loaded.scene;
+  if (options.members) scene.lattice.members = *options.members;
+  if (options.seed) scene.lattice.seed = *options.seed;
+  if (options.bootstrap < 0 || options.bootstrap == 1) {
+    fmt::print(err, "silofill run: --bootstrap {}: expected 0 (none) or at least 2 resamples\n",
+               options.bootstrap);
+    return kExitBadInput;
+  }
+  const std::optional<lattice::LatticeParams> params = lattice_params_of(scene, err);
+  if (!params) return kExitBadInput;
+  const fs::path dir =
+      options.out_dir.value_or(options.scene.file ? fs::path("out") / scene.name : fs::path("silofill-out"));
+  const std::string command_line = result_relevant_command_line(options.command_line);
+
+  const int threads =
+      options.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  Progress progress("silofill run: lattice");
+  const lattice::EnsembleProfiles e = lattice::run_ensemble(*params, threads, std::ref(progress));
+  const double lattice_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  compare::StudyOptions so;
+  so.slope_window = scene.lattice.slope_window;
+  so.bootstrap_resamples = options.bootstrap;
+  so.bootstrap_seed = scene.lattice.seed;
+  compare::Study st;
+  try {
+    st = compare::analyse(e, scene.theory, scene.pde, so);
+  } catch (const std::exception& ex) {
+    fmt::print(err, "silofill run: the comparison failed: {}\n", ex.what());
+    return kExitBadInput;
+  }
+  const std::vector<Headline> heads = headlines(st);
+  std::vector<Reference> refs;
+  try {
+    refs = paper_references(scene);
+  } catch (const std::exception& ex) {
+    fmt::print(err, "silofill run: data/reference/paper-values.toml: {}\n", ex.what());
+    return kExitBadInput;
+  }
+
+  std::vector<std::string> provenance = {
+      fmt::format("silofill {} ({}): {}", version(), git_describe(), command_line),
+      fmt::format("scene '{}' ({}), seed {}, {} members", scene.name, scene.source, scene.lattice.seed,
+                  st.members)};
+  for (const auto& [k, v] : resolved_parameters(scene)) provenance.push_back(fmt::format("{} = {}", k, v));
+
+  std::vector<fs::path> figures;
+  if (options.plot)
+    figures = write_figures(dir, scene, e, st, provenance, params->columns, params->particles);
+
+  // summary.json
+  ordered_json s;
+  s["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", command_line}};
+  s["scene"] = {{"name", scene.name}, {"source", scene.source}};
+  s["seed"] = scene.lattice.seed;
+  s["members"] = st.members;
+  const auto head = [&](const char* name) -> const Headline& {
+    for (const Headline& h : heads)
+      if (h.name == name) return h;
+    throw std::logic_error(name);
+  };
+  const Headline& r = head("r");
+  s["r"] = finite_or_null(r.fit.value);
+  s["r_err"] = finite_or_null(r.best().error);
+  s["r_err_fit"] = finite_or_null(r.fit.error);
+  s["r_err_scaled"] = finite_or_null(st.mix.ok ? st.mix.exponent.r_scaled.error : kNaN);
+  s["r_range"] = st.mix.ok ? ordered_json::array({st.mix.exponent.range.x_lo, st.mix.exponent.range.x_hi})
+                           : ordered_json(nullptr);
+  s["r_range_reason"] = st.mixture ? st.mix.exponent.range.reason : std::string("one species");
+  s["theta_rep_deg"] = finite_or_null(head("theta_rep_deg").fit.value);
+  s["theta_rep_deg_err"] = finite_or_null(head("theta_rep_deg").best().error);
+  // The lattice's own angle of the outer region (the slope of h there), beside the extrapolated theta_rep.
+  s["theta_outer_slope_deg"] = finite_or_null(degrees(e.theta_rep));
+  s["theta_outer_slope_deg_err"] = finite_or_null(degrees(e.theta_rep_err));
+  s["gamma"] = finite_or_null(head("gamma").fit.value);
+  s["gamma_err"] = finite_or_null(head("gamma").best().error);
+  ordered_json lambda = ordered_json::object();
+  if (st.one.rt.empty())
+    for (const char* form : {"paper", "minus", "conservative"})
+      lambda[form] = {{"value", nullptr},
+                      {"err", nullptr},
+                      {"err_fit", nullptr},
+                      {"status", "not fitted"},
+                      {"message", "see notes"}};
+  for (std::size_t f = 0; f < st.one.rt.size(); ++f) {
+    const compare::RtFormFit& rf = st.one.rt[f];
+    const Headline& h = heads[4 + f];
+    lambda[std::string(continuum::to_string(rf.form))] = {
+        {"value", finite_or_null(rf.lambda.value)},
+        {"err", finite_or_null(h.best().error)},
+        {"err_fit", finite_or_null(rf.lambda.error)},
+        {"status", std::string(compare::to_string(rf.status))},
+        {"message", rf.message}};
+  }
+  s["lambda"] = lambda;
+  s["lambda_from_velocity"] = measurement_json(st.one.lambda_velocity.value, st.one.lambda_velocity.error);
+  s["v0"] = finite_or_null(head("v0").fit.value);
+  s["v0_err"] = finite_or_null(head("v0").best().error);
+  s["a"] = finite_or_null(head("a").fit.value);
+  s["a_err"] = finite_or_null(head("a").best().error);
+  s["errors"] = st.bootstrap.resamples > 0
+                    ? "bootstrap over members (*_err); *_err_fit from the ensemble errors"
+                    : "fit errors from the ensemble standard errors (no bootstrap)";
+  s["model_selection"] = {
+      {"velocity_forms", table_json(st.one.velocity_forms)},
+      {"closures", st.mix.closures_ok ? table_json(st.mix.closure_table) : ordered_json(nullptr)}};
+  ordered_json paper = ordered_json::array();
+  for (const Reference& ref : refs) {
+    ordered_json j = {{"quantity", ref.name},
+                      {"paper", finite_or_null(ref.value)},
+                      {"paper_err", finite_or_null(ref.error)},
+                      {"source", ref.source}};
+    for (const Headline& h : heads)
+      if (h.name == ref.name || (ref.name == "lambda" && h.name == "lambda_paper")) {
+        j["ours"] = finite_or_null(h.fit.value);
+        j["ours_err"] = finite_or_null(h.best().error);
+        j["deviation_sigma"] = finite_or_null(deviation_sigmas(h.best(), ref));
+      }
+    paper.push_back(j);
+  }
+  s["paper_comparison"] = paper;
+  if (st.mixture && st.mix.ok) {
+    s["phi_comparison"] = {{"chi2", st.mix.phi.chi2},
+                           {"points", st.mix.phi.points},
+                           {"p_value", finite_or_null(st.mix.phi.p_value())}};
+    if (st.mix.flux_ok)
+      s["flux_check"] = {
+          {"flux_chi2_per_dof", finite_or_null(st.mix.flux_linearity.proportional.chi2_per_dof())},
+          {"R_chi2_per_dof", finite_or_null(st.mix.R_linearity.proportional.chi2_per_dof())}};
+  }
+  s["continuum"] = {{"ok", st.overlay.ok}, {"steady", st.overlay.steady}, {"note", st.overlay.note}};
+  ordered_json notes = ordered_json::array();
+  for (const std::string& n : st.one.notes) notes.push_back(n);
+  for (const std::string& n : st.mix.notes) notes.push_back(n);
+  s["notes"] = notes;
+  s["parameters"] = resolved_parameters_json(scene);
+  std::vector<std::string> outputs;
+  for (const fs::path& f : figures) outputs.push_back(f.string());
+  outputs.push_back((dir / "report.md").string());
+  outputs.push_back((dir / "summary.json").string());
+  outputs.push_back((dir / "timing.json").string());
+  s["outputs"] = outputs;
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::string report = report_markdown(scene, st, heads, refs, figures, command_line, lattice_seconds, total);
+  const std::string slope_line = fmt::format(
+      "The lattice's own angle of the outer region (slope of h there): {:.2f} ± {:.2f} degrees; θ_rep above "
+      "is "
+      "the extrapolation of θ(x) = θ_rep − c/x to 1/x → 0 over the same region.\n",
+      degrees(e.theta_rep), degrees(e.theta_rep_err));
+  const std::size_t windows = report.find("Windows:");
+  const std::size_t next = windows == std::string::npos ? windows : report.find("\n## ", windows);
+  if (next == std::string::npos)
+    report += "\n" + slope_line;
+  else
+    report.insert(next + 1, slope_line + "\n");
+  compare::write_file_atomically(dir / "report.md", report);
+  compare::write_file_atomically(dir / "summary.json", s.dump(2) + "\n");
+  // Timings, the one thing that differs between identical runs, are kept out of summary.json.
+  const ordered_json timing = {{"lattice_seconds", lattice_seconds},
+                               {"continuum_seconds", st.overlay.seconds},
+                               {"wall_seconds", total}};
+  compare::write_file_atomically(dir / "timing.json", timing.dump(2) + "\n");
+
+  fmt::print(out, "silofill run: scene '{}' ({}), {} members x {} particles, seed {}\n", scene.name,
+             scene.source, st.members, params->particles, scene.lattice.seed);
+  for (const Headline& h : heads)
+    if (std::isfinite(h.fit.value))
+      fmt::print(out, "  {} = {}\n", h.name, fmt_value(h.fit.value, h.best().error));
+  if (st.mix.ok)
+    fmt::print(out, "  r range x in [{:.1f}, {:.1f}]\n", st.mix.exponent.range.x_lo,
+               st.mix.exponent.range.x_hi);
+  if (st.one.velocity_forms.best >= 0)
+    fmt::print(out, "  velocity forms: {}\n", st.one.velocity_forms.verdict());
+  if (st.mix.closures_ok && st.mix.closure_table.best >= 0)
+    fmt::print(out, "  closures: {}\n", st.mix.closure_table.verdict());
+  fmt::print(out, "  lattice {:.2f} s, total {:.2f} s\n", lattice_seconds, total);
+  for (const std::string& f : outputs) fmt::print(out, "  wrote {}\n", f);
+  return kExitOk;
+}
+
+int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::ostream& err) {
+  if (options.bootstrap < 0 || options.bootstrap == 1) {
+    fmt::print(err, "silofill reproduce: --bootstrap {}: expected 0 (none) or at least 2 resamples\n",
+               options.bootstrap);
+    return kExitBadInput;
+  }
+  std::string md = "# silofill reproduce: the paper's scenes\n\n";
+  md += fmt::format("- command: `{}`\n- silofill {} ({})\n\n",
+                    result_relevant_command_line(options.command_line), version(), git_describe());
+  md += "| scene | r | r_err | r range | theta_rep (deg) | v0 | a | lambda (paper form) | report |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, text] : paper_scenes()) {
+    RunOptions run;
+    run.scene.overrides = options.overrides;
+    run.scene_text = std::pair{text, std::string("<built-in paper scene: ") + name + ">"};
+    run.out_dir = options.out_dir / name;
+    run.threads = options.threads;
+    run.bootstrap = options.bootstrap;
+    run.plot = options.plot;
+    run.command_line = options.command_line;
+    fmt::print(out, "silofill reproduce: {}\n", name);
+    const int code = run_pipeline_command(run, out, err);
+    if (code != kExitOk) return code;
+    const ordered_json s = ordered_json::parse(read_text_file(options.out_dir / name / "summary.json"));
+    auto num = [&](const ordered_json& j) {
+      return j.is_number() ? fmt::format("{:.4g}", j.get<double>()) : "—";
+    };
+    const std::string range =
+        s["r_range"].is_array()
+            ? fmt::format("[{:.1f}, {:.1f}]", s["r_range"][0].get<double>(), s["r_range"][1].get<double>())
+            : "—";
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | [{}/report.md]({}/report.md) |\n", name,
+                      num(s["r"]), num(s["r_err"]), range, num(s["theta_rep_deg"]), num(s["v0"]), num(s["a"]),
+                      num(s["lambda"].contains("paper") ? s["lambda"]["paper"]["value"] : ordered_json()),
+                      name, name);
+  }
+  md +=
+      "\nEach scene's directory holds its report.md (every value beside the paper's, the model-selection "
+      "tables), summary.json and figures fig2a-fig5 (docs/compare.md).\n";
+  compare::write_file_atomically(options.out_dir / "report.md", md);
+  fmt::print(out, "  wrote {}\n", (options.out_dir / "report.md").string());
+  return kExitOk;
+}
+
+}  // namespace silofill::app

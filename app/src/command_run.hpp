@@ -1,0 +1,50 @@
+// Internal: `silofill run` — lattice ensemble + continuum steady state + comparison (issue 6).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "silofill/app/commands.hpp"
+#include "silofill/app/scene.hpp"
+
+namespace silofill::app {
+
+struct RunOptions {
+  SceneSelection scene;                          // no file: the built-in run default (mixture-small)
+  std::optional<std::filesystem::path> out_dir;  // default ./silofill-out (no scene) or out/<scene name>
+  std::optional<int> members, threads;
+  std::optional<std::uint64_t> seed;
+  int bootstrap = 200;  // resamples over members (0: none)
+  bool plot = true;     // figures
+  std::string command_line;
+  // Instead of a file: a compiled-in scene text and the source name to record (used by reproduce).
+  std::optional<std::pair<std::string_view, std::string>> scene_text;
+};
+
+int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+// `silofill reproduce`: the paper's scenes (mono, mixture-A, mixture-B; compiled in) at paper scale, each
+// through run_pipeline_command into DIR/<scene>/, and DIR/report.md with the headline numbers of all three.
+struct ReproduceOptions {
+  std::filesystem::path out_dir = "silofill-reproduce";
+  std::vector<std::string> overrides;  // applied to every scene (for quick looks and tests)
+  std::optional<int> threads;
+  int bootstrap = 200;
+  bool plot = true;
+  std::string command_line;
+};
+int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::ostream& err);
+std::vector<std::pair<std::string, std::string_view>> paper_scenes();  // name, scene text
+
+// The scene `silofill run` runs when given none: data/scenes/mixture-small.toml, compiled in.
+std::string_view run_default_scene_text();
+// The paper's values: data/reference/paper-values.toml, compiled in.
+std::string_view paper_values_text();
+
+}  // namespace silofill::app

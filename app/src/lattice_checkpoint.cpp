@@ -1,0 +1,101 @@
+#include "silofill/app/lattice_checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "silofill/compare/atomic_file.hpp"
+#include "silofill/lattice/member_io.hpp"
+
+namespace silofill::app {
+namespace {
+
+std::atomic<bool> g_stop{false};  // lock-free: safe to set from a signal handler
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw lattice::CheckpointError(p.string() + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+StopSignal::StopSignal() {
+  g_stop.store(false);
+  previous_int_ = std::signal(SIGINT, on_stop_signal);
+  previous_term_ = std::signal(SIGTERM, on_stop_signal);
+}
+
+StopSignal::~StopSignal() {
+  std::signal(SIGINT, previous_int_ == SIG_ERR ? SIG_DFL : previous_int_);
+  std::signal(SIGTERM, previous_term_ == SIG_ERR ? SIG_DFL : previous_term_);
+}
+
+const std::atomic<bool>& StopSignal::flag() const { return g_stop; }
+void StopSignal::raise_for_tests() { g_stop.store(true); }
+
+std::filesystem::path checkpoint_dir(const std::filesystem::path& out_dir) { return out_dir / "checkpoint"; }
+
+void write_resume_file(const std::filesystem::path& out_dir, const std::vector<std::string>& args) {
+  nlohmann::ordered_json j;
+  j["format"] = "silofill-resume 1";
+  j["args"] = args;
+  j["cwd"] = std::filesystem::current_path().string();
+  j["meaning"] = "the arguments of the interrupted command; `silofill resume DIR` runs it again and skips the "
+                 "members in members.bin";
+  std::filesystem::create_directories(checkpoint_dir(out_dir));
+  compare::write_file_atomically(checkpoint_dir(out_dir) / "resume.json", j.dump(2) + "\n");
+}
+
+ResumeCommand parse_resume_file(std::string_view text) {
+  const nlohmann::json j = nlohmann::json::parse(text);  // throws nlohmann::json::exception (a std::exception)
+  if (!j.is_object() || j.value("format", "") != "silofill-resume 1")
+    throw std::runtime_error("format is not \"silofill-resume 1\"");
+  ResumeCommand c;
+  c.args = j.at("args").get<std::vector<std::string>>();
+  c.cwd = j.at("cwd").get<std::string>();
+  if (c.args.empty() || c.args.front() != "lattice") throw std::runtime_error("args: not a `silofill lattice` command");
+  return c;
+}
+
+std::optional<ResumeCommand> read_resume_file(const std::filesystem::path& out_dir, std::ostream& err) {
+  const std::filesystem::path file = checkpoint_dir(out_dir) / "resume.json";
+  if (!std::filesystem::exists(file)) {
+    err << fmt::format("silofill resume: {}: no checkpoint here (expected {})\n", out_dir.string(), file.string());
+    return std::nullopt;
+  }
+  try {
+    return parse_resume_file(read_all(file));
+  } catch (const std::exception& e) {
+    err << fmt::format("silofill resume: {}: unusable checkpoint: {}\n", file.string(), e.what());
+    return std::nullopt;
+  }
+}
+
+void write_member_checkpoint(const std::filesystem::path& out_dir,
+                             const std::vector<std::optional<lattice::MemberProfiles>>& members, int columns) {
+  std::filesystem::create_directories(checkpoint_dir(out_dir));
+  compare::write_file_atomically(checkpoint_dir(out_dir) / "members.bin", lattice::encode_members(members, columns));
+}
+
+std::vector<std::optional<lattice::MemberProfiles>> read_member_checkpoint(const std::filesystem::path& out_dir,
+                                                                         int members, int columns) {
+  const std::filesystem::path file = checkpoint_dir(out_dir) / "members.bin";
+  if (!std::filesystem::exists(file)) return std::vector<std::optional<lattice::MemberProfiles>>(members);
+  try {
+    return lattice::decode_members(read_all(file), members, columns);
+  } catch (const lattice::CheckpointError& e) {
+    throw lattice::CheckpointError(file.string() + ": " + e.what());
+  }
+}
+
+void remove_checkpoint(const std::filesystem::path& out_dir) { std::filesystem::remove_all(checkpoint_dir(out_dir)); }
+
+}  // namespace silofill::app

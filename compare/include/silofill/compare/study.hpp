@@ -1,0 +1,104 @@
+// The comparison of one lattice ensemble with the continuum theory (issue 6): every fit of the fitting layer
+// (docs/fits.md) applied to the ensemble's profiles, the bootstrap over members for the headline numbers,
+// the model-selection tables, and the continuum steady state (Newton) run with the fitted parameters for the
+// overlay. docs/compare.md lists the windows and the criteria.
+//
+// Windows (stated, not chosen by hand per run):
+//   outer region   the lattice's own [outer_first, outer_last) columns ([0.5 L, 0.9 L)): theta_rep, c, gamma
+//   profile window x in [profile_lo L, profile_hi L] (default [0.1 L, 0.9 L]): R linearity, v(x), R_t forms;
+//                  the far-wall inner region and the free flight next to the pouring wall are left out
+//   mixture range  the automatic criterion of fit_mixture_exponent (resolved run + top cut)
+// Points with a non-finite value or a zero standard error (e.g. R = 0 in every member) are left out of
+// every fit. Angles in radians.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "silofill/compare/bootstrap.hpp"
+#include "silofill/compare/linearity_fit.hpp"
+#include "silofill/compare/mixture_exponent.hpp"
+#include "silofill/compare/model_selection.hpp"
+#include "silofill/compare/outer_angle_fit.hpp"
+#include "silofill/compare/rt_transform_fit.hpp"
+#include "silofill/compare/velocity_fit.hpp"
+#include "silofill/continuum/pde/pde_params.hpp"
+#include "silofill/continuum/pde/profiles.hpp"
+#include "silofill/continuum/theory_params.hpp"
+#include "silofill/lattice/ensemble.hpp"
+
+namespace silofill::compare {
+
+struct StudyOptions {
+  int slope_window = 5;     // lattice.slope_window: theta(x) of one member's h(x)
+  double profile_lo = 0.1;  // profile window, fractions of L
+  double profile_hi = 0.9;
+  int bootstrap_resamples = 200;  // 0: no bootstrap
+  std::uint64_t bootstrap_seed = 1;
+  bool run_continuum = true;
+};
+
+struct OneSpeciesStudy {
+  double x_lo = 0, x_hi = 0;          // the profile window
+  double outer_lo = 0, outer_hi = 0;  // the outer region
+  bool ok = false;                    // outer, gamma, velocity and R_t fits all ran
+  OuterAngleFit outer;
+  Measurement v_outer;  // weighted mean of v over the outer region (for gamma = v/c)
+  Measurement gamma;
+  LinearityFit linearity;       // R(x) on the profile window
+  VelocityFit velocity;         // v(x) = v0 - a/x
+  Measurement lambda_velocity;  // a gamma/v0
+  std::vector<RtFormFit> rt;    // paper, minus, conservative
+  ModelTable velocity_forms;
+  std::vector<std::string> notes;  // fits that could not run, and why
+};
+
+struct MixtureStudy {
+  bool ok = false;
+  MixtureProfile profile;    // the columns used (see above)
+  std::vector<int> columns;  // their indices into the ensemble profiles
+  MixtureExponentFit exponent;
+  PhiComparison phi;  // over the r range
+  ExponentRange closure_range;
+  ClosureFits closures;
+  ModelTable closure_table;
+  bool closures_ok = false;
+  // Fig. 4a inset: J = v_up R_up + v_dn R_dn against R, both fitted by b x on the r range.
+  LinearityFit flux_linearity, R_linearity;
+  bool flux_ok = false;
+  std::vector<std::string> notes;
+};
+
+// Bootstrap over members of the headline numbers, in this order.
+inline const std::vector<std::string>& headline_names() {
+  static const std::vector<std::string> names{
+      "theta_rep", "gamma", "v0", "a", "lambda_paper", "lambda_minus", "lambda_conservative", "r"};
+  return names;
+}
+
+struct ContinuumOverlay {
+  bool ok = false;
+  std::string note;                // what was fitted into the parameters, or why it failed
+  continuum::TheoryParams theory;  // the parameters used
+  continuum::pde::PdeProfiles profiles;
+  bool steady = false;
+  double seconds = 0;
+};
+
+struct Study {
+  bool mixture = false;
+  double L = 0, Q = 0;
+  int members = 0;
+  OneSpeciesStudy one;
+  MixtureStudy mix;
+  BootstrapResult bootstrap;  // estimates in headline_names() order (empty: not run)
+  ContinuumOverlay overlay;
+};
+
+// Throws std::invalid_argument for an ensemble without members or profiles of mismatched length. Fits that
+// cannot run on these data are not errors: they are listed in the notes and their ok flags stay false.
+Study analyse(const lattice::EnsembleProfiles& ensemble, const continuum::TheoryParams& theory,
+              const continuum::pde::PdeParams& pde, const StudyOptions& options = {});
+
+}  // namespace silofill::compare

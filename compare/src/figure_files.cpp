@@ -1,0 +1,128 @@
+#include "silofill/compare/figure_files.hpp"
+
+#include <fmt/format.h>
+#include <gnuplot-iostream.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "silofill/compare/atomic_file.hpp"
+
+namespace silofill::compare {
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+// For the shell: single quotes, a quote inside as '\\''.
+std::string shell_quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "nan"; }
+
+std::string with_clause(const PlotSeries& s) {
+  if (!s.err.empty() && s.style.rfind("points", 0) == 0) return "yerrorbars" + s.style.substr(6);
+  return s.style;
+}
+
+// Columns of series i (over main then inset): 3i+1, 3i+2, 3i+3.
+std::string panel_commands(const PlotPanel& p, std::size_t first_series) {
+  std::string g;
+  g += "set title " + quoted(p.title) + "\n";
+  g += "set xlabel " + quoted(p.xlabel) + "\nset ylabel " + quoted(p.ylabel) + "\n";
+  g += p.log_x ? "set logscale x\n" : "unset logscale x\n";
+  g += p.log_y ? "set logscale y\n" : "unset logscale y\n";
+  g += "set key " + p.key + "\nset autoscale\n";
+  if (!p.extra.empty()) g += p.extra + "\n";
+  g += "plot ";
+  for (std::size_t i = 0; i < p.series.size(); ++i) {
+    const PlotSeries& s = p.series[i];
+    const std::size_t c = 3 * (first_series + i) + 1;
+    const std::string cols =
+        s.err.empty() ? fmt::format("{}:{}", c, c + 1) : fmt::format("{}:{}:{}", c, c + 1, c + 2);
+    g += fmt::format("{}datafile using {} with {} title {}", i ? ", \\\n     " : "", cols, with_clause(s),
+                     quoted(s.label));
+  }
+  if (p.series.empty()) g += "NaN notitle";
+  return g + "\n";
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir, const std::string& stem,
+                                                const FigureSpec& f) {
+  std::vector<const PlotSeries*> all;
+  for (const PlotSeries& s : f.main.series) all.push_back(&s);
+  if (f.inset)
+    for (const PlotSeries& s : f.inset->series) all.push_back(&s);
+
+  std::string csv;
+  for (const std::string& c : f.comments) csv += "# " + c + "\n";
+  csv += "# columns, three per series (x, y, error; nan = none):";
+  for (std::size_t i = 0; i < all.size(); ++i) csv += fmt::format(" [{}] {}", i, all[i]->label);
+  csv += "\n# ";
+  for (std::size_t i = 0; i < all.size(); ++i)
+    csv += fmt::format("{}s{}_x,s{}_y,s{}_err", i ? "," : "", i, i, i);
+  csv += "\n";
+  std::size_t rows = 0;
+  for (const PlotSeries* s : all) rows = std::max(rows, s->x.size());
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const PlotSeries& s = *all[i];
+      const bool has = r < s.x.size() && r < s.y.size();
+      csv += fmt::format("{}{},{},{}", i ? "," : "", has ? number(s.x[r]) : "nan",
+                         has ? number(s.y[r]) : "nan", has && r < s.err.size() ? number(s.err[r]) : "nan");
+    }
+    csv += "\n";
+  }
+
+  std::string gp;
+  for (const std::string& c : f.comments) gp += "# " + c + "\n";
+  gp += fmt::format("# Remake {0}.png: `gnuplot {0}.gp` in this directory (restyle freely).\n", stem);
+  gp += fmt::format("if (!exists('outfile')) outfile = '{}.png'\n", stem);
+  gp += fmt::format("datafile = '{}.csv'\n", stem);
+  gp += "set datafile separator comma\nset datafile missing 'nan'\n";
+  gp += fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,11'\n", f.width, f.height);
+  gp += "set output outfile\nset grid\n";
+  gp += "set multiplot title " + quoted(f.title) + "\n";
+  // The inset is drawn as a strip below the main panel, so that it never hides data.
+  gp += f.inset ? "set origin 0,0.34\nset size 1,0.62\n" : "set origin 0,0\nset size 1,0.96\n";
+  gp += panel_commands(f.main, 0);
+  if (f.inset) {
+    gp += "set origin 0,0\nset size 1,0.34\n";
+    gp += panel_commands(*f.inset, f.main.series.size());
+  }
+  gp += "unset multiplot\nset output\n";
+
+  const std::filesystem::path csv_path = dir / (stem + ".csv"), gp_path = dir / (stem + ".gp"),
+                              png_path = dir / (stem + ".png");
+  write_file_atomically(csv_path, csv);
+  write_file_atomically(gp_path, gp);
+  produce_file_atomically(png_path, [&](const std::filesystem::path& tmp) {
+    // gnuplot runs in DIR (the script reads STEM.csv from there): absolute paths for what it writes.
+    const std::filesystem::path tmp_abs = std::filesystem::absolute(tmp);
+    const std::string log = tmp_abs.string() + ".log";
+    {
+      Gnuplot g(fmt::format("cd {} && {} -e {} {} 2>{}", shell_quoted(dir.string()), SILOFILL_GNUPLOT,
+                            shell_quoted("outfile=" + quoted(tmp_abs.string())),
+                            shell_quoted(gp_path.filename().string()), shell_quoted(log)));
+    }
+    std::ifstream in(log);
+    const std::string messages((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::filesystem::remove(log);
+    std::error_code ec;
+    if (!std::filesystem::exists(tmp, ec) || std::filesystem::file_size(tmp, ec) == 0)
+      throw OutputError("gnuplot produced no plot for " + png_path.string() +
+                        (messages.empty() ? "" : ": " + messages));
+  });
+  return {csv_path, gp_path, png_path};
+}
+
+}  // namespace silofill::compare

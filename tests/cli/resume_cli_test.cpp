@@ -1,0 +1,118 @@
+// Checkpoint, stop and resume of `silofill lattice` (issue 8): SIGINT finishes the running member, writes
+// the checkpoint and exits 130 with no output written; `silofill resume` then produces outputs
+// byte-identical to an uninterrupted run; kill -9 never leaves a truncated file under its final name.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "run_silofill.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using silofill::testing::read_file;
+using silofill::testing::run_silofill;
+using silofill::testing::scratch_dir;
+
+const std::string kSmall = std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/mixture-small.toml";
+
+// Starts `silofill ARGS...` without waiting (stdout/stderr to /dev/null).
+pid_t start(const std::vector<std::string>& args) {
+  std::vector<char*> argv{const_cast<char*>(SILOFILL_BINARY)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, SILOFILL_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+int wait_for(pid_t pid, bool* signalled = nullptr) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (signalled) *signalled = WIFSIGNALED(status);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Waits (at most 60 s) until the file exists.
+bool appears(const fs::path& file) {
+  for (int i = 0; i < 6000; ++i) {
+    if (fs::exists(file)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// 40 members of mixture-small (~0.15 s each on one thread): long enough to be stopped part-way.
+std::vector<std::string> lattice_args(const fs::path& out) {
+  return {"lattice", kSmall, "--members", "40", "--threads", "1", "--checkpoint-every", "1", "--out", out.string()};
+}
+
+TEST(ResumeCli, InterruptedAndResumedEqualsUninterrupted) {
+  const fs::path base = scratch_dir("resume");
+  const fs::path dir = base / "run", reference = base / "reference";
+  // The uninterrupted run, into the same --out (the recorded command must be the same), then set aside.
+  ASSERT_EQ(wait_for(start(lattice_args(dir))), 0);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint"));  // a complete run leaves no checkpoint
+  fs::rename(dir, reference);
+
+  const pid_t pid = start(lattice_args(dir));
+  ASSERT_TRUE(appears(dir / "checkpoint" / "members.bin"));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_for(pid), 130);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint" / "resume.json"));
+  for (const char* f : {"profiles.csv", "summary.json", "snapshot.png", "profiles.png"})
+    EXPECT_FALSE(fs::exists(dir / f)) << f << " written by an interrupted run";
+
+  const auto resumed = run_silofill("resume " + dir.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  for (const char* f : {"profiles.csv", "summary.json", "snapshot.png", "profiles.png"})
+    EXPECT_EQ(read_file(dir / f), read_file(reference / f)) << f << " differs after resume";
+  EXPECT_FALSE(fs::exists(dir / "checkpoint"));
+  fs::remove_all(base);
+}
+
+// kill -9 at several moments: whatever exists under a final name is complete (the checkpoint decodes,
+// so resume accepts it, and no output exists before the run's end).
+TEST(ResumeCli, KillNineNeverLeavesATruncatedFile) {
+  const fs::path dir = scratch_dir("kill9") / "run";
+  for (int delay_ms : {50, 400, 900}) {
+    const pid_t pid = start(lattice_args(dir));
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGKILL);
+    bool signalled = false;
+    wait_for(pid, &signalled);
+    if (!signalled) continue;  // finished first on a fast machine: nothing to check
+    EXPECT_FALSE(fs::exists(dir / "profiles.csv"));
+    EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  }
+  if (fs::exists(dir / "checkpoint" / "resume.json")) {
+    const auto resumed = run_silofill("resume " + dir.string());
+    EXPECT_EQ(resumed.exit_code, 0) << resumed.err;  // every checkpoint file on disk was complete
+    EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  }
+  fs::remove_all(dir.parent_path());
+}
+
+TEST(ResumeCli, NothingToResumeIsABadInput) {
+  const fs::path dir = scratch_dir("resume-none");
+  const auto r = run_silofill("resume " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no checkpoint"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,114 @@
+// `silofill run` as a user runs it: lattice + continuum + comparison into summary.json, report.md and the
+// figures (each PNG with its .csv and .gp), the built-in default, and what it refuses.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "run_silofill.hpp"
+
+namespace {
+
+using silofill::testing::read_file;
+using silofill::testing::run_silofill;
+using silofill::testing::scratch_dir;
+namespace fs = std::filesystem;
+
+const std::string kSource = SILOFILL_SOURCE_DIR;
+
+TEST(RunCli, MixtureSceneWritesSummaryReportAndFigures) {
+  const fs::path dir = scratch_dir("run-mixture");
+  const auto r = run_silofill("run " + kSource + "/data/scenes/mixture-small.toml --members 4 --threads 1 " +
+                              "--bootstrap 20 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(read_file(dir / "summary.json"));
+  for (const char* key : {"r", "r_err", "r_range", "theta_rep_deg", "gamma", "lambda", "v0", "a",
+                          "model_selection", "seed", "parameters"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_EQ(s["seed"], 1);
+  EXPECT_EQ(s["members"], 4);
+  for (const char* form : {"paper", "minus", "conservative"}) EXPECT_TRUE(s["lambda"].contains(form)) << form;
+  EXPECT_TRUE(s["model_selection"].contains("velocity_forms"));
+  EXPECT_TRUE(s["model_selection"].contains("closures"));
+  EXPECT_EQ(s["parameters"]["silo.L"], "60");
+  // Segregation on this scene is strong (psi ~ 0.5 rad): r is defined, positive and finite.
+  ASSERT_TRUE(s["r"].is_number()) << s.dump(2);
+  EXPECT_GT(s["r"].get<double>(), 0.0);
+  EXPECT_GT(s["r_err"].get<double>(), 0.0);
+  ASSERT_EQ(s["r_range"].size(), 2u);
+  EXPECT_LT(s["r_range"][0].get<double>(), s["r_range"][1].get<double>());
+  for (const char* stem : {"fig3a", "fig3b", "fig4a", "fig4b", "fig5"})
+    for (const char* ext : {".png", ".csv", ".gp"})
+      EXPECT_GT(fs::file_size(dir / (std::string(stem) + ext)), 0u) << stem << ext;
+  EXPECT_TRUE(fs::exists(dir / "fig2a.png"));
+  EXPECT_TRUE(fs::exists(dir / "fig2b.png"));
+  const std::string report = read_file(dir / "report.md");
+  for (const char* text :
+       {"Fitted values against the paper", "Model selection", "fig5.png", "| r |", "lattice.seed"})
+    EXPECT_NE(report.find(text), std::string::npos) << text;
+  EXPECT_NE(r.out.find("r = "), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
+TEST(RunCli, MonoSceneHasNoExponentButEveryKey) {
+  const fs::path dir = scratch_dir("run-mono");
+  const auto r = run_silofill("run " + kSource + "/data/scenes/mono-small.toml --members 3 --threads 1 " +
+                              "--bootstrap 10 --no-plot --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(read_file(dir / "summary.json"));
+  EXPECT_TRUE(s["r"].is_null());
+  EXPECT_TRUE(s["theta_rep_deg"].is_number()) << s.dump(2);
+  EXPECT_TRUE(s["model_selection"]["closures"].is_null());
+  EXPECT_FALSE(fs::exists(dir / "fig3a.png"));
+  EXPECT_TRUE(fs::exists(dir / "report.md"));
+  fs::remove_all(dir);
+}
+
+TEST(RunCli, SummaryDoesNotDependOnTheThreadCount) {
+  const fs::path dir = scratch_dir("run-threads");
+  const std::string args = "run " + kSource +
+                           "/data/scenes/mono-small.toml --members 3 --bootstrap 10 --no-plot " + "--out " +
+                           dir.string();
+  ASSERT_EQ(run_silofill(args + " --threads 1").exit_code, 0);
+  const std::string first = read_file(dir / "summary.json");
+  ASSERT_EQ(run_silofill(args + " --threads 2").exit_code, 0);
+  EXPECT_EQ(first, read_file(dir / "summary.json"));
+  EXPECT_NE(read_file(dir / "timing.json").find("wall_seconds"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// The paper scenes at a toy size (the overrides apply to every scene): three directories and the index.
+// Fits that the toy profiles cannot support are notes, not failures.
+TEST(RunCli, ReproduceRunsEveryPaperSceneAndWritesTheIndex) {
+  const fs::path dir = scratch_dir("reproduce");
+  const auto r = run_silofill("reproduce --threads 2 --bootstrap 5 --no-plot --set lattice.particles=4000 " +
+                              std::string("--set lattice.members=2 --out ") + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* scene : {"mono", "mixture-A", "mixture-B"}) {
+    EXPECT_TRUE(fs::exists(dir / scene / "summary.json")) << scene;
+    EXPECT_TRUE(fs::exists(dir / scene / "report.md")) << scene;
+  }
+  const std::string index = read_file(dir / "report.md");
+  EXPECT_NE(index.find("[mixture-B/report.md](mixture-B/report.md)"), std::string::npos) << index;
+  const nlohmann::json s = nlohmann::json::parse(read_file(dir / "mono" / "summary.json"));
+  EXPECT_TRUE(s["lambda"].contains("paper"));
+  EXPECT_EQ(s["parameters"]["lattice.particles"], "4000");
+  fs::remove_all(dir);
+}
+
+TEST(RunCli, BadInputIsAClearErrorWithExitCode2) {
+  const fs::path dir = scratch_dir("run-bad");
+  auto r = run_silofill("run " + (dir / "missing.toml").string());
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_silofill("run --bootstrap 1 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--bootstrap"), std::string::npos) << r.err;
+  r = run_silofill("run --set silo.L=-3 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("silo.L"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,58 @@
+// write_figure: the PNG, its data and its script, and the script remakes the PNG from the data.
+#include "silofill/compare/figure_files.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace silofill::compare;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(FigureFiles, WritesPngCsvAndScriptWithInsetAndErrorBars) {
+  const fs::path dir = fs::temp_directory_path() / ("silofill-figure-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  FigureSpec f;
+  f.title = "test figure";
+  f.comments = {"seed 1"};
+  f.main = {"main", "x (lattice constants)", "R (particles)", {}, "top left"};
+  f.main.series.push_back({"data", {1, 2, 3}, {1, 2.1, std::nan("")}, {0.1, 0.1, 0.1}, "points pt 7"});
+  f.main.series.push_back({"line", {0, 4}, {0, 4}, {}, "lines lw 2"});
+  f.inset = PlotPanel{"inset", "x", "y", {{"it's quoted", {1, 2}, {2, 1}, {}, "lines"}}, "top right"};
+  const auto files = write_figure(dir, "fig", f);
+  ASSERT_EQ(files.size(), 3u);
+  for (const fs::path& p : files) EXPECT_GT(fs::file_size(p), 0u) << p;
+  const std::string csv = read(dir / "fig.csv");
+  EXPECT_NE(csv.find("# seed 1"), std::string::npos);
+  EXPECT_NE(csv.find("s0_x,s0_y,s0_err,s1_x"), std::string::npos);
+  EXPECT_NE(csv.find("3,nan,0.1,nan,nan,nan"), std::string::npos) << csv;
+  const std::string gp = read(dir / "fig.gp");
+  EXPECT_NE(gp.find("yerrorbars pt 7"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("pngcairo"), std::string::npos);
+  // The script alone remakes the figure from the CSV.
+  fs::remove(dir / "fig.png");
+  const std::string cmd = "cd '" + dir.string() + "' && " + SILOFILL_GNUPLOT_TEST + " fig.gp 2>/dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_GT(fs::file_size(dir / "fig.png"), 0u);
+  fs::remove_all(dir);
+}
+
+TEST(FigureFiles, UnwritableDirectoryThrows) {
+  FigureSpec f;
+  f.main.series.push_back({"data", {1}, {1}, {}, "lines"});
+  EXPECT_THROW(write_figure("/proc/silofill-no-such-dir", "fig", f), std::exception);
+}
+
+}  // namespace

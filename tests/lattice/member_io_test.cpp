@@ -1,0 +1,105 @@
+// The ensemble checkpoint (member_io.hpp): exact round trip of real members, and every kind of damage
+// reported as a CheckpointError, never a crash.
+#include "silofill/lattice/member_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+
+#include "silofill/lattice/ensemble.hpp"
+
+namespace silofill::lattice {
+namespace {
+
+LatticeParams small_mixture() {
+  LatticeParams p;
+  p.columns = 30;
+  p.particles = 1500;
+  p.members = 3;
+  p.two_species = true;
+  p.Q = 0.3;
+  p.Q_up = 0.15;
+  p.Q_dn = 0.15;
+  p.mu_up = 0.25;
+  p.mu_dn = 0.073;
+  p.mu_up_dn = 0.25;
+  p.mu_dn_up = 0.073;
+  return p;
+}
+
+void expect_same(const MemberProfiles& a, const MemberProfiles& b) {
+  EXPECT_EQ(a.h, b.h);
+  EXPECT_EQ(a.R, b.R);
+  EXPECT_EQ(a.J, b.J);
+  EXPECT_EQ(a.R_up, b.R_up);
+  EXPECT_EQ(a.J_up, b.J_up);
+  EXPECT_EQ(a.deposited, b.deposited);
+  EXPECT_EQ(a.deposited_up, b.deposited_up);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.window_steps, b.window_steps);
+  EXPECT_EQ(std::memcmp(&a.rolling_mean, &b.rolling_mean, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&a.rolling_cv, &b.rolling_cv, sizeof(double)), 0);
+  EXPECT_EQ(a.reach_step, b.reach_step);
+  EXPECT_EQ(a.steady_step, b.steady_step);
+  EXPECT_EQ(a.end_step, b.end_step);
+  EXPECT_EQ(a.steady, b.steady);
+  EXPECT_EQ(std::memcmp(&a.counters, &b.counters, sizeof(Counters)), 0);
+  EXPECT_EQ(a.present, b.present);
+  EXPECT_EQ(a.present_up, b.present_up);
+  EXPECT_EQ(a.final_mean_height_rows, b.final_mean_height_rows);
+  EXPECT_EQ(a.snapshot, b.snapshot);
+  EXPECT_EQ(a.species_snapshot, b.species_snapshot);
+}
+
+TEST(MemberIo, RoundTripIsExactAndResumedEnsembleEqualsUninterrupted) {
+  const LatticeParams p = small_mixture();
+  EnsembleControl all;
+  run_members(p, 1, all);
+  std::vector<std::optional<MemberProfiles>> partial = all.finished;
+  partial[1].reset();  // as if interrupted before member 1 finished
+  const std::string bytes = encode_members(partial, p.columns);
+  EnsembleControl resumed;
+  resumed.finished = decode_members(bytes, p.members, p.columns);
+  ASSERT_TRUE(resumed.finished[0] && resumed.finished[2] && !resumed.finished[1]);
+  expect_same(*resumed.finished[0], *all.finished[0]);  // member 0 carries the snapshots
+  run_members(p, 2, resumed);
+  for (int m = 0; m < p.members; ++m) expect_same(*resumed.finished[static_cast<std::size_t>(m)], *all.finished[static_cast<std::size_t>(m)]);
+}
+
+TEST(MemberIo, StopFlagInterruptsBeforeNewMembers) {
+  LatticeParams p = small_mixture();
+  std::atomic<bool> stop{false};
+  EnsembleControl c;
+  c.stop = &stop;
+  int calls = 0;
+  c.member_done = [&](int) {
+    ++calls;
+    stop = true;  // the first finished member asks to stop
+  };
+  EXPECT_THROW(run_members(p, 1, c), Interrupted);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(std::count_if(c.finished.begin(), c.finished.end(), [](const auto& m) { return m.has_value(); }), 1);
+}
+
+TEST(MemberIo, DamageIsReportedNotTrusted) {
+  const LatticeParams p = small_mixture();
+  EnsembleControl all;
+  run_members(p, 1, all);
+  const std::string bytes = encode_members(all.finished, p.columns);
+  EXPECT_THROW(decode_members("garbage", p.members, p.columns), CheckpointError);
+  EXPECT_THROW(decode_members(bytes.substr(0, bytes.size() / 2), p.members, p.columns), CheckpointError);
+  std::string flipped = bytes;
+  flipped[bytes.size() / 3] ^= 0x10;
+  EXPECT_THROW(decode_members(flipped, p.members, p.columns), CheckpointError);
+  EXPECT_THROW(decode_members(bytes, p.members + 1, p.columns), CheckpointError);  // another ensemble
+  try {
+    decode_members(bytes, p.members, p.columns + 1);
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("resumed with"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace silofill::lattice
