@@ -97,49 +97,4 @@ int theory_command(const TheoryOptions& options, std::ostream& out, std::ostream
   return kExitOk;
 }
 
-int run_command(const TheoryOptions& options, std::ostream& out, std::ostream& err) {
-  const std::optional<Written> w = write_theory(options, err);
-  if (!w) return kExitBadInput;
-  const continuum::TheoryParams& p = w->scene.theory;
-  const continuum::TheoryProfiles& t = w->profiles;
-
-  nlohmann::ordered_json summary;
-  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.command_line}};
-  summary["scene"] = {{"name", w->scene.name}, {"source", w->scene.source}};
-  summary["parameters"] = resolved_parameters_json(w->scene);
-  summary["job"] = "closed-form theory (silofill lattice and silofill continuum run the simulations)";
-  std::size_t first_ok = 0;
-  while (first_ok < t.status.size() && t.status[first_ok] != RootStatus::ok) ++first_ok;
-  nlohmann::ordered_json results = {{"R_at_L", t.R.back()}, {"theta_at_L_deg", degrees(t.theta.back())}};
-  if (first_ok < t.x.size()) {
-    results["x_first"] = t.x[first_ok];
-    results["R_at_x_first"] = t.R[first_ok];
-    results["theta_at_x_first_deg"] = degrees(t.theta[first_ok]);
-    results["h_at_x_first"] = t.h[first_ok];
-  }
-  results["turning_point_x"] = t.turning_point_x;
-  if (w->scene.is_mixture()) results["r"] = t.r;
-  summary["results"] = results;
-  std::vector<std::string> files;
-  for (const fs::path& f : w->files) files.push_back(f.string());
-  files.push_back((w->dir / "run.json").string());
-  summary["outputs"] = files;
-  compare::write_file_atomically(w->dir / "run.json", summary.dump(2) + "\n");
-
-  fmt::print(out, "silofill run: scene '{}' ({})\n", w->scene.name, w->scene.source);
-  fmt::print(out, "  L = {}, Q = {}, v0 = {}, gamma = {}, theta_rep = {:.4g} deg, lambda = {}\n", p.L, p.Q,
-             p.v0, p.gamma, degrees(p.theta_rep), p.lambda);
-  fmt::print(out, "  {}\n", model_line(p));
-  fmt::print(out, "  R(L) = {:.6g}, theta(L) = {:.4f} deg", t.R.back(), degrees(t.theta.back()));
-  if (first_ok < t.x.size())
-    fmt::print(out, ", R({}) = {:.6g}, theta({}) = {:.4f} deg", t.x[first_ok], t.R[first_ok], t.x[first_ok],
-               degrees(t.theta[first_ok]));
-  fmt::print(out, "\n");
-  if (t.turning_point_x > 0)
-    fmt::print(out, "  no solution below the turning point x* = {:.6g}\n", t.turning_point_x);
-  if (w->scene.is_mixture()) fmt::print(out, "  segregation exponent r = {:.6g}\n", t.r);
-  for (const std::string& f : files) fmt::print(out, "  wrote {}\n", f);
-  return kExitOk;
-}
-
 }  // namespace silofill::app

@@ -35,9 +35,6 @@ struct TheoryOptions {
 };
 int theory_command(const TheoryOptions& options, std::ostream& out, std::ostream& err);
 
-// `run`: the main job of a scene. For now the closed-form theory with its plot and a JSON summary.
-int run_command(const TheoryOptions& options, std::ostream& out, std::ostream& err);
-
 struct RtOptions {
   double Q = 0, L = 0, v0 = 0, lambda = 0, gamma = 0;
   continuum::RtForm form = continuum::RtForm::paper;
