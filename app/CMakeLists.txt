@@ -31,6 +31,7 @@ add_library(silofill_app
   src/command_lattice.cpp
   src/lattice_setup.cpp
   src/lattice_checkpoint.cpp
+  src/continuum_checkpoint.cpp
   src/command_support.cpp
   src/cli.cpp
 )

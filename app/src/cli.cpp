@@ -145,7 +145,8 @@ int run_cli(int argc, const char* const* argv) {
   std::filesystem::path resume_dir;
   auto* resume_cmd = app.add_subcommand(
       "resume",
-      "Continue an interrupted `silofill lattice` run from DIR/checkpoint/ (byte-identical outputs)");
+      "Continue an interrupted `silofill lattice` or `silofill continuum` run from DIR/checkpoint/ "
+      "(byte-identical outputs)");
   resume_cmd->add_option("dir", resume_dir, "Output directory of the interrupted run")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -167,6 +168,13 @@ int run_cli(int argc, const char* const* argv) {
   add_scene_arguments(continuum_cmd, continuum.scene);
   continuum_cmd->add_option("--out", continuum.out_dir, "Output directory (default out/<scene name>)");
   continuum_cmd->add_flag("!--no-plot", continuum.plot, "Do not write DIR/profiles.png");
+  continuum_cmd
+      ->add_option("--checkpoint-every", continuum.checkpoint_every,
+                   "Restart the integrator and write DIR/checkpoint/ every N samples (resumable; transient only)")
+      ->check(CLI::NonNegativeNumber);
+  continuum_cmd->add_flag("--resume", continuum.resume, "Continue from DIR/checkpoint/ (used by `silofill resume`)")
+      ->group("");  // hidden
+  continuum.args = lattice.args;
 
   auto* bench_cmd = app.add_subcommand("bench", "What accuracy costs in time");
   bench_cmd->require_subcommand(1);

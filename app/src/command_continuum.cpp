@@ -13,6 +13,9 @@
 #include <numbers>
 
 #include "command_support.hpp"
+#include "lattice_setup.hpp"
+#include "silofill/app/continuum_checkpoint.hpp"
+#include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/scene.hpp"
@@ -128,8 +131,43 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   pde::RunResult r;
   pde::SteadyResult newton;
   const std::vector<pde::SteadyLevel>& levels = newton.levels;
+  const StopSignal stop;
   try {
-    r = solve(*scene, &newton);
+    if (scene->pde.method == pde::Method::newton) {
+      if (options.checkpoint_every > 0 || options.resume)
+        throw std::invalid_argument("--checkpoint-every: the Newton method has no time to checkpoint (it takes "
+                                    "milliseconds); use it without");
+      r = solve(*scene, &newton);
+    } else {
+      // The transient, in segments of checkpoint_every samples when asked (issue 8).
+      pde::RunOptions o;
+      o.stop = &stop.flag();
+      o.checkpoint_every = options.checkpoint_every;
+      std::optional<pde::RunCheckpoint> from;
+      if (options.resume) {
+        try {
+          from = read_continuum_checkpoint(dir);
+        } catch (const std::exception& e) {
+          fmt::print(err, "silofill continuum: cannot resume: {}\n", e.what());
+          return kExitBadInput;
+        }
+        o.resume = &*from;
+      }
+      if (options.checkpoint_every > 0) {
+        write_resume_file(dir, options.args);
+        o.on_checkpoint = [&](const pde::RunCheckpoint& c) { write_continuum_checkpoint(dir, c); };
+      }
+      r = pde::run(scene->theory, scene->pde, o);
+      if (r.interrupted) {
+        if (options.checkpoint_every > 0)
+          fmt::print(err, "silofill continuum: interrupted at t = {:.6g}; continue with `silofill resume {}`\n",
+                     r.t, dir.string());
+        else
+          fmt::print(err, "silofill continuum: interrupted at t = {:.6g}; no checkpoint (use --checkpoint-every)\n",
+                     r.t);
+        return kExitInterrupted;
+      }
+    }
   } catch (const std::invalid_argument& e) {
     fmt::print(err, "silofill continuum: {}\n", e.what());
     return kExitBadInput;
@@ -138,7 +176,8 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
     return kExitFailure;
   }
   const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
-  const std::vector<std::string> header = scene_header_lines(*scene, options.command_line);
+  const std::string command_line = result_relevant_command_line(options.command_line);
+  const std::vector<std::string> header = scene_header_lines(*scene, command_line);
 
   compare::ProfileTable table;
   table.comments = header;
@@ -209,7 +248,7 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   }
 
   nlohmann::ordered_json summary;
-  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.command_line}};
+  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", command_line}};
   summary["scene"] = {{"name", scene->name}, {"source", scene->source}};
   summary["parameters"] = resolved_parameters_json(*scene);
   summary["steady"] = r.steady;
@@ -219,7 +258,6 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   if (r.problem.matrix) summary["species_balance_rel_err"] = r.species_balance_rel_err;
   summary["R_min"] = r.R_min;
   summary["finite"] = r.finite;
-  summary["wall_seconds"] = r.wall_seconds;
   summary["solver"] = stats_json(r.stats);
   if (scene->pde.method == pde::Method::newton) {
     summary["newton_levels"] = levels_json(levels);
@@ -249,6 +287,11 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   files.push_back((dir / "summary.json").string());
   summary["outputs"] = files;
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  // The wall time, the one thing that differs between identical runs, is kept out of summary.json.
+  compare::write_file_atomically(
+      dir / "timing.json",
+      nlohmann::ordered_json{{"wall_seconds", r.wall_seconds}, {"resumed", options.resume}}.dump(2) + "\n");
+  files.push_back((dir / "timing.json").string());
 
   if (scene->pde.method == pde::Method::newton)
     fmt::print(out,
@@ -263,6 +306,7 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
     fmt::print(out, "  r_fit = {:.6g}, r_theory = {:.6g}\n", summary["r_fit"].get<double>(),
                summary["r_theory"].get<double>());
   for (const std::string& f : files) fmt::print(out, "  wrote {}\n", f);
+  remove_checkpoint(dir);  // complete: nothing left to resume
   return r.steady ? kExitOk : kExitFailure;
 }
 

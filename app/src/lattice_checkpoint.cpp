@@ -61,7 +61,8 @@ ResumeCommand parse_resume_file(std::string_view text) {
   ResumeCommand c;
   c.args = j.at("args").get<std::vector<std::string>>();
   c.cwd = j.at("cwd").get<std::string>();
-  if (c.args.empty() || c.args.front() != "lattice") throw std::runtime_error("args: not a `silofill lattice` command");
+  if (c.args.empty() || (c.args.front() != "lattice" && c.args.front() != "continuum"))
+    throw std::runtime_error("args: not a `silofill lattice` or `silofill continuum` command");
   return c;
 }
 

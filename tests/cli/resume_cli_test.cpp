@@ -107,6 +107,29 @@ TEST(ResumeCli, KillNineNeverLeavesATruncatedFile) {
   fs::remove_all(dir.parent_path());
 }
 
+// The continuum transient in segments of 5 samples: stopped after a checkpoint, resumed, and compared
+// with the uninterrupted run of the same segments (N = 400: about 1 s, long enough to be stopped).
+TEST(ResumeCli, ContinuumInterruptedAndResumedEqualsUninterrupted) {
+  const fs::path base = scratch_dir("resume-continuum");
+  const fs::path dir = base / "run", reference = base / "reference";
+  const std::vector<std::string> args{"continuum", std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/continuum-mono.toml",
+                                      "--checkpoint-every", "5", "--out", dir.string()};
+  ASSERT_EQ(wait_for(start(args)), 0);
+  fs::rename(dir, reference);
+  const pid_t pid = start(args);
+  ASSERT_TRUE(appears(dir / "checkpoint" / "continuum.json"));
+  kill(pid, SIGTERM);
+  const int code = wait_for(pid);
+  if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
+  EXPECT_EQ(code, 130);
+  EXPECT_FALSE(fs::exists(dir / "profiles.csv"));
+  const auto resumed = run_silofill("resume " + dir.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  for (const char* f : {"profiles.csv", "approach.csv", "summary.json", "profiles.png"})
+    EXPECT_EQ(read_file(dir / f), read_file(reference / f)) << f << " differs after resume";
+  fs::remove_all(base);
+}
+
 TEST(ResumeCli, NothingToResumeIsABadInput) {
   const fs::path dir = scratch_dir("resume-none");
   const auto r = run_silofill("resume " + dir.string());

@@ -6,7 +6,7 @@ target_include_directories(silofill_fuzz_bodies PUBLIC "${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(silofill_fuzz_bodies PUBLIC silofill::app silofill::compare PRIVATE silofill_warnings)
 
 if(SILOFILL_FUZZ)
-  foreach(target scene_loader csv_reader resume_file member_checkpoint)
+  foreach(target scene_loader csv_reader resume_file member_checkpoint continuum_checkpoint)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
     target_link_libraries(fuzz_${target} PRIVATE silofill_fuzz_bodies silofill_warnings)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

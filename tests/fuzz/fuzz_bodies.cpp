@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "silofill/app/continuum_checkpoint.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/scene.hpp"
 #include "silofill/compare/profile_table.hpp"
@@ -64,7 +65,8 @@ std::string csv_reader(std::string_view data) {
 std::string resume_file(std::string_view data) {
   try {
     const app::ResumeCommand c = app::parse_resume_file(data);
-    if (c.args.empty() || c.args.front() != "lattice") return "accepted a command that is not `lattice`";
+    if (c.args.empty() || (c.args.front() != "lattice" && c.args.front() != "continuum"))
+      return "accepted a command that is neither `lattice` nor `continuum`";
   } catch (const std::exception&) {
     // nlohmann's parse and type errors and our own are all std::exception: a clear message, no crash.
   }
@@ -82,6 +84,19 @@ std::string member_checkpoint(std::string_view data) {
     } catch (const std::exception& e) {
       return std::string("an unexpected exception: ") + e.what();
     }
+  }
+  return {};
+}
+
+std::string continuum_checkpoint(std::string_view data) {
+  try {
+    const continuum::pde::RunCheckpoint c = app::decode_continuum_checkpoint(data);
+    if (c.samples.empty() || c.samples.back().t != c.t) return "accepted a checkpoint whose last sample is not at t";
+    // What it accepts it writes back unchanged in meaning: a second round trip is the identity.
+    if (app::encode_continuum_checkpoint(app::decode_continuum_checkpoint(app::encode_continuum_checkpoint(c))) !=
+        app::encode_continuum_checkpoint(c))
+      return "the checkpoint does not round-trip";
+  } catch (const std::exception&) {
   }
   return {};
 }

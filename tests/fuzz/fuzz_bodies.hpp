@@ -18,9 +18,12 @@ std::string scene_loader(std::string_view data);
 // CSV reader (compare::parse_csv): any text.
 std::string csv_reader(std::string_view data);
 
-// The lattice checkpoint: resume.json (app::parse_resume_file) and members.bin (lattice::decode_members,
+// The checkpoints: resume.json (app::parse_resume_file) and members.bin (lattice::decode_members,
 // read as an ensemble of 3 members of 30 columns, the seed's shape, and of 1 x 1).
 std::string resume_file(std::string_view data);
 std::string member_checkpoint(std::string_view data);
+
+// The continuum checkpoint (app::decode_continuum_checkpoint).
+std::string continuum_checkpoint(std::string_view data);
 
 }  // namespace silofill::fuzz

@@ -37,6 +37,9 @@ int run_all(const std::string& target, Body body) {
 TEST(FuzzRegressions, SceneLoader) { EXPECT_GE(run_all("scene_loader", silofill::fuzz::scene_loader), 10); }
 TEST(FuzzRegressions, CsvReader) { EXPECT_GE(run_all("csv_reader", silofill::fuzz::csv_reader), 3); }
 TEST(FuzzRegressions, ResumeFile) { EXPECT_GE(run_all("resume_file", silofill::fuzz::resume_file), 3); }
+TEST(FuzzRegressions, ContinuumCheckpoint) {
+  EXPECT_GE(run_all("continuum_checkpoint", silofill::fuzz::continuum_checkpoint), 2);
+}
 TEST(FuzzRegressions, MemberCheckpoint) {
   EXPECT_GE(run_all("member_checkpoint", silofill::fuzz::member_checkpoint), 2);
 }

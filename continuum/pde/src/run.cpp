@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "silofill/continuum/sundials_check.hpp"
 
@@ -78,6 +80,28 @@ Sample measure(const System& system, double t, const std::vector<double>& y, dou
   return s;
 }
 
+void check_resumable(const Problem& p, const RunCheckpoint& c) {
+  if (static_cast<int>(c.y.size()) != p.size())
+    throw std::invalid_argument("checkpoint: a state of " + std::to_string(c.y.size()) + " unknowns for a problem of " +
+                                std::to_string(p.size()));
+  if (p.matrix) throw std::invalid_argument("checkpoint: the matrix closure's stratigraphy is not checkpointed");
+}
+
+namespace {
+
+void add_stats(SolverStats& total, const SolverStats& s) {
+  total.steps += s.steps;
+  total.rhs_evals += s.rhs_evals;
+  total.rhs_evals_implicit += s.rhs_evals_implicit;
+  total.jacobian_evals += s.jacobian_evals;
+  total.linear_setups += s.linear_setups;
+  total.error_test_fails += s.error_test_fails;
+  total.nonlinear_iters += s.nonlinear_iters;
+  total.nonlinear_conv_fails += s.nonlinear_conv_fails;
+}
+
+}  // namespace
+
 RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOptions& options,
               const std::vector<double>* y0) {
   const auto start = std::chrono::steady_clock::now();
@@ -85,9 +109,31 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
   r.problem = make_problem(theory, params);
   const Problem& p = r.problem;
   const System system{&p, options.source};
+  if (options.checkpoint_every > 0 && p.matrix)
+    throw std::invalid_argument("continuum.closure: checkpoints of the matrix closure are not supported (its "
+                                "stratigraphy is not saved); run without --checkpoint-every");
   std::vector<double> y = y0 ? *y0 : empty_silo(p);
-  if (static_cast<int>(y.size()) != p.size()) throw std::invalid_argument("run: initial state of wrong size");
-  const double mass0 = mass(p, y);
+  double t = 0;
+  SolverStats base;  // of the finished segments
+  double mass0 = 0;
+  if (options.resume) {
+    check_resumable(p, *options.resume);
+    const RunCheckpoint& c = *options.resume;
+    y = c.y;
+    t = c.t;
+    r.samples = c.samples;
+    base = c.stats;
+    mass0 = c.mass0;
+    r.mass_balance_rel_err = c.mass_balance_rel_err;
+    r.R_min = c.R_min;
+    r.steady = c.steady;
+    r.t_steady = c.t_steady;
+    r.finite = c.finite;
+  } else {
+    if (static_cast<int>(y.size()) != p.size()) throw std::invalid_argument("run: initial state of wrong size");
+    mass0 = mass(p, y);
+    r.R_min = 0;
+  }
   const double up0 = p.matrix ? up_mass(p, y) : 0.0;
   if (p.matrix) {
     r.stratigraphy = options.stratigraphy ? *options.stratigraphy : Stratigraphy(p);
@@ -97,14 +143,15 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
   }
 
   SundialsContext context;
-  auto integrator = make_integrator(system, params, y, 0.0, context);
+  auto integrator = make_integrator(system, params, y, t, context);
   const double t_end = options.t_end.value_or(params.t_max);
   const double interval = params.sample_interval > 0 ? params.sample_interval : p.L / p.v0;
-  r.R_min = 0;
-  double t = 0;
   while (t < t_end) {
     // Evenly spaced while the pile forms, then about 50 samples per decade of time.
-    t = std::min(t_end, t + std::max(interval, 0.05 * t));
+    // A target within round-off of t_end is t_end (else a restarted integrator would be asked for a step
+    // of 1e-13).
+    t += std::max(interval, 0.05 * t);
+    if (t >= t_end * (1 - 1e-12)) t = t_end;
     if (p.matrix) {
       // Step by step: the stratigraphy takes each step's deposit or erosion and sets what lies below.
       Problem& live = r.problem;
@@ -126,7 +173,7 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
       r.species_balance_rel_err =
           std::max(r.species_balance_rel_err, std::abs(up_mass(p, integrator->y()) - up0 - Q_up * s.t) / (Q_up * s.t));
     }
-    s.steps = integrator->stats().steps;
+    s.steps = base.steps + integrator->stats().steps;
     r.samples.push_back(s);
     r.mass_balance_rel_err = std::max(r.mass_balance_rel_err, s.mass_rel_err);
     r.R_min = std::min(r.R_min, s.R_min);
@@ -138,10 +185,32 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
       r.t_steady = s.t;
     }
     if (!r.finite || (steady && options.stop_when_steady)) break;
+    if (options.checkpoint_every > 0 && r.samples.size() % static_cast<std::size_t>(options.checkpoint_every) == 0) {
+      // A segment boundary: restart the integrator from here, in every run, and offer the state.
+      add_stats(base, integrator->stats());
+      // CVODE starts only from a state inside its constraints: the integrator's R may be -1e-13 within
+      // its tolerance; the restart takes max(R, 0) (the same in every run, so resuming stays exact).
+      std::vector<double> here = integrator->y();
+      for (int i = 0; i < p.N; ++i)
+        for (int k = 0; k < p.species; ++k) {
+          double& R = here[static_cast<std::size_t>(p.R_index(i, k))];
+          R = std::max(R, 0.0);
+        }
+      integrator = make_integrator(system, params, here, t, context);
+      if (options.on_checkpoint)
+        options.on_checkpoint(RunCheckpoint{t, here, r.samples, base, mass0, r.mass_balance_rel_err, r.R_min,
+                                            r.t_steady, r.steady, r.finite});
+    }
+    if (options.stop && options.stop->load()) {
+      r.interrupted = true;
+      break;
+    }
   }
   r.y = integrator->y();
   r.t = integrator->t();
-  r.stats = integrator->stats();
+  r.stats = base;
+  add_stats(r.stats, integrator->stats());
+  r.stats.method = integrator->stats().method;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -6,6 +6,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "silofill/app/commands.hpp"
 
@@ -15,6 +16,9 @@ struct ContinuumOptions {
   SceneSelection scene;
   std::optional<std::filesystem::path> out_dir;  // default out/<scene name>
   bool plot = true;
+  int checkpoint_every = 0;       // samples per segment; DIR/checkpoint/ at every boundary (0: none)
+  bool resume = false;            // continue from DIR/checkpoint/continuum.json (set by `silofill resume`)
+  std::vector<std::string> args;  // the command's arguments after `silofill`, for DIR/checkpoint/resume.json
   std::string command_line;
 };
 int continuum_command(const ContinuumOptions& options, std::ostream& out, std::ostream& err);

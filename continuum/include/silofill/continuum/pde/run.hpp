@@ -8,6 +8,8 @@
 // the next step erodes.
 #pragma once
 
+#include <atomic>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -31,11 +33,28 @@ struct Sample {
   long steps = 0;            // integrator steps so far
 };
 
+// The state of a run at a segment boundary (checkpoints, issue 8). With RunOptions::checkpoint_every = K
+// the integrator is restarted from the current state after every K samples, in every run, so that a run
+// resumed from such a checkpoint takes exactly the steps of an uninterrupted one.
+struct RunCheckpoint {
+  double t = 0;
+  std::vector<double> y;
+  std::vector<Sample> samples;
+  SolverStats stats;  // of the segments before this boundary
+  double mass0 = 0;
+  double mass_balance_rel_err = 0, R_min = 0, t_steady = 0;
+  bool steady = false, finite = true;
+};
+
 struct RunOptions {
   bool stop_when_steady = true;
   std::optional<double> t_end;  // stop here (default: params.t_max)
   Source source;                // manufactured source (tests)
   const Stratigraphy* stratigraphy = nullptr;  // matrix closure: the pile's history below y0 (default: none)
+  int checkpoint_every = 0;                     // samples per segment (0: one segment, no checkpoints)
+  std::function<void(const RunCheckpoint&)> on_checkpoint;  // called at every segment boundary
+  const RunCheckpoint* resume = nullptr;        // start from this boundary instead of t = 0
+  const std::atomic<bool>* stop = nullptr;      // set: the run ends at the next sample, interrupted
 };
 
 struct RunResult {
@@ -52,7 +71,11 @@ struct RunResult {
   std::vector<Sample> samples;
   SolverStats stats;
   double wall_seconds = 0;
+  bool interrupted = false;  // stopped by RunOptions::stop before the end
 };
+
+// Throws std::invalid_argument when the checkpoint cannot belong to this problem (wrong size).
+void check_resumable(const Problem& p, const RunCheckpoint& c);
 
 // Starts from an empty silo (h = 0, R = 0) unless y0 is given. Throws SundialsError if an integrator
 // fails and std::invalid_argument for parameters that cannot be discretised.
