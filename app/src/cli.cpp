@@ -169,10 +169,12 @@ int run_cli(int argc, const char* const* argv) {
   continuum_cmd->add_option("--out", continuum.out_dir, "Output directory (default out/<scene name>)");
   continuum_cmd->add_flag("!--no-plot", continuum.plot, "Do not write DIR/profiles.png");
   continuum_cmd
-      ->add_option("--checkpoint-every", continuum.checkpoint_every,
-                   "Restart the integrator and write DIR/checkpoint/ every N samples (resumable; transient only)")
+      ->add_option(
+          "--checkpoint-every", continuum.checkpoint_every,
+          "Restart the integrator and write DIR/checkpoint/ every N samples (resumable; transient only)")
       ->check(CLI::NonNegativeNumber);
-  continuum_cmd->add_flag("--resume", continuum.resume, "Continue from DIR/checkpoint/ (used by `silofill resume`)")
+  continuum_cmd
+      ->add_flag("--resume", continuum.resume, "Continue from DIR/checkpoint/ (used by `silofill resume`)")
       ->group("");  // hidden
   continuum.args = lattice.args;
 

@@ -14,9 +14,9 @@
 
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "silofill/app/build_info.hpp"
 #include "silofill/app/continuum_checkpoint.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
-#include "silofill/app/build_info.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/scene.hpp"
 #include "silofill/compare/atomic_file.hpp"
@@ -135,8 +135,9 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   try {
     if (scene->pde.method == pde::Method::newton) {
       if (options.checkpoint_every > 0 || options.resume)
-        throw std::invalid_argument("--checkpoint-every: the Newton method has no time to checkpoint (it takes "
-                                    "milliseconds); use it without");
+        throw std::invalid_argument(
+            "--checkpoint-every: the Newton method has no time to checkpoint (it takes "
+            "milliseconds); use it without");
       r = solve(*scene, &newton);
     } else {
       // The transient, in segments of checkpoint_every samples when asked (issue 8).
@@ -160,11 +161,13 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
       r = pde::run(scene->theory, scene->pde, o);
       if (r.interrupted) {
         if (options.checkpoint_every > 0)
-          fmt::print(err, "silofill continuum: interrupted at t = {:.6g}; continue with `silofill resume {}`\n",
+          fmt::print(err,
+                     "silofill continuum: interrupted at t = {:.6g}; continue with `silofill resume {}`\n",
                      r.t, dir.string());
         else
-          fmt::print(err, "silofill continuum: interrupted at t = {:.6g}; no checkpoint (use --checkpoint-every)\n",
-                     r.t);
+          fmt::print(
+              err, "silofill continuum: interrupted at t = {:.6g}; no checkpoint (use --checkpoint-every)\n",
+              r.t);
         return kExitInterrupted;
       }
     }
@@ -299,8 +302,8 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
                "{:.3f} s)\n",
                scene->name, r.steady ? "steady" : "NOT steady", levels.size(), r.stats.steps, r.wall_seconds);
   else
-    fmt::print(out, "silofill continuum: scene '{}': {} at t = {:.6g} after {} steps ({:.3f} s)\n", scene->name,
-               r.steady ? "steady" : "NOT steady", r.t, r.stats.steps, r.wall_seconds);
+    fmt::print(out, "silofill continuum: scene '{}': {} at t = {:.6g} after {} steps ({:.3f} s)\n",
+               scene->name, r.steady ? "steady" : "NOT steady", r.t, r.stats.steps, r.wall_seconds);
   fmt::print(out, "  mass balance error {:.3g} (largest relative over the run)\n", r.mass_balance_rel_err);
   if (summary.contains("r_fit"))
     fmt::print(out, "  r_fit = {:.6g}, r_theory = {:.6g}\n", summary["r_fit"].get<double>(),
@@ -328,8 +331,8 @@ std::vector<double> pareto_flags(const std::vector<double>& wall, const std::vec
     if (!std::isfinite(err[a]) || !std::isfinite(wall[a])) continue;
     bool dominated = false;
     for (std::size_t b : members)
-      if (b != a && std::isfinite(err[b]) && std::isfinite(wall[b]) && wall[b] <= wall[a] && err[b] <= err[a] &&
-          (wall[b] < wall[a] || err[b] < err[a]))
+      if (b != a && std::isfinite(err[b]) && std::isfinite(wall[b]) && wall[b] <= wall[a] &&
+          err[b] <= err[a] && (wall[b] < wall[a] || err[b] < err[a]))
         dominated = true;
     flag[a] = dominated ? 0.0 : 1.0;
   }
@@ -387,8 +390,8 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
     c_face_err.push_back(closed_form_error(s, r));
     c_steady.push_back(r.steady ? 1 : 0);
     c_default.push_back(is_default ? 1 : 0);
-    fmt::print(out, "  {} N={} tol={:g}: {:.4f} s, error {:.3g}{}\n", m.name, N, tol, c_wall.back(), c_err.back(),
-               r.steady ? "" : " (not steady)");
+    fmt::print(out, "  {} N={} tol={:g}: {:.4f} s, error {:.3g}{}\n", m.name, N, tol, c_wall.back(),
+               c_err.back(), r.steady ? "" : " (not steady)");
     out.flush();  // a long study shows its progress
     return c_wall.back() <= options.budget_seconds;
   };
@@ -444,15 +447,18 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
   fig.title = fmt::format("silofill bench continuum: work-precision ({})", scene->name);
   fig.columns = 1;
   fig.width = 1400;
-  compare::Panel panel{"error vs wall time (lines: one integrator and tolerance over N)", "wall time (s)",
-                       "profile error vs the closed form (R, theta for x >= 0.05 L)", {}};
+  compare::Panel panel{"error vs wall time (lines: one integrator and tolerance over N)",
+                       "wall time (s)",
+                       "profile error vs the closed form (R, theta for x >= 0.05 L)",
+                       {}};
   panel.log_x = panel.log_y = true;
   panel.key = "outside right";
   for (std::size_t k = 0; k < c_N.size(); ++k) {
     const std::string label = fmt::format("{} tol={:g}", c_name[k], c_tol[k]);
     auto it = std::find_if(panel.series.begin(), panel.series.end(),
                            [&](const compare::Series& s) { return s.label == label; });
-    if (it == panel.series.end()) it = panel.series.insert(panel.series.end(), {label, {}, {}, "linespoints"});
+    if (it == panel.series.end())
+      it = panel.series.insert(panel.series.end(), {label, {}, {}, "linespoints"});
     it->x.push_back(c_wall[k]);
     it->y.push_back(c_err[k]);
   }
@@ -468,8 +474,8 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
     }
   fig.panels.push_back(panel);
   compare::plot_png(dir / "bench.png", fig);
-  fmt::print(out, "  the scene default (N = {}, tol = {:g}) is {}on a Pareto front\n", scene->pde.N, scene->pde.rtol,
-             default_on_front ? "" : "NOT ");
+  fmt::print(out, "  the scene default (N = {}, tol = {:g}) is {}on a Pareto front\n", scene->pde.N,
+             scene->pde.rtol, default_on_front ? "" : "NOT ");
   fmt::print(out, "  wrote {}\n  wrote {}\n", (dir / "bench.csv").string(), (dir / "bench.png").string());
   return kExitOk;
 }

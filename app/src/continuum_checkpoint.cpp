@@ -23,9 +23,10 @@ double finite(double x, const char* what) {
 }
 
 json sample_json(const pde::Sample& s) {
-  return json::array({finite(s.t, "t"), finite(s.mass_rel_err, "mass_rel_err"), finite(s.rise_residual, "rise"),
-                      finite(s.roll_residual, "roll"), finite(s.R_min, "R_min"), finite(s.front_x, "front_x"),
-                      finite(s.R_at_L, "R_at_L"), s.steps});
+  return json::array({finite(s.t, "t"), finite(s.mass_rel_err, "mass_rel_err"),
+                      finite(s.rise_residual, "rise"), finite(s.roll_residual, "roll"),
+                      finite(s.R_min, "R_min"), finite(s.front_x, "front_x"), finite(s.R_at_L, "R_at_L"),
+                      s.steps});
 }
 
 }  // namespace
@@ -39,8 +40,8 @@ std::string encode_continuum_checkpoint(const pde::RunCheckpoint& c) {
   j["samples"] = json::array();
   for (const pde::Sample& s : c.samples) j["samples"].push_back(sample_json(s));
   const pde::SolverStats& st = c.stats;
-  j["stats"] = {st.steps,           st.rhs_evals,      st.rhs_evals_implicit, st.jacobian_evals,
-                st.linear_setups,   st.error_test_fails, st.nonlinear_iters,  st.nonlinear_conv_fails};
+  j["stats"] = {st.steps,         st.rhs_evals,        st.rhs_evals_implicit, st.jacobian_evals,
+                st.linear_setups, st.error_test_fails, st.nonlinear_iters,    st.nonlinear_conv_fails};
   j["mass0"] = finite(c.mass0, "mass0");
   j["mass_balance_rel_err"] = finite(c.mass_balance_rel_err, "mass_balance_rel_err");
   j["R_min"] = finite(c.R_min, "R_min");

@@ -48,14 +48,16 @@ void write_resume_file(const std::filesystem::path& out_dir, const std::vector<s
   j["format"] = "silofill-resume 1";
   j["args"] = args;
   j["cwd"] = std::filesystem::current_path().string();
-  j["meaning"] = "the arguments of the interrupted command; `silofill resume DIR` runs it again and skips the "
-                 "members in members.bin";
+  j["meaning"] =
+      "the arguments of the interrupted command; `silofill resume DIR` runs it again and skips the "
+      "members in members.bin";
   std::filesystem::create_directories(checkpoint_dir(out_dir));
   compare::write_file_atomically(checkpoint_dir(out_dir) / "resume.json", j.dump(2) + "\n");
 }
 
 ResumeCommand parse_resume_file(std::string_view text) {
-  const nlohmann::json j = nlohmann::json::parse(text);  // throws nlohmann::json::exception (a std::exception)
+  const nlohmann::json j =
+      nlohmann::json::parse(text);  // throws nlohmann::json::exception (a std::exception)
   if (!j.is_object() || j.value("format", "") != "silofill-resume 1")
     throw std::runtime_error("format is not \"silofill-resume 1\"");
   ResumeCommand c;
@@ -69,7 +71,8 @@ ResumeCommand parse_resume_file(std::string_view text) {
 std::optional<ResumeCommand> read_resume_file(const std::filesystem::path& out_dir, std::ostream& err) {
   const std::filesystem::path file = checkpoint_dir(out_dir) / "resume.json";
   if (!std::filesystem::exists(file)) {
-    err << fmt::format("silofill resume: {}: no checkpoint here (expected {})\n", out_dir.string(), file.string());
+    err << fmt::format("silofill resume: {}: no checkpoint here (expected {})\n", out_dir.string(),
+                       file.string());
     return std::nullopt;
   }
   try {
@@ -81,13 +84,15 @@ std::optional<ResumeCommand> read_resume_file(const std::filesystem::path& out_d
 }
 
 void write_member_checkpoint(const std::filesystem::path& out_dir,
-                             const std::vector<std::optional<lattice::MemberProfiles>>& members, int columns) {
+                             const std::vector<std::optional<lattice::MemberProfiles>>& members,
+                             int columns) {
   std::filesystem::create_directories(checkpoint_dir(out_dir));
-  compare::write_file_atomically(checkpoint_dir(out_dir) / "members.bin", lattice::encode_members(members, columns));
+  compare::write_file_atomically(checkpoint_dir(out_dir) / "members.bin",
+                                 lattice::encode_members(members, columns));
 }
 
-std::vector<std::optional<lattice::MemberProfiles>> read_member_checkpoint(const std::filesystem::path& out_dir,
-                                                                         int members, int columns) {
+std::vector<std::optional<lattice::MemberProfiles>> read_member_checkpoint(
+    const std::filesystem::path& out_dir, int members, int columns) {
   const std::filesystem::path file = checkpoint_dir(out_dir) / "members.bin";
   if (!std::filesystem::exists(file)) return std::vector<std::optional<lattice::MemberProfiles>>(members);
   try {
@@ -97,6 +102,8 @@ std::vector<std::optional<lattice::MemberProfiles>> read_member_checkpoint(const
   }
 }
 
-void remove_checkpoint(const std::filesystem::path& out_dir) { std::filesystem::remove_all(checkpoint_dir(out_dir)); }
+void remove_checkpoint(const std::filesystem::path& out_dir) {
+  std::filesystem::remove_all(checkpoint_dir(out_dir));
+}
 
 }  // namespace silofill::app

@@ -386,4 +386,21 @@ std::vector<int> profile_window(std::string_view who, const std::vector<double>&
   return idx;
 }
 
+FitResult fit_inverse_law(std::string_view who, const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<double>& sigma, double x_lo, double x_hi,
+                          std::vector<std::string> names) {
+  const std::vector<int> idx = profile_window(who, x, y, sigma, x_lo, x_hi, 2, true);
+  const auto n = static_cast<Eigen::Index>(idx.size());
+  Eigen::MatrixXd X(n, 2);
+  Eigen::VectorXd yy(n), s(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(i)]);
+    X(i, 0) = 1.0;
+    X(i, 1) = -1.0 / x[j];
+    yy(i) = y[j];
+    s(i) = sigma[j];
+  }
+  return fit_linear_model(X, yy, s, std::move(names));
+}
+
 }  // namespace silofill::compare

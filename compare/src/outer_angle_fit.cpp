@@ -7,19 +7,8 @@ namespace silofill::compare {
 
 OuterAngleFit fit_outer_angle(const std::vector<double>& x, const std::vector<double>& theta,
                               const std::vector<double>& sigma_theta, double x_lo, double x_hi) {
-  const std::vector<int> idx = profile_window("fit_outer_angle", x, theta, sigma_theta, x_lo, x_hi, 2, true);
-  const auto n = static_cast<Eigen::Index>(idx.size());
-  Eigen::MatrixXd X(n, 2);
-  Eigen::VectorXd y(n), s(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(i)]);
-    X(i, 0) = 1.0;
-    X(i, 1) = -1.0 / x[j];
-    y(i) = theta[j];
-    s(i) = sigma_theta[j];
-  }
   OuterAngleFit out;
-  out.fit = fit_linear_model(X, y, s, {"theta_rep", "c"});
+  out.fit = fit_inverse_law("fit_outer_angle", x, theta, sigma_theta, x_lo, x_hi, {"theta_rep", "c"});
   out.theta_rep = out.fit.measurement(0);
   out.c = out.fit.measurement(1);
   out.covariance_theta_c = out.fit.covariance(0, 1);

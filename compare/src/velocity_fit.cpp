@@ -7,19 +7,8 @@ namespace silofill::compare {
 
 VelocityFit fit_velocity(const std::vector<double>& x, const std::vector<double>& v,
                          const std::vector<double>& sigma_v, double x_lo, double x_hi) {
-  const std::vector<int> idx = profile_window("fit_velocity", x, v, sigma_v, x_lo, x_hi, 2, true);
-  const auto n = static_cast<Eigen::Index>(idx.size());
-  Eigen::MatrixXd X(n, 2);
-  Eigen::VectorXd y(n), s(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(i)]);
-    X(i, 0) = 1.0;
-    X(i, 1) = -1.0 / x[j];
-    y(i) = v[j];
-    s(i) = sigma_v[j];
-  }
   VelocityFit out;
-  out.fit = fit_linear_model(X, y, s, {"v0", "a"});
+  out.fit = fit_inverse_law("fit_velocity", x, v, sigma_v, x_lo, x_hi, {"v0", "a"});
   out.v0 = out.fit.measurement(0);
   out.a = out.fit.measurement(1);
   out.covariance_v0_a = out.fit.covariance(0, 1);

@@ -68,9 +68,9 @@ class Reader {
 };
 
 void put_counters(Writer& w, const Counters& c) {
-  for (std::int64_t v : {c.injected, c.injection_blocked, c.lost, c.injected_up, c.injection_blocked_up, c.lost_up,
-                         c.elastic, c.dissipative, c.friction_stops, c.reflections, c.forced_stops, c.full_marks,
-                         c.moves})
+  for (std::int64_t v :
+       {c.injected, c.injection_blocked, c.lost, c.injected_up, c.injection_blocked_up, c.lost_up, c.elastic,
+        c.dissipative, c.friction_stops, c.reflections, c.forced_stops, c.full_marks, c.moves})
     w.put(v);
 }
 
@@ -135,13 +135,15 @@ std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes
   const auto c = r.get<std::uint32_t>("column count");
   if (static_cast<int>(n) != members || static_cast<int>(c) != columns)
     throw CheckpointError("written for " + std::to_string(n) + " members of " + std::to_string(c) +
-                          " columns, resumed with " + std::to_string(members) + " of " + std::to_string(columns));
+                          " columns, resumed with " + std::to_string(members) + " of " +
+                          std::to_string(columns));
   const auto stored = r.get<std::uint32_t>("stored count");
   if (stored > n) throw CheckpointError("more stored members than the ensemble has");
   std::vector<std::optional<MemberProfiles>> out(n);
   for (std::uint32_t k = 0; k < stored; ++k) {
     const auto index = r.get<std::uint32_t>("member index");
-    if (index >= n || out[index]) throw CheckpointError("bad or repeated member index " + std::to_string(index));
+    if (index >= n || out[index])
+      throw CheckpointError("bad or repeated member index " + std::to_string(index));
     MemberProfiles m;
     m.h = r.get_vector<double>("h");
     m.R = r.get_vector<double>("R");
@@ -168,7 +170,8 @@ std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes
     m.species_snapshot = r.get_vector<std::uint8_t>("species_snapshot");
     out[index] = std::move(m);
   }
-  if (r.position() != body.size() - kMagic.size()) throw CheckpointError("trailing bytes after the last member");
+  if (r.position() != body.size() - kMagic.size())
+    throw CheckpointError("trailing bytes after the last member");
   return out;
 }
 

@@ -1,12 +1,11 @@
 // Checkpoint, stop and resume of `silofill lattice` (issue 8): SIGINT finishes the running member, writes
 // the checkpoint and exits 130 with no output written; `silofill resume` then produces outputs
 // byte-identical to an uninterrupted run; kill -9 never leaves a truncated file under its final name.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
-
-#include <fcntl.h>
 
 #include <chrono>
 #include <thread>
@@ -58,7 +57,8 @@ bool appears(const fs::path& file) {
 
 // 40 members of mixture-small (~0.15 s each on one thread): long enough to be stopped part-way.
 std::vector<std::string> lattice_args(const fs::path& out) {
-  return {"lattice", kSmall, "--members", "40", "--threads", "1", "--checkpoint-every", "1", "--out", out.string()};
+  return {"lattice", kSmall,  "--members", "40", "--threads", "1", "--checkpoint-every",
+          "1",       "--out", out.string()};
 }
 
 TEST(ResumeCli, InterruptedAndResumedEqualsUninterrupted) {
@@ -112,8 +112,12 @@ TEST(ResumeCli, KillNineNeverLeavesATruncatedFile) {
 TEST(ResumeCli, ContinuumInterruptedAndResumedEqualsUninterrupted) {
   const fs::path base = scratch_dir("resume-continuum");
   const fs::path dir = base / "run", reference = base / "reference";
-  const std::vector<std::string> args{"continuum", std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/continuum-mono.toml",
-                                      "--checkpoint-every", "5", "--out", dir.string()};
+  const std::vector<std::string> args{"continuum",
+                                      std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/continuum-mono.toml",
+                                      "--checkpoint-every",
+                                      "5",
+                                      "--out",
+                                      dir.string()};
   ASSERT_EQ(wait_for(start(args)), 0);
   fs::rename(dir, reference);
   const pid_t pid = start(args);

@@ -79,7 +79,8 @@ std::string member_checkpoint(std::string_view data) {
       const auto m = lattice::decode_members(data, members, columns);
       if (static_cast<int>(m.size()) != members) return "decoded a different number of members";
       for (const auto& member : m)
-        if (member && static_cast<int>(member->h.size()) != columns) return "accepted a profile of the wrong length";
+        if (member && static_cast<int>(member->h.size()) != columns)
+          return "accepted a profile of the wrong length";
     } catch (const lattice::CheckpointError&) {
     } catch (const std::exception& e) {
       return std::string("an unexpected exception: ") + e.what();
@@ -91,10 +92,11 @@ std::string member_checkpoint(std::string_view data) {
 std::string continuum_checkpoint(std::string_view data) {
   try {
     const continuum::pde::RunCheckpoint c = app::decode_continuum_checkpoint(data);
-    if (c.samples.empty() || c.samples.back().t != c.t) return "accepted a checkpoint whose last sample is not at t";
+    if (c.samples.empty() || c.samples.back().t != c.t)
+      return "accepted a checkpoint whose last sample is not at t";
     // What it accepts it writes back unchanged in meaning: a second round trip is the identity.
-    if (app::encode_continuum_checkpoint(app::decode_continuum_checkpoint(app::encode_continuum_checkpoint(c))) !=
-        app::encode_continuum_checkpoint(c))
+    if (app::encode_continuum_checkpoint(app::decode_continuum_checkpoint(
+            app::encode_continuum_checkpoint(c))) != app::encode_continuum_checkpoint(c))
       return "the checkpoint does not round-trip";
   } catch (const std::exception&) {
   }

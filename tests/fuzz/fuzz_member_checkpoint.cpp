@@ -1,4 +1,5 @@
-// libFuzzer entry point for silofill::fuzz::member_checkpoint (fuzz_bodies.hpp); built by the clang preset "fuzz".
+// libFuzzer entry point for silofill::fuzz::member_checkpoint (fuzz_bodies.hpp); built by the clang preset
+// "fuzz".
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>

@@ -65,7 +65,8 @@ TEST(MemberIo, RoundTripIsExactAndResumedEnsembleEqualsUninterrupted) {
   ASSERT_TRUE(resumed.finished[0] && resumed.finished[2] && !resumed.finished[1]);
   expect_same(*resumed.finished[0], *all.finished[0]);  // member 0 carries the snapshots
   run_members(p, 2, resumed);
-  for (int m = 0; m < p.members; ++m) expect_same(*resumed.finished[static_cast<std::size_t>(m)], *all.finished[static_cast<std::size_t>(m)]);
+  for (int m = 0; m < p.members; ++m)
+    expect_same(*resumed.finished[static_cast<std::size_t>(m)], *all.finished[static_cast<std::size_t>(m)]);
 }
 
 TEST(MemberIo, StopFlagInterruptsBeforeNewMembers) {
@@ -80,7 +81,8 @@ TEST(MemberIo, StopFlagInterruptsBeforeNewMembers) {
   };
   EXPECT_THROW(run_members(p, 1, c), Interrupted);
   EXPECT_EQ(calls, 1);
-  EXPECT_EQ(std::count_if(c.finished.begin(), c.finished.end(), [](const auto& m) { return m.has_value(); }), 1);
+  EXPECT_EQ(std::count_if(c.finished.begin(), c.finished.end(), [](const auto& m) { return m.has_value(); }),
+            1);
 }
 
 TEST(MemberIo, DamageIsReportedNotTrusted) {

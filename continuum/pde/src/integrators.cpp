@@ -188,6 +188,17 @@ class Erk final : public TimeIntegrator {
 
 }  // namespace
 
+void accumulate(SolverStats& total, const SolverStats& s) {
+  total.steps += s.steps;
+  total.rhs_evals += s.rhs_evals;
+  total.rhs_evals_implicit += s.rhs_evals_implicit;
+  total.jacobian_evals += s.jacobian_evals;
+  total.linear_setups += s.linear_setups;
+  total.error_test_fails += s.error_test_fails;
+  total.nonlinear_iters += s.nonlinear_iters;
+  total.nonlinear_conv_fails += s.nonlinear_conv_fails;
+}
+
 std::unique_ptr<TimeIntegrator> make_integrator(const System& system, const PdeParams& params,
                                                 const std::vector<double>& y0, double t0,
                                                 SUNContext context) {

@@ -2,8 +2,9 @@
 // stratigraphy below it. A rolling grain of species a meets the static surface, of up fraction phi (the
 // active layer, an unknown per cell), and so a static grain of species b with probability Phi_b:
 //
-//   capture        (theta < theta_ab): the rolling a stops,      Gamma_a += g_ab Phi_b R_a S(theta_ab - theta)
-//   amplification  (theta > theta_ab): it dislodges the static b, Gamma_b -= g_ab Phi_b R_a S(theta - theta_ab)
+//   capture        (theta < theta_ab): the rolling a stops,      Gamma_a += g_ab Phi_b R_a S(theta_ab -
+//   theta) amplification  (theta > theta_ab): it dislodges the static b, Gamma_b -= g_ab Phi_b R_a S(theta -
+//   theta_ab)
 //
 // each divided by max(R, R_c) when the matrix is thick (as closure A), with S the positive part rounded
 // over kink_width (physics.md §3 case 12). With spontaneous erosion on, the surface also loses

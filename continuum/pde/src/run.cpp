@@ -82,25 +82,11 @@ Sample measure(const System& system, double t, const std::vector<double>& y, dou
 
 void check_resumable(const Problem& p, const RunCheckpoint& c) {
   if (static_cast<int>(c.y.size()) != p.size())
-    throw std::invalid_argument("checkpoint: a state of " + std::to_string(c.y.size()) + " unknowns for a problem of " +
-                                std::to_string(p.size()));
-  if (p.matrix) throw std::invalid_argument("checkpoint: the matrix closure's stratigraphy is not checkpointed");
+    throw std::invalid_argument("checkpoint: a state of " + std::to_string(c.y.size()) +
+                                " unknowns for a problem of " + std::to_string(p.size()));
+  if (p.matrix)
+    throw std::invalid_argument("checkpoint: the matrix closure's stratigraphy is not checkpointed");
 }
-
-namespace {
-
-void add_stats(SolverStats& total, const SolverStats& s) {
-  total.steps += s.steps;
-  total.rhs_evals += s.rhs_evals;
-  total.rhs_evals_implicit += s.rhs_evals_implicit;
-  total.jacobian_evals += s.jacobian_evals;
-  total.linear_setups += s.linear_setups;
-  total.error_test_fails += s.error_test_fails;
-  total.nonlinear_iters += s.nonlinear_iters;
-  total.nonlinear_conv_fails += s.nonlinear_conv_fails;
-}
-
-}  // namespace
 
 RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOptions& options,
               const std::vector<double>* y0) {
@@ -110,8 +96,9 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
   const Problem& p = r.problem;
   const System system{&p, options.source};
   if (options.checkpoint_every > 0 && p.matrix)
-    throw std::invalid_argument("continuum.closure: checkpoints of the matrix closure are not supported (its "
-                                "stratigraphy is not saved); run without --checkpoint-every");
+    throw std::invalid_argument(
+        "continuum.closure: checkpoints of the matrix closure are not supported (its "
+        "stratigraphy is not saved); run without --checkpoint-every");
   std::vector<double> y = y0 ? *y0 : empty_silo(p);
   double t = 0;
   SolverStats base;  // of the finished segments
@@ -130,7 +117,8 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
     r.t_steady = c.t_steady;
     r.finite = c.finite;
   } else {
-    if (static_cast<int>(y.size()) != p.size()) throw std::invalid_argument("run: initial state of wrong size");
+    if (static_cast<int>(y.size()) != p.size())
+      throw std::invalid_argument("run: initial state of wrong size");
     mass0 = mass(p, y);
     r.R_min = 0;
   }
@@ -170,8 +158,8 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
     Sample s = measure(system, integrator->t(), integrator->y(), mass0);
     if (p.matrix && s.t > 0) {
       const double Q_up = p.Q_s[0];
-      r.species_balance_rel_err =
-          std::max(r.species_balance_rel_err, std::abs(up_mass(p, integrator->y()) - up0 - Q_up * s.t) / (Q_up * s.t));
+      r.species_balance_rel_err = std::max(
+          r.species_balance_rel_err, std::abs(up_mass(p, integrator->y()) - up0 - Q_up * s.t) / (Q_up * s.t));
     }
     s.steps = base.steps + integrator->stats().steps;
     r.samples.push_back(s);
@@ -185,9 +173,10 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
       r.t_steady = s.t;
     }
     if (!r.finite || (steady && options.stop_when_steady)) break;
-    if (options.checkpoint_every > 0 && r.samples.size() % static_cast<std::size_t>(options.checkpoint_every) == 0) {
+    if (options.checkpoint_every > 0 &&
+        r.samples.size() % static_cast<std::size_t>(options.checkpoint_every) == 0) {
       // A segment boundary: restart the integrator from here, in every run, and offer the state.
-      add_stats(base, integrator->stats());
+      accumulate(base, integrator->stats());
       // CVODE starts only from a state inside its constraints: the integrator's R may be -1e-13 within
       // its tolerance; the restart takes max(R, 0) (the same in every run, so resuming stays exact).
       std::vector<double> here = integrator->y();
@@ -209,7 +198,7 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
   r.y = integrator->y();
   r.t = integrator->t();
   r.stats = base;
-  add_stats(r.stats, integrator->stats());
+  accumulate(r.stats, integrator->stats());
   r.stats.method = integrator->stats().method;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

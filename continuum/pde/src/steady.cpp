@@ -134,17 +134,6 @@ void restore_mass(const Problem& p, std::vector<double>& y) {
 
 double residual_of(const Sample& s) { return std::max(s.rise_residual, s.roll_residual); }
 
-void add(SolverStats& total, const SolverStats& s) {
-  total.steps += s.steps;
-  total.rhs_evals += s.rhs_evals;
-  total.rhs_evals_implicit += s.rhs_evals_implicit;
-  total.jacobian_evals += s.jacobian_evals;
-  total.linear_setups += s.linear_setups;
-  total.error_test_fails += s.error_test_fails;
-  total.nonlinear_iters += s.nonlinear_iters;
-  total.nonlinear_conv_fails += s.nonlinear_conv_fails;
-}
-
 }  // namespace
 
 std::vector<double> interpolate_state(const Problem& from, const std::vector<double>& y, const Problem& to) {
@@ -174,7 +163,8 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
         "method = \"transient\"");
   if (params.closure == Closure::matrix && theory.mixture)
     throw std::invalid_argument(
-        "continuum.method: \"newton\" cannot solve the matrix closure: its stratigraphy is a history, with no "
+        "continuum.method: \"newton\" cannot solve the matrix closure: its stratigraphy is a history, with "
+        "no "
         "fixed point; use method = \"transient\"");
   std::vector<int> grids{params.N};
   while (grids.back() % 2 == 0 && grids.back() / 2 >= kMinSequencingCells) grids.push_back(grids.back() / 2);
@@ -214,7 +204,7 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
       r.finite = coarse.finite;
       r.R_min = coarse.R_min;
       r.mass_balance_rel_err = coarse.mass_balance_rel_err;
-      add(r.stats, coarse.stats);
+      accumulate(r.stats, coarse.stats);
       rec.steps = coarse.stats.steps;
       y = coarse.y;
       r.problem = coarse.problem;
@@ -239,7 +229,7 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
       fallback.N = d.N;
       fallback.dx_wall = d.dx_wall;
       RunResult t = run(theory, fallback, {}, &y_start);
-      add(r.stats, t.stats);
+      accumulate(r.stats, t.stats);
       rec.steps += t.stats.steps;
       rec.how = "transient-fallback (" + nw.failure + ")";
       y = t.y;

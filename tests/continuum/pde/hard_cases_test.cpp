@@ -145,7 +145,8 @@ RunResult steep_empty_pile(std::optional<double> theta_max) {
   o.stop_when_steady = false;
   const Problem p = make_problem(t, d);
   std::vector<double> y0(static_cast<std::size_t>(p.size()), 0.0);
-  for (int i = 0; i < p.N; ++i) y0[static_cast<std::size_t>(p.h_index(i))] = 1.2 * p.xc[static_cast<std::size_t>(i)];
+  for (int i = 0; i < p.N; ++i)
+    y0[static_cast<std::size_t>(p.h_index(i))] = 1.2 * p.xc[static_cast<std::size_t>(i)];
   return run(t, d, o, &y0);
 }
 
@@ -195,7 +196,8 @@ TEST(PdeHardCases, DiffusionKeepsTheLinearRollingLayer) {
   // The discrete wall layer decays by k/(v + k) = 0.36 per cell (k = D/dx = 0.5): below 1e-9 after 20
   // cells, x >= 40.
   for (std::size_t k = 0; k < pr.x.size(); ++k)
-    if (pr.x[k] >= 40.0) e = std::max(e, std::abs(pr.R[k] / (0.3 * (pr.x[k] - 1.0 / 0.9) / (0.9 * 200.0)) - 1));
+    if (pr.x[k] >= 40.0)
+      e = std::max(e, std::abs(pr.R[k] / (0.3 * (pr.x[k] - 1.0 / 0.9) / (0.9 * 200.0)) - 1));
   std::printf("diffusion D = 1: max relative deviation of R from Q (x - D/v)/(v L) for x >= 40: %.3g\n", e);
   EXPECT_LT(e, 1e-8);
 }

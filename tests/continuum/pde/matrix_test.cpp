@@ -55,8 +55,8 @@ TEST(PdeMatrix, PresetIsClosureAWithoutErosion) {
   EXPECT_LT(dphi, 1e-3);
   // The active layer carries the deposit's composition in the steady state.
   for (int i = 1; i < m.problem.N; ++i)
-    EXPECT_NEAR(m.y[static_cast<std::size_t>(m.problem.phi_index(i))], pm.phi_up[static_cast<std::size_t>(i) - 1],
-                1e-3);
+    EXPECT_NEAR(m.y[static_cast<std::size_t>(m.problem.phi_index(i))],
+                pm.phi_up[static_cast<std::size_t>(i) - 1], 1e-3);
 }
 
 // Spontaneous erosion of a pile built as dn below and a layer of up on top: the rolling layer first fills
@@ -79,7 +79,7 @@ RunResult erode(bool with_history, double* dn_rolling, double* up_rolling) {
   for (int i = 0; i < p.N; ++i) {
     const double h = 1.2 * p.xc[static_cast<std::size_t>(i)];
     y0[static_cast<std::size_t>(p.h_index(i))] = h;
-    y0[static_cast<std::size_t>(p.phi_index(i))] = 1.0;  // the surface is up
+    y0[static_cast<std::size_t>(p.phi_index(i))] = 1.0;                  // the surface is up
     if (with_history) strata.set_layers(i, {{h - 1.0, 0.0}, {h, 1.0}});  // 1 of up on dn
   }
   RunOptions o;
@@ -99,8 +99,8 @@ TEST(PdeMatrix, ErosionTakesTheBuriedComposition) {
   double dn_with = 0, up_with = 0, dn_without = 0, up_without = 0;
   const RunResult with = erode(true, &dn_with, &up_with);
   const RunResult without = erode(false, &dn_without, &up_without);
-  std::printf("rolling after erosion: with history up %.4g dn %.4g; without up %.4g dn %.4g\n", up_with, dn_with,
-              up_without, dn_without);
+  std::printf("rolling after erosion: with history up %.4g dn %.4g; without up %.4g dn %.4g\n", up_with,
+              dn_with, up_without, dn_without);
   // The run's balances are relative to the fed Q t, tiny here (8e-4); the absolute imbalance must be
   // round-off of the pile's content (sum h dx = 1.2 L^2 / 2 = 24000): below 1e-13 of it (measured 1e-14).
   for (const RunResult* r : {&with, &without}) {
@@ -109,7 +109,7 @@ TEST(PdeMatrix, ErosionTakesTheBuriedComposition) {
     EXPECT_LT(r->mass_balance_rel_err * fed, 1e-13 * content);
     EXPECT_LT(r->species_balance_rel_err * fed / 2, 1e-13 * content);
   }
-  EXPECT_GT(dn_with, 0.2 * (dn_with + up_with));   // the buried dn came up
+  EXPECT_GT(dn_with, 0.2 * (dn_with + up_with));            // the buried dn came up
   EXPECT_LT(dn_without, 1e-3 * (dn_without + up_without));  // only up (and the tiny feed)
 }
 

@@ -1,5 +1,7 @@
 // The grid-sequenced Newton steady solver (steady.hpp) against the transient run, the closed forms and
 // the mixture's power law, and its diagnostics.
+#include "silofill/continuum/pde/steady.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include "silofill/continuum/mixture.hpp"
 #include "silofill/continuum/monodisperse.hpp"
 #include "silofill/continuum/pde/profiles.hpp"
-#include "silofill/continuum/pde/steady.hpp"
 
 namespace silofill::continuum::pde {
 namespace {

@@ -211,7 +211,8 @@ TEST(PdeTerms, DiffusionAndErosionConserveMassForAnyState) {
 TEST(PdeTerms, ErosionBelowThresholdDoesNothing) {
   const Problem p = extras_problem(Scheme::upwind, Grid::uniform);
   std::vector<double> y(static_cast<std::size_t>(p.size()), 0.0);
-  for (int i = 0; i < p.N; ++i) y[static_cast<std::size_t>(p.h_index(i))] = 0.849 * p.xc[static_cast<std::size_t>(i)];
+  for (int i = 0; i < p.N; ++i)
+    y[static_cast<std::size_t>(p.h_index(i))] = 0.849 * p.xc[static_cast<std::size_t>(i)];
   std::vector<double> out(y.size(), 0.0);
   f_erosion(p, y.data(), out.data());  // slope 1e-3 below theta_max: exactly nothing
   for (double v : out) EXPECT_EQ(v, 0.0);
@@ -259,9 +260,9 @@ TEST(PdeTerms, MatrixJacobianMatchesDifferences) {
     for (Scheme s : {Scheme::upwind, Scheme::muscl}) {
       const Problem p = matrix_problem(thick, s);
       for (unsigned seed : {2u, 8u, 13u})
-        expect_jacobian_matches(p, matrix_state(p, seed), f_matrix_exchange, J_matrix_exchange,
-                                std::string("matrix ") + (thick ? "thick " : "thin ") +
-                                    std::string(to_string(s)));
+        expect_jacobian_matches(
+            p, matrix_state(p, seed), f_matrix_exchange, J_matrix_exchange,
+            std::string("matrix ") + (thick ? "thick " : "thin ") + std::string(to_string(s)));
     }
 }
 
@@ -276,10 +277,12 @@ TEST(PdeTerms, MatrixRowsBalance) {
   matrix_exchange_rates(p, y.data(), g.data());
   for (int i = 0; i < p.N; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const double Rsum = f[static_cast<std::size_t>(p.R_index(i, 0))] + f[static_cast<std::size_t>(p.R_index(i, 1))];
+    const double Rsum =
+        f[static_cast<std::size_t>(p.R_index(i, 0))] + f[static_cast<std::size_t>(p.R_index(i, 1))];
     EXPECT_NEAR(f[static_cast<std::size_t>(p.h_index(i))] + p.Q / p.L, -Rsum, 1e-14);
     EXPECT_NEAR(f[static_cast<std::size_t>(p.R_index(i, 0))], -g[2 * k], 1e-14);
-    EXPECT_NEAR(p.active_layer * f[static_cast<std::size_t>(p.phi_index(i))] + f[static_cast<std::size_t>(p.S_index(i))],
+    EXPECT_NEAR(p.active_layer * f[static_cast<std::size_t>(p.phi_index(i))] +
+                    f[static_cast<std::size_t>(p.S_index(i))],
                 g[2 * k], 1e-14);
   }
 }

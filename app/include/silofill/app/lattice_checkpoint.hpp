@@ -48,8 +48,8 @@ ResumeCommand parse_resume_file(std::string_view text);
 void write_member_checkpoint(const std::filesystem::path& out_dir,
                              const std::vector<std::optional<lattice::MemberProfiles>>& members, int columns);
 // Throws lattice::CheckpointError (what is wrong, with the file name) when the checkpoint is unusable.
-std::vector<std::optional<lattice::MemberProfiles>> read_member_checkpoint(const std::filesystem::path& out_dir,
-                                                                         int members, int columns);
+std::vector<std::optional<lattice::MemberProfiles>> read_member_checkpoint(
+    const std::filesystem::path& out_dir, int members, int columns);
 void remove_checkpoint(const std::filesystem::path& out_dir);
 
 }  // namespace silofill::app

@@ -159,4 +159,10 @@ std::vector<int> profile_window(std::string_view who, const std::vector<double>&
                                 const std::vector<double>& y, const std::vector<double>& sigma, double x_lo,
                                 double x_hi, int min_points, bool positive_x);
 
+// y(x) = p0 - p1 / x, the form of theta(x) = theta_rep - v/(gamma x) and of v(x) = v0 - a/x: the exact
+// weighted linear fit over the points profile_window picks (at least 2), parameters named `names`.
+FitResult fit_inverse_law(std::string_view who, const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<double>& sigma, double x_lo, double x_hi,
+                          std::vector<std::string> names);
+
 }  // namespace silofill::compare

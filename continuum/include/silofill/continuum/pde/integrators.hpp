@@ -28,6 +28,9 @@ struct SolverStats {
   long nonlinear_conv_fails = 0;
 };
 
+// total += s, count by count (the method name is left alone).
+void accumulate(SolverStats& total, const SolverStats& s);
+
 class TimeIntegrator {
  public:
   virtual ~TimeIntegrator() = default;
