@@ -24,6 +24,7 @@ add_library(silofill_app
   src/output_header.cpp
   src/command_check.cpp
   src/command_theory.cpp
+  src/command_reproduce.cpp
   src/command_run.cpp
   src/command_rt.cpp
   src/command_version.cpp

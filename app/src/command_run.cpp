@@ -40,12 +40,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kX = "x (lattice constants, from the far wall)";
 const char* const kPoints = "points pt 7 ps 0.6";
 
-std::string read_text_file(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw compare::OutputError("cannot read " + p.string());
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // ---------------------------------------------------------------------------------------------------
 // The paper's values and the deviation of ours.
 
@@ -62,6 +56,8 @@ std::vector<Reference> paper_references(const Scene& scene) {
   auto num = [&](std::string_view path) { return t.at_path(path).value_or(kNaN); };
   refs.push_back({"v0", num("mixture.velocity_v0"), num("mixture.velocity_v0_err"), "v_a(x) ~ v0 - a/x"});
   refs.push_back({"a", num("mixture.velocity_a"), num("mixture.velocity_a_err"), "v_a(x) ~ v0 - a/x"});
+  refs.push_back({"v0_along_slope", num("mixture.velocity_v0"), num("mixture.velocity_v0_err"),
+                  "v0 = 0.9, if the paper's v is along the surface: v0/cos(outer slope)"});
   if (scene.is_mixture()) {
     const double psi = scene.theory.mixture->theta_up - scene.theory.mixture->theta_dn;
     const double psi_a = num("mixture.psi_A"), psi_b = num("mixture.psi_B");
@@ -76,8 +72,11 @@ std::vector<Reference> paper_references(const Scene& scene) {
       for (const toml::node& pair : *pairs)
         if (const toml::array* p = pair.as_array(); p && p->size() == 2) {
           const double mu = (*p)[0].value_or(kNaN), angle = (*p)[1].value_or(kNaN);
-          if (std::abs(mu - scene.lattice.mu) < 1e-9)
+          if (std::abs(mu - scene.lattice.mu) < 1e-9) {
             refs.push_back({"theta_rep_deg", angle, kNaN, fmt::format("angle of repose of mu = {}", mu)});
+            refs.push_back({"theta_outer_slope_deg", angle, kNaN,
+                            fmt::format("angle of repose of mu = {} (the slope of the upper part)", mu)});
+          }
         }
   }
   return refs;
@@ -353,11 +352,13 @@ std::vector<fs::path> write_figures(const fs::path& dir, const Scene& scene,
     FigureSpec f;
     f.comments = provenance;
     f.title = fmt::format("{}: composition of the deposit (paper Fig. 4b)", scene.name);
-    f.main = {"Phi_dn(x): lattice, predicted from the fitted r (closure A, Eqs. 4-7) with its +-1 sigma band",
-              kX,
-              "Phi_dn (fraction of slippery grains)",
-              {},
-              "top right"};
+    f.main = {
+        "Phi_dn(x): lattice; from r on the r range: Eq. 7 with the measured R_up/R, and Eqs. 4-7 "
+        "(fitted logit f(L), +-1 sigma_r)",
+        kX,
+        "Phi_dn (fraction of slippery grains)",
+        {},
+        "top right"};
     f.main.extra = "set yrange [-0.05:1.05]";  // the continuum's erosion (Phi_dn < 0) at the top is off scale
     f.main.series.push_back({"lattice (mean +- standard error)", e.x, sp.phi_dn, sp.phi_dn_err, kPoints});
     if (m.ok && !m.phi.x.empty()) {
@@ -366,8 +367,13 @@ std::vector<fs::path> write_figures(const fs::path& dir, const Scene& scene,
         lo.push_back(m.phi.predicted_dn[i] - m.phi.band[i]);
         hi.push_back(m.phi.predicted_dn[i] + m.phi.band[i]);
       }
+      std::vector<double> local_dn;
+      for (double v : m.phi.local) local_dn.push_back(1.0 - v);
+      f.main.series.push_back({fmt::format("Eq. 7, measured R_up/R, r = {:.3g}: chi2/points = {:.3g}",
+                                           m.exponent.r.value, m.phi.chi2_per_point()),
+                               m.phi.x, local_dn, m.phi.local_err, "points pt 6 ps 1.0 lc rgb '#ff7f0e'"});
       f.main.series.push_back(
-          {fmt::format("from r = {:.3g}: chi2/points = {:.3g}", m.exponent.r.value, m.phi.chi2_per_point()),
+          {fmt::format("Eqs. 4-7, closed form: chi2/points = {:.3g}", m.phi.chi2_closed_per_point()),
            m.phi.x,
            m.phi.predicted_dn,
            {},
@@ -385,7 +391,7 @@ std::vector<fs::path> write_figures(const fs::path& dir, const Scene& scene,
     FigureSpec f;
     f.comments = provenance;
     f.title = fmt::format("{}: segregation exponent r(x) (paper Fig. 5)", scene.name);
-    f.main = {"local r(x) = d ln(R_up/R_dn)/d ln x over 7 columns; filled: inside the automatic range",
+    f.main = {"local r(x) = d ln(R_up/R_dn)/d ln x over 7 columns; filled: in the automatic range",
               kX,
               "r (dimensionless)",
               {},
@@ -413,7 +419,7 @@ std::vector<fs::path> write_figures(const fs::path& dir, const Scene& scene,
         const double pad = 0.3 * (q95 - q5) + 0.1;
         f.main.extra =
             fmt::format("set xrange [0:{}]\nset yrange [{}:{}]", st.L, std::min(0.0, q5 - pad), q95 + pad);
-        f.main.title += " (y range: 5-95 % of the values; the rest in fig5.csv)";
+        f.main.title += "; y: 5-95 % of the values";
       }
     }
     if (m.ok) {
@@ -479,8 +485,9 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
   const compare::OneSpeciesStudy& o = st.one;
   md += fmt::format(
       "\nWindows: outer region x ∈ [{:.1f}, {:.1f}] (θ_rep, γ = v/c with v = {:.4g} ± {:.2g} its "
-      "mean velocity); profile window x ∈ [{:.1f}, {:.1f}] (R, v, R_t).\n",
-      o.outer_lo, o.outer_hi, o.v_outer.value, o.v_outer.error, o.x_lo, o.x_hi);
+      "mean velocity; {}{}); profile window x ∈ [{:.1f}, {:.1f}] (R, v, R_t).\n",
+      o.outer_lo, o.outer_hi, o.v_outer.value, o.v_outer.error,
+      o.region.found ? "" : "no region passed: ", o.region.reason, o.x_lo, o.x_hi);
   if (o.linearity.line.points > 0)
     md += fmt::format(
         "Linearity of R(x): R = b x + c gives c/b = {:.3g} ± {:.2g} lattice constants (c/σ_c = "
@@ -502,9 +509,10 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
           std::log(scene.theory.mixture->Q_up / scene.theory.mixture->Q_dn));
       md += "- range criterion (automatic, docs/fits.md): " + m.exponent.range.reason + "\n";
       md += fmt::format(
-          "- Φ_up predicted from r against the measured Φ_up on the range: χ² = {:.4g} over {} points "
-          "(p = {:.3g}).\n",
-          m.phi.chi2, m.phi.points, m.phi.p_value());
+          "- Φ_up predicted from r against the measured Φ_up on the range ({} points): Eq. 6 with the "
+          "measured R_up/R per column χ² = {:.4g} (p = {:.3g}); the closed form of Eqs. 4–7 with the fitted "
+          "logit f(L) χ² = {:.4g}.\n",
+          m.phi.points, m.phi.chi2, m.phi.p_value(), m.phi.chi2_closed);
       if (m.flux_ok)
         md += fmt::format(
             "- v_up R_up + v_dn R_dn = b x: χ²/dof = {:.3g}; R = b x: χ²/dof = {:.3g} (same range; "
@@ -587,7 +595,21 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
     fmt::print(err, "silofill run: the comparison failed: {}\n", ex.what());
     return kExitBadInput;
   }
-  const std::vector<Headline> heads = headlines(st);
+  std::vector<Headline> heads = headlines(st);
+  // Two derived values to compare with the paper's: the lattice's own slope of its outer region (what an
+  // angle of repose measures) and v0 along that slope. physics.md defines v as horizontal (diagonal moves
+  // count 1/2); if the paper's v0 = 0.9 is the speed along the surface, v0/cos(theta) is the number to set
+  // beside it.
+  {
+    const Measurement slope{e.theta_rep, e.theta_rep_err};
+    heads.push_back({"theta_outer_slope_deg", "degrees", {degrees(slope.value), degrees(slope.error)}});
+    const Headline& v0 = heads[2];
+    const double c = std::cos(slope.value), t = std::tan(slope.value);
+    const Measurement v = v0.best();
+    heads.push_back({"v0_along_slope",
+                     "lattice constants per step",
+                     {v.value / c, std::hypot(v.error / c, v.value * t / c * slope.error)}});
+  }
   std::vector<Reference> refs;
   try {
     refs = paper_references(scene);
@@ -630,6 +652,10 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   // The lattice's own angle of the outer region (the slope of h there), beside the extrapolated theta_rep.
   s["theta_outer_slope_deg"] = finite_or_null(degrees(e.theta_rep));
   s["theta_outer_slope_deg_err"] = finite_or_null(degrees(e.theta_rep_err));
+  s["outer_region"] = {{"x", ordered_json::array({st.one.outer_lo, st.one.outer_hi})},
+                       {"found", st.one.region.found},
+                       {"p_value", finite_or_null(st.one.region.p_value)},
+                       {"reason", st.one.region.reason}};
   s["gamma"] = finite_or_null(head("gamma").fit.value);
   s["gamma_err"] = finite_or_null(head("gamma").best().error);
   ordered_json lambda = ordered_json::object();
@@ -679,6 +705,7 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   s["paper_comparison"] = paper;
   if (st.mixture && st.mix.ok) {
     s["phi_comparison"] = {{"chi2", st.mix.phi.chi2},
+                           {"chi2_closed_form", st.mix.phi.chi2_closed},
                            {"points", st.mix.phi.points},
                            {"p_value", finite_or_null(st.mix.phi.p_value())}};
     if (st.mix.flux_ok)
@@ -701,9 +728,9 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::string report = report_markdown(scene, st, heads, refs, figures, command_line, lattice_seconds, total);
   const std::string slope_line = fmt::format(
-      "The lattice's own angle of the outer region (slope of h there): {:.2f} ± {:.2f} degrees; θ_rep above "
-      "is "
-      "the extrapolation of θ(x) = θ_rep − c/x to 1/x → 0 over the same region.\n",
+      "The lattice's own angle of its outer region [0.5 L, 0.9 L) (the slope of h there): {:.2f} ± {:.2f} "
+      "degrees; θ_rep above is the extrapolation of θ(x) = θ_rep − c/x to 1/x → 0 over the outer region "
+      "chosen in it.\n",
       degrees(e.theta_rep), degrees(e.theta_rep_err));
   const std::size_t windows = report.find("Windows:");
   const std::size_t next = windows == std::string::npos ? windows : report.find("\n## ", windows);
@@ -719,6 +746,21 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
                                {"wall_seconds", total}};
   compare::write_file_atomically(dir / "timing.json", timing.dump(2) + "\n");
 
+  if (options.outcome) {
+    RunOutcome& o = *options.outcome;
+    o.scene_name = scene.name;
+    o.L = st.L;
+    o.summary_path = dir / "summary.json";
+    const compare::LocalExponent& l = st.mix.exponent.local;
+    if (st.mix.ok && l.x.size() == l.r.size()) {
+      o.x = l.x;
+      o.r_local = l.r;
+      o.r_local_err = l.r_err;
+      o.in_range = l.in_range;
+      o.r = st.mix.exponent.r;
+      o.r_range = {st.mix.exponent.range.x_lo, st.mix.exponent.range.x_hi};
+    }
+  }
   fmt::print(out, "silofill run: scene '{}' ({}), {} members x {} particles, seed {}\n", scene.name,
              scene.source, st.members, params->particles, scene.lattice.seed);
   for (const Headline& h : heads)
@@ -733,50 +775,6 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
     fmt::print(out, "  closures: {}\n", st.mix.closure_table.verdict());
   fmt::print(out, "  lattice {:.2f} s, total {:.2f} s\n", lattice_seconds, total);
   for (const std::string& f : outputs) fmt::print(out, "  wrote {}\n", f);
-  return kExitOk;
-}
-
-int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::ostream& err) {
-  if (options.bootstrap < 0 || options.bootstrap == 1) {
-    fmt::print(err, "silofill reproduce: --bootstrap {}: expected 0 (none) or at least 2 resamples\n",
-               options.bootstrap);
-    return kExitBadInput;
-  }
-  std::string md = "# silofill reproduce: the paper's scenes\n\n";
-  md += fmt::format("- command: `{}`\n- silofill {} ({})\n\n",
-                    result_relevant_command_line(options.command_line), version(), git_describe());
-  md += "| scene | r | r_err | r range | theta_rep (deg) | v0 | a | lambda (paper form) | report |\n";
-  md += "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [name, text] : paper_scenes()) {
-    RunOptions run;
-    run.scene.overrides = options.overrides;
-    run.scene_text = std::pair{text, std::string("<built-in paper scene: ") + name + ">"};
-    run.out_dir = options.out_dir / name;
-    run.threads = options.threads;
-    run.bootstrap = options.bootstrap;
-    run.plot = options.plot;
-    run.command_line = options.command_line;
-    fmt::print(out, "silofill reproduce: {}\n", name);
-    const int code = run_pipeline_command(run, out, err);
-    if (code != kExitOk) return code;
-    const ordered_json s = ordered_json::parse(read_text_file(options.out_dir / name / "summary.json"));
-    auto num = [&](const ordered_json& j) {
-      return j.is_number() ? fmt::format("{:.4g}", j.get<double>()) : "—";
-    };
-    const std::string range =
-        s["r_range"].is_array()
-            ? fmt::format("[{:.1f}, {:.1f}]", s["r_range"][0].get<double>(), s["r_range"][1].get<double>())
-            : "—";
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | [{}/report.md]({}/report.md) |\n", name,
-                      num(s["r"]), num(s["r_err"]), range, num(s["theta_rep_deg"]), num(s["v0"]), num(s["a"]),
-                      num(s["lambda"].contains("paper") ? s["lambda"]["paper"]["value"] : ordered_json()),
-                      name, name);
-  }
-  md +=
-      "\nEach scene's directory holds its report.md (every value beside the paper's, the model-selection "
-      "tables), summary.json and figures fig2a-fig5 (docs/compare.md).\n";
-  compare::write_file_atomically(options.out_dir / "report.md", md);
-  fmt::print(out, "  wrote {}\n", (options.out_dir / "report.md").string());
   return kExitOk;
 }
 

@@ -12,8 +12,21 @@
 
 #include "silofill/app/commands.hpp"
 #include "silofill/app/scene.hpp"
+#include "silofill/compare/nonlinear_fit.hpp"
 
 namespace silofill::app {
+
+// What a run hands back besides its files (for reproduce): the local r(x) of a mixture and where the
+// summary is. Empty vectors: one species, or no r range.
+struct RunOutcome {
+  std::string scene_name;
+  double L = 0;
+  std::filesystem::path summary_path;
+  std::vector<double> x, r_local, r_local_err;
+  std::vector<bool> in_range;
+  compare::Measurement r;
+  std::pair<double, double> r_range{0, 0};
+};
 
 struct RunOptions {
   SceneSelection scene;                          // no file: the built-in run default (mixture-small)
@@ -25,12 +38,15 @@ struct RunOptions {
   std::string command_line;
   // Instead of a file: a compiled-in scene text and the source name to record (used by reproduce).
   std::optional<std::pair<std::string_view, std::string>> scene_text;
+  RunOutcome* outcome = nullptr;  // filled on success when given
 };
 
 int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostream& err);
 
-// `silofill reproduce`: the paper's scenes (mono, mixture-A, mixture-B; compiled in) at paper scale, each
-// through run_pipeline_command into DIR/<scene>/, and DIR/report.md with the headline numbers of all three.
+// `silofill reproduce` (command_reproduce.cpp): the paper's scenes (mono, mixture-A, mixture-B; compiled
+// in) at paper scale, each through run_pipeline_command into DIR/<scene>/; then DIR/report.md (the headline
+// numbers of all scenes, every fitted value beside the paper's with its deviation, the model selection of
+// each scene) and DIR/fig5.{png,csv,gp} (r(x) of mixtures A and B in one figure, as the paper's Fig. 5).
 struct ReproduceOptions {
   std::filesystem::path out_dir = "silofill-reproduce";
   std::vector<std::string> overrides;  // applied to every scene (for quick looks and tests)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -262,9 +263,27 @@ void local_exponents(LocalExponent& local, double L, int h) {
 MixtureExponentFit fit_mixture_exponent(const MixtureProfile& profile, const ExponentOptions& options) {
   if (options.half_window < 1) throw std::invalid_argument("fit_mixture_exponent: half_window < 1");
   if (options.max_reweightings < 0) throw std::invalid_argument("fit_mixture_exponent: max_reweightings < 0");
+  const bool fixed = options.fixed_first >= 0;
+  if (fixed && !(options.fixed_first + 2 <= options.fixed_last &&
+                 options.fixed_last < static_cast<int>(profile.x.size())))
+    throw std::invalid_argument(
+        fmt::format("fit_mixture_exponent: the fixed range [{}, {}] is not 3 "
+                    "points in the profile",
+                    options.fixed_first, options.fixed_last));
+  auto choose = [&](const LocalExponent& local) {
+    if (!fixed) return exponent_range(local, profile.L, Closure::A, options.range);
+    ExponentRange r;
+    r.found = true;
+    r.first = r.run_first = options.fixed_first;
+    r.last = r.run_last = options.fixed_last;
+    r.x_lo = profile.x[static_cast<std::size_t>(r.first)];
+    r.x_hi = profile.x[static_cast<std::size_t>(r.last)];
+    r.reason = "fixed range";
+    return r;
+  };
   MixtureExponentFit out;
   out.local = logit_profile(profile, options.range);
-  out.range = exponent_range(out.local, profile.L, Closure::A, options.range);
+  out.range = choose(out.local);
   if (out.range.found)
     out.global = line_fit(out.local, profile.L, Closure::A, out.range.first, out.range.last, "r");
   // Reweighting: errors, bias correction and resolution from the smooth fitted f instead of each noisy
@@ -280,7 +299,7 @@ MixtureExponentFit fit_mixture_exponent(const MixtureProfile& profile, const Exp
       if (!(profile.R[i] > 0.0))
         fs[i] = 0.5;  // no data there; any value in (0, 1) keeps the point unresolved
     LocalExponent local = logit_profile(profile, options.range, fs, Rs);
-    const ExponentRange range = exponent_range(local, profile.L, Closure::A, options.range);
+    const ExponentRange range = choose(local);
     if (!range.found) break;  // keep the last range that was found
     const FitResult global = line_fit(local, profile.L, Closure::A, range.first, range.last, "r");
     const bool settled = range.first == out.range.first && range.last == out.range.last &&
@@ -306,29 +325,44 @@ MixtureExponentFit fit_mixture_exponent(const MixtureProfile& profile, const Exp
 
 double PhiComparison::p_value() const { return points > 0 ? gsl_cdf_chisq_Q(chi2, points) : kNaN; }
 
-PhiComparison compare_phi(const MixtureProfile& p, Measurement r, int first, int last) {
+PhiComparison compare_phi(const MixtureProfile& p, Measurement r, Measurement logit_at_L, int first,
+                          int last) {
   if (p.phi_up.size() != p.x.size() || p.phi_up_err.size() != p.x.size())
     throw std::invalid_argument("compare_phi: the profile has no measured phi_up with errors");
   if (first < 0 || last >= static_cast<int>(p.x.size()) || first > last)
     throw std::invalid_argument(
         fmt::format("compare_phi: the index range [{}, {}] is not in the profile", first, last));
   if (!std::isfinite(r.value)) throw std::invalid_argument("compare_phi: r is not finite");
+  if (!std::isfinite(logit_at_L.value)) throw std::invalid_argument("compare_phi: logit f(L) is not finite");
+  // f = 1/(1 + exp(-a) (L/x)^r) is mixture_fractions with Q_up/Q_dn = exp(a), split symmetrically.
+  const double q_up = std::exp(0.5 * logit_at_L.value), q_dn = std::exp(-0.5 * logit_at_L.value);
   PhiComparison out;
   for (int k = first; k <= last; ++k) {
     const auto i = static_cast<std::size_t>(k);
     const double x = p.x[i], phi = p.phi_up[i], err = p.phi_up_err[i];
-    if (!std::isfinite(phi) || !std::isfinite(err) || !(err > 0.0)) continue;
-    const continuum::MixtureFractions m = continuum::mixture_fractions(x, p.L, p.Q_up, p.Q_dn, r.value);
+    if (!std::isfinite(phi) || !std::isfinite(err) || !(err > 0.0) || !(p.R[i] > 0.0)) continue;
+    const continuum::MixtureFractions m = continuum::mixture_fractions(x, p.L, q_up, q_dn, r.value);
     // Phi_up = f + r f (1 - f) with d f/d r = f (1 - f) ln(x/L)
     const double ff = m.f_up * m.f_dn;
     const double dphi_dr = ff + (1.0 + r.value * (m.f_dn - m.f_up)) * ff * std::log(x / p.L);
+    // pointwise: the measured f of this column, sigma_f^2 = ((1-f)^2 s_up^2 + f^2 s_dn^2 - 2 f (1-f) c)/R^2
+    const double R = p.R[i], f = p.R_up[i] / R, g = 1.0 - f;
+    const double cov = p.cov_up_dn.empty() ? 0.0 : p.cov_up_dn[i];
+    const double var_f = std::max(0.0, g * g * p.R_up_err[i] * p.R_up_err[i] +
+                                           f * f * p.R_dn_err[i] * p.R_dn_err[i] - 2.0 * f * g * cov) /
+                         (R * R);
+    const double local = f + r.value * f * g;
+    const double local_err = std::abs(1.0 + r.value * (1.0 - 2.0 * f)) * std::sqrt(var_f);
     out.x.push_back(x);
     out.measured.push_back(phi);
     out.measured_err.push_back(err);
+    out.local.push_back(local);
+    out.local_err.push_back(local_err);
     out.predicted.push_back(m.phi_up);
     out.predicted_dn.push_back(m.phi_dn);
     out.band.push_back(std::abs(dphi_dr) * r.error);
-    out.chi2 += (phi - m.phi_up) * (phi - m.phi_up) / (err * err);
+    out.chi2 += (phi - local) * (phi - local) / (err * err + local_err * local_err);
+    out.chi2_closed += (phi - m.phi_up) * (phi - m.phi_up) / (err * err);
     ++out.points;
   }
   return out;

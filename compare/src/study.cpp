@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -56,10 +57,14 @@ struct Setup {
   const std::vector<double>* x;
   Errors err;
   double outer_lo, outer_hi, lo, hi, Q, L;
+  int slope_window;
   bool mixture;
   double Q_up, Q_dn;
   std::vector<int> mix_columns;   // columns usable in the mixture profile
   std::vector<double> cov_up_dn;  // per mixture column
+  // The bootstrap's resamples keep the full ensemble's windows (null / -1: the criteria choose).
+  const OuterRegion* fixed_outer = nullptr;
+  int fixed_r_first = -1, fixed_r_last = -1;
   const std::vector<double>*phi_up, *phi_up_err;
 };
 
@@ -71,8 +76,7 @@ OneSpeciesStudy one_species(const Setup& s, const Inputs& in) {
   o.outer_hi = s.outer_hi;
   const Points R = window(*s.x, in.R, *s.err.R, s.lo, s.hi);
   const Points v = window(*s.x, in.v, *s.err.v, s.lo, s.hi);
-  const Points th = window(*s.x, in.theta, *s.err.theta, s.outer_lo, s.outer_hi);
-  const Points v_out = window(*s.x, in.v, *s.err.v, s.outer_lo, s.outer_hi);
+  const Points th_search = window(*s.x, in.theta, *s.err.theta, s.outer_lo, s.outer_hi);
   bool all = true;
   auto attempt = [&](const char* what, auto&& f) {
     try {
@@ -87,9 +91,18 @@ OneSpeciesStudy one_species(const Setup& s, const Inputs& in) {
   const double inf = std::numeric_limits<double>::infinity();
   attempt("linearity of R(x)", [&] { o.linearity = fit_linearity(R.x, R.y, R.s, -inf, inf); });
   const bool outer_ok = attempt("outer angle", [&] {
+    OuterRegionCriterion criterion;
+    criterion.stride = std::max(1, s.slope_window);
+    o.region = s.fixed_outer
+                   ? *s.fixed_outer
+                   : outer_region(th_search.x, th_search.y, th_search.s, s.outer_lo, s.outer_hi, criterion);
+    o.outer_lo = o.region.x_lo;
+    o.outer_hi = o.region.x_hi;
+    const Points th = window(*s.x, in.theta, *s.err.theta, o.outer_lo, o.outer_hi);
+    const Points v_out = window(*s.x, in.v, *s.err.v, o.outer_lo, o.outer_hi);
     o.outer = fit_outer_angle(th.x, th.y, th.s, -inf, inf);
-    o.outer.x_lo = s.outer_lo;
-    o.outer.x_hi = s.outer_hi;
+    o.outer.x_lo = o.outer_lo;
+    o.outer.x_hi = o.outer_hi;
     o.v_outer = weighted_mean(v_out);
     o.gamma = gamma_from_outer_fit(o.outer, o.v_outer);
     if (!(o.gamma.value > 0))
@@ -143,7 +156,10 @@ MixtureStudy mixture_part(const Setup& s, const Inputs& in, const lattice::Ensem
   try {
     m.profile = mixture_profile(s, in, e);
     m.columns = s.mix_columns;
-    m.exponent = fit_mixture_exponent(m.profile);
+    ExponentOptions eo;
+    eo.fixed_first = s.fixed_r_first;
+    eo.fixed_last = s.fixed_r_last;
+    m.exponent = fit_mixture_exponent(m.profile, eo);
     m.ok = m.exponent.range.found;
     if (!m.ok) m.notes.push_back("mixture exponent: no range: " + m.exponent.range.reason);
   } catch (const std::exception& ex) {
@@ -152,7 +168,8 @@ MixtureStudy mixture_part(const Setup& s, const Inputs& in, const lattice::Ensem
   }
   if (!full || !m.ok) return m;
   try {
-    m.phi = compare_phi(m.profile, m.exponent.r, m.exponent.range.first, m.exponent.range.last);
+    m.phi = compare_phi(m.profile, m.exponent.r, m.exponent.logit_at_L, m.exponent.range.first,
+                        m.exponent.range.last);
   } catch (const std::exception& ex) {
     m.notes.push_back(fmt::format("Phi from r: {}", ex.what()));
   }
@@ -197,17 +214,42 @@ std::vector<double> headline(const OneSpeciesStudy& o, const MixtureStudy* m) {
   return h;
 }
 
-double member_mean(const Columns& c, const std::vector<int>& members, std::size_t b) {
-  double sum = 0;
+struct MeanError {
+  double mean, error;
+};
+
+// Mean and standard error over the given members (repeats count) of the finite values of column b.
+MeanError member_mean_error(const Columns& c, const std::vector<int>& members, std::size_t b) {
+  double sum = 0, sum2 = 0;
   int n = 0;
   for (int i : members) {
     const double v = c[static_cast<std::size_t>(i)][b];
     if (std::isfinite(v)) {
       sum += v;
+      sum2 += v * v;
       ++n;
     }
   }
-  return n ? sum / n : kNaN;
+  if (n == 0) return {kNaN, kNaN};
+  const double mean = sum / n;
+  if (n == 1) return {mean, kNaN};
+  const double var = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
+  return {mean, std::sqrt(var / n)};
+}
+
+// cov(mean of a, mean of b) over the given members for column b (the per-member covariance over n).
+double member_covariance(const Columns& a, const Columns& c, const std::vector<int>& members, std::size_t b) {
+  const std::size_t n = members.size();
+  if (n < 2) return 0.0;
+  double ma = 0, mc = 0;
+  for (int i : members) {
+    ma += a[static_cast<std::size_t>(i)][b] / static_cast<double>(n);
+    mc += c[static_cast<std::size_t>(i)][b] / static_cast<double>(n);
+  }
+  double cov = 0;
+  for (int i : members)
+    cov += (a[static_cast<std::size_t>(i)][b] - ma) * (c[static_cast<std::size_t>(i)][b] - mc);
+  return cov / static_cast<double>(n * (n - 1));
 }
 
 ContinuumOverlay overlay(const Study& st, const continuum::TheoryParams& theory,
@@ -245,19 +287,16 @@ ContinuumOverlay overlay(const Study& st, const continuum::TheoryParams& theory,
                                  continuum::to_string(best.form)));
     }
   } else if (st.mix.ok && theory.mixture) {
-    // Closure A: r = gamma psi L/Q would set gamma from the fitted r, but the mixture's angle
-    // theta = theta_dn + psi f - Q/(gamma L) must stay positive: only then is gamma taken from r.
+    // Closure A: r = gamma psi L/Q sets gamma from the fitted r. Where Q/(gamma L) > theta_dn the
+    // closure-A angle theta_dn + psi f - Q/(gamma L) is negative next to the far wall; the steady state
+    // still exists (mixture-B: Newton converges), so gamma is used; if the solve fails the scene's gamma
+    // is tried and the note says so.
     const double psi = theory.mixture->theta_up - theory.mixture->theta_dn;
     const double r = st.mix.exponent.r.value;
     const double g = psi > 0 && r > 0 ? r * theory.Q / (psi * theory.L) : 0.0;
-    if (g > 0 && theory.Q / (g * theory.L) < theory.mixture->theta_dn) {
+    if (g > 0) {
       ov.theory.gamma = g;
       used.push_back(fmt::format("gamma = r Q/(psi L) = {:.4g} from r = {:.4g}", ov.theory.gamma, r));
-    } else if (g > 0) {
-      skipped.push_back(
-          fmt::format("gamma = r Q/(psi L) = {:.4g} from r = {:.4g} would make Q/(gamma L) exceed "
-                      "theta_dn; the scene's gamma = {:.4g} is kept",
-                      g, r, theory.gamma));
     }
   }
   continuum::pde::PdeParams p = pde;
@@ -273,7 +312,18 @@ ContinuumOverlay overlay(const Study& st, const continuum::TheoryParams& theory,
     attempt(ov.theory);
     ov.ok = true;
   } catch (const std::exception& e) {
-    if (ov.theory.lambda != 0) {
+    if (st.mixture && ov.theory.gamma != theory.gamma) {
+      ov.note = fmt::format("with gamma = {:.4g}: {}; retried with the scene's gamma = {:.4g}. ",
+                            ov.theory.gamma, e.what(), theory.gamma);
+      ov.theory.gamma = theory.gamma;
+      used.pop_back();
+      try {
+        attempt(ov.theory);
+        ov.ok = true;
+      } catch (const std::exception& e2) {
+        ov.note += e2.what();
+      }
+    } else if (ov.theory.lambda != 0) {
       ov.note =
           fmt::format("with lambda = {:.4g}: {}; retried with lambda = 0. ", ov.theory.lambda, e.what());
       ov.theory.lambda = 0;
@@ -345,6 +395,7 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
   s.err = {&e.theta_err, &e.R_err, &e.v_err, &sp.R_up_err, &sp.R_dn_err, &e.J_err};
   s.outer_lo = e.x[static_cast<std::size_t>(e.outer_first)];
   s.outer_hi = e.x[static_cast<std::size_t>(std::max(e.outer_first, e.outer_last - 1))];
+  s.slope_window = options.slope_window;
   s.lo = options.profile_lo * theory.L;
   s.hi = options.profile_hi * theory.L;
   s.Q = theory.Q;
@@ -381,6 +432,14 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
   if (e.two_species) st.mix = mixture_part(s, full, e, true);
 
   if (options.bootstrap_resamples >= 2 && e.members.size() >= 2) {
+    // Each resample repeats the fits with its own mean profiles and its own standard errors (the fits'
+    // weights) over the full ensemble's windows (outer region, r range). Weights taken from the full
+    // ensemble are correlated with its means: they made the bootstrap error of theta_rep 0.57 of the true
+    // scatter on synthetic ensembles. Windows chosen again in every resample: a resample deviates from
+    // the truth by sqrt(2) sigma and its errors are noisier (repeated members), so the criteria cut the
+    // windows far more often than in real ensembles and the bootstrap error of r came out 4 to 17 times
+    // the true scatter. Both measured by Study.FitAndBootstrapErrorsMatchTheScatterOverEnsembles. The
+    // error is therefore the statistical one given the windows.
     BootstrapOptions bo;
     bo.resamples = options.bootstrap_resamples;
     bo.seed = options.bootstrap_seed;
@@ -388,22 +447,39 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
         static_cast<int>(e.members.size()),
         [&](const std::vector<int>& members) {
           Inputs in;
-          for (auto [out, cols] : {std::pair{&in.theta, &theta_m}, std::pair{&in.R, &R_m},
-                                   std::pair{&in.v, &v_m}, std::pair{&in.J, &J_m}}) {
-            out->resize(n);
-            for (std::size_t b = 0; b < n; ++b) (*out)[b] = member_mean(*cols, members, b);
+          struct ResampleErrors {
+            std::vector<double> theta, R, v, R_up, R_dn, J;
+          } err;
+          auto fill = [&](std::vector<double>& mean, std::vector<double>& se, const Columns& cols) {
+            mean.resize(n);
+            se.resize(n);
+            for (std::size_t b = 0; b < n; ++b) {
+              const MeanError me = member_mean_error(cols, members, b);
+              mean[b] = me.mean;
+              se[b] = me.error;
+            }
+          };
+          fill(in.theta, err.theta, theta_m);
+          fill(in.R, err.R, R_m);
+          fill(in.v, err.v, v_m);
+          fill(in.J, err.J, J_m);
+          Setup rs = s;
+          rs.fixed_outer = &st.one.region;
+          if (st.mix.ok) {
+            rs.fixed_r_first = st.mix.exponent.range.first;
+            rs.fixed_r_last = st.mix.exponent.range.last;
           }
           if (e.two_species) {
-            in.R_up.resize(n);
-            in.R_dn.resize(n);
-            for (std::size_t b = 0; b < n; ++b) {
-              in.R_up[b] = member_mean(R_up_m, members, b);
-              in.R_dn[b] = member_mean(R_dn_m, members, b);
-            }
+            fill(in.R_up, err.R_up, R_up_m);
+            fill(in.R_dn, err.R_dn, R_dn_m);
+            for (std::size_t k = 0; k < s.mix_columns.size(); ++k)
+              rs.cov_up_dn[k] =
+                  member_covariance(R_up_m, R_dn_m, members, static_cast<std::size_t>(s.mix_columns[k]));
           }
-          const OneSpeciesStudy o = one_species(s, in);
+          rs.err = {&err.theta, &err.R, &err.v, &err.R_up, &err.R_dn, &err.J};
+          const OneSpeciesStudy o = one_species(rs, in);
           if (!e.two_species) return headline(o, nullptr);
-          const MixtureStudy m = mixture_part(s, in, e, false);
+          const MixtureStudy m = mixture_part(rs, in, e, false);
           return headline(o, &m);
         },
         bo);

@@ -188,9 +188,12 @@ TEST(MixtureExponent, ClosureSelectionPicksTheGeneratingClosure) {
   }
 }
 
-// Phi_up predicted from the fitted r against a measured Phi_up (theory + Gaussian noise 0.01): chi2 of the
-// n points is n +- sqrt(2n) plus the prediction's own error sum (band/sigma)^2 (r fitted, ~0.02 per point);
-// 4 sqrt(2n) + 2 sum (band/sigma)^2 bounds it. A wrong r (0.3) is rejected: chi2 > 10 n.
+// Phi_up predicted from the fitted r against a measured Phi_up (theory + Gaussian noise 0.01). The data's
+// f(L) is that of the feed kQup/kQdn, but the profile claims a feed twice as rich in up: neither prediction
+// may use the claimed feed (the lattice's f(L) is not Q_up/Q either). Pointwise: chi2 of the n points is
+// n +- sqrt(2n) (the measured f's error is in the denominator); 4 sqrt(2n) bounds it. Closed form with the
+// fitted a: chi2 is n plus the prediction's own error sum (band/sigma)^2 (a and r fitted); 4 sqrt(2n) + 2 sum
+// (band/sigma)^2 bounds it. A wrong r (0.3) is rejected by both: chi2 > 10 n.
 TEST(MixtureExponent, PhiPredictedFromRAgainstMeasuredPhi) {
   std::mt19937_64 rng(36);
   MixtureProfile p = synthetic(rng, 1.0);
@@ -202,22 +205,36 @@ TEST(MixtureExponent, PhiPredictedFromRAgainstMeasuredPhi) {
   p.phi_up[3] = std::nan("");  // a column where nothing deposited: skipped
   const MixtureExponentFit fit = fit_mixture_exponent(p);
   ASSERT_TRUE(fit.range.found);
-  const PhiComparison cmp = compare_phi(p, fit.r, 0, 199);
+  p.Q_up = 2.0 * kQup;  // the claimed feed, not the data's
+  const PhiComparison cmp = compare_phi(p, fit.r, fit.logit_at_L, 0, 199);
   EXPECT_EQ(cmp.points, 199);
+  const double bound = 4.0 * std::sqrt(2.0 * cmp.points);
+  EXPECT_LT(std::abs(cmp.chi2 - cmp.points), bound);
   double band2 = 0.0;
   for (const double b : cmp.band) band2 += (b / 0.01) * (b / 0.01);
-  EXPECT_LT(std::abs(cmp.chi2 - cmp.points), 4.0 * std::sqrt(2.0 * cmp.points) + 2.0 * band2);
+  EXPECT_LT(std::abs(cmp.chi2_closed - cmp.points), bound + 2.0 * band2);
   EXPECT_NEAR(cmp.predicted[50] + cmp.predicted_dn[50], 1.0, 1e-15);
+  // pointwise: f + r f (1 - f) of the column's own f, its error |1 + r (1 - 2 f)| sigma_f
+  {
+    const std::size_t i = 60;  // cmp index 59 (index 3 skipped)
+    const double f = p.R_up[i] / p.R[i];
+    EXPECT_DOUBLE_EQ(cmp.x[59], p.x[i]);
+    EXPECT_NEAR(cmp.local[59], f + fit.r.value * f * (1 - f), 1e-15);
+    const double sf = std::hypot((1 - f) * p.R_up_err[i], f * p.R_dn_err[i]) / p.R[i];
+    EXPECT_NEAR(cmp.local_err[59], std::abs(1 + fit.r.value * (1 - 2 * f)) * sf, 1e-12 * sf);
+  }
   // the band is |dPhi/dr| sigma_r: against a central difference of the closed form (h = 1e-5: error h^2)
-  const double x = cmp.x[50], h = 1e-5;
-  const double num = (continuum::mixture_fractions(x, kL, kQup, kQdn, fit.r.value + h).phi_up -
-                      continuum::mixture_fractions(x, kL, kQup, kQdn, fit.r.value - h).phi_up) /
+  const double x = cmp.x[50], h = 1e-5, q = std::exp(0.5 * fit.logit_at_L.value);
+  const double num = (continuum::mixture_fractions(x, kL, q, 1 / q, fit.r.value + h).phi_up -
+                      continuum::mixture_fractions(x, kL, q, 1 / q, fit.r.value - h).phi_up) /
                      (2 * h);
   EXPECT_NEAR(cmp.band[50], std::abs(num) * fit.r.error, 1e-8 * cmp.band[50] + 1e-14);
-  const PhiComparison wrong = compare_phi(p, {0.3, 0.01}, 0, 199);
+  const PhiComparison wrong = compare_phi(p, {0.3, 0.01}, fit.logit_at_L, 0, 199);
   EXPECT_GT(wrong.chi2, 10.0 * wrong.points);
-  std::cout << "[measured] Phi chi2 = " << cmp.chi2 << " for " << cmp.points
-            << " points (p = " << cmp.p_value() << "); with r = 0.3: " << wrong.chi2 << "\n";
+  EXPECT_GT(wrong.chi2_closed, 10.0 * wrong.points);
+  std::cout << "[measured] Phi chi2 pointwise = " << cmp.chi2 << ", closed form = " << cmp.chi2_closed
+            << " for " << cmp.points << " points (p = " << cmp.p_value() << "); with r = 0.3: " << wrong.chi2
+            << ", " << wrong.chi2_closed << "\n";
 }
 
 // The logit's error with a covariance between R_up and R_dn, and the second-order correction.
@@ -290,7 +307,7 @@ TEST(MixtureExponent, BadInputThrows) {
   o = {};
   o.half_window = 0;
   EXPECT_THROW(fit_mixture_exponent(good, o), std::invalid_argument);
-  EXPECT_THROW(compare_phi(good, {0.5, 0.01}, 0, 10), std::invalid_argument);  // no measured Phi
+  EXPECT_THROW(compare_phi(good, {0.5, 0.01}, {0.0, 0.1}, 0, 10), std::invalid_argument);  // no measured Phi
   EXPECT_THROW(fit_closures(logit_profile(good, {}), kL, 5, 6), std::invalid_argument);
 }
 

@@ -83,6 +83,38 @@ TEST(OuterAngleFit, GammaErrorPropagation) {
   EXPECT_THROW(gamma_from_outer_fit(fit, {0.9, 0.01}), std::invalid_argument);
 }
 
+// The outer region: on the law itself (independent noise, so every point may be tested: stride 1) the
+// first start passes; with a steep extra deficit below x = 130 the region starts above it (within the few
+// points a small deficit hides in the noise); with a profile the law fits nowhere, found = false and the
+// largest-p start is named.
+TEST(OuterAngleFit, OuterRegionStartsWhereTheLawHolds) {
+  std::mt19937_64 rng(43);
+  Profile p = synthetic(rng);
+  OuterRegionCriterion c;
+  c.stride = 1;
+  const OuterRegion all = outer_region(p.x, p.theta, p.sigma, 100.0, 180.0, c);
+  EXPECT_TRUE(all.found) << all.reason;
+  EXPECT_DOUBLE_EQ(all.x_lo, 100.5);
+  EXPECT_DOUBLE_EQ(all.x_hi, 179.5);
+  for (std::size_t i = 0; i < p.x.size(); ++i)
+    if (p.x[i] < 130.0) p.theta[i] -= 0.4 * (130.0 - p.x[i]) / 30.0;
+  const OuterRegion cut = outer_region(p.x, p.theta, p.sigma, 100.0, 180.0, c);
+  EXPECT_TRUE(cut.found) << cut.reason;
+  EXPECT_GE(cut.x_lo, 126.0);
+  EXPECT_LE(cut.x_lo, 130.5);
+  for (std::size_t i = 0; i < p.x.size(); ++i) p.theta[i] += (i % 2 ? 0.05 : -0.05);  // 5 sigma zigzag
+  const OuterRegion none = outer_region(p.x, p.theta, p.sigma, 100.0, 180.0, c);
+  EXPECT_FALSE(none.found);
+  EXPECT_NE(none.reason.find("fits no region"), std::string::npos) << none.reason;
+  EXPECT_GE(none.x_lo, 100.5);
+  OuterRegionCriterion bad;
+  bad.min_independent = 2;
+  EXPECT_THROW(outer_region(p.x, p.theta, p.sigma, 100.0, 180.0, bad), std::invalid_argument);
+  EXPECT_THROW(outer_region(p.x, p.theta, p.sigma, 100.0, 102.0, c), std::invalid_argument);  // 2 points
+  std::cout << "[measured] outer region with the deficit: [" << cut.x_lo << ", " << cut.x_hi << "], "
+            << cut.reason << "\n";
+}
+
 TEST(OuterAngleFit, BadInputThrows) {
   std::mt19937_64 rng(1);
   Profile p = synthetic(rng);

@@ -100,6 +100,15 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
         "continuum.closure: checkpoints of the matrix closure are not supported (its "
         "stratigraphy is not saved); run without --checkpoint-every");
   std::vector<double> y = y0 ? *y0 : empty_silo(p);
+  // A given start (a coarser grid's state, interpolated, or Newton's) may hold R slightly below 0: CVODE
+  // keeps its constraint R >= 0 only to within its tolerance, and refuses a start that violates it
+  // (CV_ILL_INPUT, "y0 fails to satisfy constraints"). Rolling grains are never negative: clip to 0.
+  if (y0)
+    for (int i = 0; i < p.N; ++i)
+      for (int k = 0; k < p.species; ++k) {
+        double& R = y[static_cast<std::size_t>(p.R_index(i, k))];
+        if (R < 0) R = 0;
+      }
   double t = 0;
   SolverStats base;  // of the finished segments
   double mass0 = 0;

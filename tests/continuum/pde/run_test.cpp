@@ -142,6 +142,26 @@ TEST(PdeRun, PinnedNonConservativeMatchesImplicitRtSolver) {
   EXPECT_LT(err[0] / err[1], 2.2);
 }
 
+// A given start with R a round-off below 0 (what CVODE's constraint R >= 0 leaves within its tolerance,
+// and what grid sequencing handed on: mixture-B's Newton overlay failed with CV_ILL_INPUT, "y0 fails to
+// satisfy constraints") starts, with those R read as 0, and gives the run from the clipped start.
+TEST(PdeRun, StartWithRoundOffNegativeRollingLayerIsClippedToZero) {
+  const TheoryParams t = paper_silo();
+  const PdeParams d = numerics(50);
+  const Problem p = make_problem(t, d);
+  std::vector<double> y0(static_cast<std::size_t>(p.size()), 0.0);
+  for (int i = 0; i < p.N; ++i)
+    y0[static_cast<std::size_t>(p.R_index(i, 0))] = t.Q / t.v0 * p.xf[static_cast<std::size_t>(i)] / t.L;
+  std::vector<double> clipped = y0;
+  y0[static_cast<std::size_t>(p.R_index(3, 0))] = -1e-18;
+  clipped[static_cast<std::size_t>(p.R_index(3, 0))] = 0.0;
+  RunResult a, b;
+  ASSERT_NO_THROW(a = run(t, d, {}, &y0));
+  b = run(t, d, {}, &clipped);
+  EXPECT_TRUE(a.steady);
+  EXPECT_EQ(a.y, b.y);
+}
+
 // The non-conservative form with v(theta) does not conserve mass (physics.md §3 case 5); the run must
 // say so rather than hide it.
 TEST(PdeRun, NonConservativeFormReportsItsMassLoss) {

@@ -71,6 +71,9 @@ struct ExponentOptions {
   int half_window = 3;        // local r over 2 h + 1 points
   int max_reweightings = 10;  // reweighting passes (0: errors from the measured points only)
   RangeCriterion range;
+  // A given range (profile indices, inclusive) instead of the criterion, e.g. the full ensemble's range
+  // in the bootstrap's resamples. -1: the criterion chooses.
+  int fixed_first = -1, fixed_last = -1;
 };
 
 // logit f against what: closure A (power law) or closure B (exponential).
@@ -110,19 +113,29 @@ MixtureExponentFit fit_mixture_exponent(const MixtureProfile& profile, const Exp
 // The range criterion alone for either closure (the top cut uses the closure's variable).
 ExponentRange exponent_range(const LocalExponent& local, double L, Closure closure, const RangeCriterion& c);
 
-// Phi_up predicted from r by continuum::mixture_fractions (with the feed Q_up, Q_dn) against the measured
-// Phi_up over the profile indices [first, last] where phi_up and phi_up_err are finite and phi_up_err > 0:
-// chi2 = sum (Phi_meas - Phi_pred)^2/sigma^2 with dof = points (r comes from R, not from Phi). Phi_dn =
-// 1 - Phi_up on both sides, so it adds nothing. band = |dPhi_up/dr| sigma_r: the prediction's own error
-// (fully correlated across x, so not in chi2).
+// Phi_up predicted from r against the measured Phi_up over the profile indices [first, last] where phi_up
+// and phi_up_err are finite and phi_up_err > 0 (paper Fig. 4b; Phi_dn = 1 - Phi_up on both sides, so it
+// adds nothing). Two predictions:
+//   pointwise (Eq. 6 as the paper writes it): Phi_up = (1 + r R_dn/R) R_up/R with the measured f = R_up/R
+//     of the same column; chi2 = sum (Phi_meas - Phi_pred)^2/(sigma_Phi^2 + (dPhi/df sigma_f)^2), sigma_f
+//     from sigma_up, sigma_dn and cov(R_up, R_dn). This tests the closure-A relation Phi = f + r f (1 - f)
+//     itself, whatever the feed at L.
+//   closed form (Eqs. 4-7): f = 1/(1 + exp(-(a + r ln(x/L)))) with the fitted intercept a = logit f(L)
+//     (not the feed's ln(Q_up/Q_dn): the lattice's f at L differs from Q_up/Q); chi2_closed with sigma_Phi.
+// dof = points for both (r and a come from R, not from Phi). band = |dPhi_closed/dr| sigma_r: the closed
+// form's own error from r (fully correlated across x, so not in chi2).
 struct PhiComparison {
-  std::vector<double> x, measured, measured_err, predicted, predicted_dn, band;
-  double chi2 = 0.0;
+  std::vector<double> x, measured, measured_err;
+  std::vector<double> local, local_err;               // pointwise prediction and its error (from sigma_f)
+  std::vector<double> predicted, predicted_dn, band;  // closed form
+  double chi2 = 0.0, chi2_closed = 0.0;
   int points = 0;
   double chi2_per_point() const { return points > 0 ? chi2 / points : 0.0; }
-  double p_value() const;
+  double chi2_closed_per_point() const { return points > 0 ? chi2_closed / points : 0.0; }
+  double p_value() const;  // of chi2 (pointwise)
 };
-PhiComparison compare_phi(const MixtureProfile& profile, Measurement r, int first, int last);
+PhiComparison compare_phi(const MixtureProfile& profile, Measurement r, Measurement logit_at_L, int first,
+                          int last);
 
 // Closure A and closure B fitted to logit f over [first, last] (both 2 parameters: "a" = logit f at L and
 // "r" resp. "s"), for model selection. Pass the first-pass logit_profile (errors from the measured points):

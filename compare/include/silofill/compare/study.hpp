@@ -4,7 +4,8 @@
 // overlay. docs/compare.md lists the windows and the criteria.
 //
 // Windows (stated, not chosen by hand per run):
-//   outer region   the lattice's own [outer_first, outer_last) columns ([0.5 L, 0.9 L)): theta_rep, c, gamma
+//   outer region   within the lattice's own [outer_first, outer_last) columns ([0.5 L, 0.9 L)), the part
+//                  where theta(x) follows theta_rep - c/x (outer_region's criterion): theta_rep, c, gamma
 //   profile window x in [profile_lo L, profile_hi L] (default [0.1 L, 0.9 L]): R linearity, v(x), R_t forms;
 //                  the far-wall inner region and the free flight next to the pouring wall are left out
 //   mixture range  the automatic criterion of fit_mixture_exponent (resolved run + top cut)
@@ -41,7 +42,8 @@ struct StudyOptions {
 
 struct OneSpeciesStudy {
   double x_lo = 0, x_hi = 0;          // the profile window
-  double outer_lo = 0, outer_hi = 0;  // the outer region
+  double outer_lo = 0, outer_hi = 0;  // the outer region (chosen by outer_region in the lattice's)
+  OuterRegion region;                 // how it was chosen
   bool ok = false;                    // outer, gamma, velocity and R_t fits all ran
   OuterAngleFit outer;
   Measurement v_outer;  // weighted mean of v over the outer region (for gamma = v/c)
