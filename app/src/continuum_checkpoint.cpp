@@ -48,6 +48,20 @@ std::string encode_continuum_checkpoint(const pde::RunCheckpoint& c) {
   j["t_steady"] = finite(c.t_steady, "t_steady");
   j["steady"] = c.steady;
   j["finite"] = c.finite;
+  if (!c.layers.empty() || !c.buried_phi.empty()) {
+    json layers = json::array();
+    for (const std::vector<pde::Layer>& cell : c.layers) {
+      json l = json::array();
+      for (const pde::Layer& layer : cell)
+        l.push_back(json::array({finite(layer.top, "a layer's top"), finite(layer.phi_up, "a layer's phi")}));
+      layers.push_back(l);
+    }
+    for (double v : c.buried_phi) finite(v, "buried_phi");
+    j["matrix"] = {{"layers", layers},
+                   {"buried_phi", c.buried_phi},
+                   {"up0", finite(c.up0, "up0")},
+                   {"species_balance_rel_err", finite(c.species_balance_rel_err, "species_balance_rel_err")}};
+  }
   return j.dump() + "\n";
 }
 
@@ -87,6 +101,22 @@ pde::RunCheckpoint decode_continuum_checkpoint(std::string_view text) {
   c.t_steady = j.at("t_steady").get<double>();
   c.steady = j.at("steady").get<bool>();
   c.finite = j.at("finite").get<bool>();
+  if (j.contains("matrix")) {
+    const json& m = j.at("matrix");
+    for (const json& cell : m.at("layers")) {
+      std::vector<pde::Layer> layers;
+      for (const json& l : cell) {
+        if (!l.is_array() || l.size() != 2) throw std::runtime_error("checkpoint: a layer is not 2 numbers");
+        layers.push_back({l[0].get<double>(), l[1].get<double>()});
+      }
+      c.layers.push_back(std::move(layers));
+    }
+    c.buried_phi = m.at("buried_phi").get<std::vector<double>>();
+    c.up0 = m.at("up0").get<double>();
+    c.species_balance_rel_err = m.at("species_balance_rel_err").get<double>();
+    if (c.layers.size() != c.buried_phi.size())
+      throw std::runtime_error("checkpoint: the stratigraphy and buried_phi differ in cells");
+  }
   if (c.samples.empty() || c.samples.back().t != c.t)
     throw std::runtime_error("checkpoint: the last sample is not at the checkpoint's time");
   return c;

@@ -134,6 +134,33 @@ TEST(ResumeCli, ContinuumInterruptedAndResumedEqualsUninterrupted) {
   fs::remove_all(base);
 }
 
+// The matrix closure in segments of 5 samples: its checkpoint carries the stratigraphy, so the resumed
+// run writes the same profiles and the same stratigraphy.csv as the uninterrupted one.
+TEST(ResumeCli, MatrixClosureInterruptedAndResumedEqualsUninterrupted) {
+  const fs::path base = scratch_dir("resume-matrix");
+  const fs::path dir = base / "run", reference = base / "reference";
+  const std::vector<std::string> args{"continuum",
+                                      std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/continuum-matrix.toml",
+                                      "--checkpoint-every",
+                                      "5",
+                                      "--out",
+                                      dir.string()};
+  ASSERT_EQ(wait_for(start(args)), 0);
+  fs::rename(dir, reference);
+  const pid_t pid = start(args);
+  ASSERT_TRUE(appears(dir / "checkpoint" / "continuum.json"));
+  kill(pid, SIGTERM);
+  const int code = wait_for(pid);
+  if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
+  EXPECT_EQ(code, 130);
+  EXPECT_FALSE(fs::exists(dir / "stratigraphy.csv"));
+  const auto resumed = run_silofill("resume " + dir.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  for (const char* f : {"profiles.csv", "approach.csv", "summary.json", "stratigraphy.csv"})
+    EXPECT_EQ(read_file(dir / f), read_file(reference / f)) << f << " differs after resume";
+  fs::remove_all(base);
+}
+
 TEST(ResumeCli, NothingToResumeIsABadInput) {
   const fs::path dir = scratch_dir("resume-none");
   const auto r = run_silofill("resume " + dir.string());

@@ -84,8 +84,14 @@ void check_resumable(const Problem& p, const RunCheckpoint& c) {
   if (static_cast<int>(c.y.size()) != p.size())
     throw std::invalid_argument("checkpoint: a state of " + std::to_string(c.y.size()) +
                                 " unknowns for a problem of " + std::to_string(p.size()));
-  if (p.matrix)
-    throw std::invalid_argument("checkpoint: the matrix closure's stratigraphy is not checkpointed");
+  const bool has_history = !c.layers.empty() || !c.buried_phi.empty();
+  if (p.matrix && (static_cast<int>(c.layers.size()) != p.N || static_cast<int>(c.buried_phi.size()) != p.N))
+    throw std::invalid_argument(
+        "checkpoint: the matrix closure needs the stratigraphy and the buried "
+        "composition of all " +
+        std::to_string(p.N) + " cells");
+  if (!p.matrix && has_history)
+    throw std::invalid_argument("checkpoint: a stratigraphy for a closure without one");
 }
 
 RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOptions& options,
@@ -95,10 +101,6 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
   r.problem = make_problem(theory, params);
   const Problem& p = r.problem;
   const System system{&p, options.source};
-  if (options.checkpoint_every > 0 && p.matrix)
-    throw std::invalid_argument(
-        "continuum.closure: checkpoints of the matrix closure are not supported (its "
-        "stratigraphy is not saved); run without --checkpoint-every");
   std::vector<double> y = y0 ? *y0 : empty_silo(p);
   // A given start (a coarser grid's state, interpolated, or Newton's) may hold R slightly below 0: CVODE
   // keeps its constraint R >= 0 only to within its tolerance, and refuses a start that violates it
@@ -131,8 +133,15 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
     mass0 = mass(p, y);
     r.R_min = 0;
   }
-  const double up0 = p.matrix ? up_mass(p, y) : 0.0;
-  if (p.matrix) {
+  double up0 = p.matrix ? up_mass(p, y) : 0.0;
+  if (p.matrix && options.resume) {
+    const RunCheckpoint& c = *options.resume;
+    r.stratigraphy = Stratigraphy(p);
+    for (int i = 0; i < p.N; ++i) r.stratigraphy.set_layers(i, c.layers[static_cast<std::size_t>(i)]);
+    r.problem.buried_phi = c.buried_phi;
+    up0 = c.up0;
+    r.species_balance_rel_err = c.species_balance_rel_err;
+  } else if (p.matrix) {
     r.stratigraphy = options.stratigraphy ? *options.stratigraphy : Stratigraphy(p);
     for (int i = 0; i < p.N; ++i)
       r.problem.buried_phi[static_cast<std::size_t>(i)] =
@@ -195,9 +204,18 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
           R = std::max(R, 0.0);
         }
       integrator = make_integrator(system, params, here, t, context);
-      if (options.on_checkpoint)
-        options.on_checkpoint(RunCheckpoint{t, here, r.samples, base, mass0, r.mass_balance_rel_err, r.R_min,
-                                            r.t_steady, r.steady, r.finite});
+      if (options.on_checkpoint) {
+        RunCheckpoint c{t,       here,       r.samples, base,     mass0, r.mass_balance_rel_err,
+                        r.R_min, r.t_steady, r.steady,  r.finite, {},    {},
+                        0.0,     0.0};
+        if (p.matrix) {
+          c.layers = r.stratigraphy.cells();
+          c.buried_phi = r.problem.buried_phi;
+          c.up0 = up0;
+          c.species_balance_rel_err = r.species_balance_rel_err;
+        }
+        options.on_checkpoint(c);
+      }
     }
     if (options.stop && options.stop->load()) {
       r.interrupted = true;

@@ -20,8 +20,11 @@ void Stratigraphy::record(const Problem& p, double t0, const std::vector<double>
       const double bottom_of_top = layers.size() > 1 ? layers[layers.size() - 2].top : 0.0;
       if (!layers.empty() && layers.back().top - bottom_of_top < resolution_) {
         Layer& l = layers.back();
-        const double old = l.top - bottom_of_top;
-        l.phi_up = (l.phi_up * old + phi * dz) / (old + dz);
+        // A layer of no thickness (its top at or below the layer under it, or below the floor at 0 after
+        // the pile eroded under it) carries no mass: the deposit replaces its composition. Mixing with
+        // its negative "thickness" gave 0/0 (a NaN up fraction in continuum-matrix.toml's checkpoint).
+        const double old = std::max(0.0, l.top - bottom_of_top);
+        l.phi_up = old > 0 ? (l.phi_up * old + phi * dz) / (old + dz) : phi;
         l.top = top1;
       } else {
         layers.push_back({top1, phi});

@@ -141,6 +141,102 @@ TEST(PdeMatrix, StratigraphyRecordsDepositsAndErosion) {
   EXPECT_EQ(s.top_phi(1, -1), -1);  // untouched cell: the floor
 }
 
+// Checkpoints of the matrix closure: the run of the erosion scene above in segments of 3 samples, resumed
+// from a middle boundary, ends bit for bit where the uninterrupted one does — state, samples, the
+// stratigraphy's layers and the species balance — because the checkpoint carries the layers, the buried
+// composition and the up mass at t = 0. Without the history a resume is refused.
+TEST(PdeMatrix, ResumedRunEqualsUninterruptedWithItsStratigraphy) {
+  TheoryParams t = mixture_silo(0.0);
+  t.mixture->Q_up = t.mixture->Q_dn = 1e-6;
+  t.Q = 2e-6;
+  PdeParams d;
+  d.N = 40;
+  d.closure = Closure::matrix;
+  d.matrix.active_layer = 0.5;
+  d.theta_max = 1.1;
+  d.erosion_rate = 0.05;
+  d.t_max = 400.0;
+  d.sample_interval = 20.0;  // 20 samples: 6 segments
+  const Problem p = make_problem(t, d);
+  std::vector<double> y0 = empty_silo(p);
+  Stratigraphy strata(p);
+  for (int i = 0; i < p.N; ++i) {
+    const double h = 1.2 * p.xc[static_cast<std::size_t>(i)];
+    y0[static_cast<std::size_t>(p.h_index(i))] = h;
+    y0[static_cast<std::size_t>(p.phi_index(i))] = 1.0;
+    strata.set_layers(i, {{h - 1.0, 0.0}, {h, 1.0}});
+  }
+  std::vector<RunCheckpoint> checkpoints;
+  RunOptions o;
+  o.stop_when_steady = false;
+  o.t_end = 400.0;
+  o.stratigraphy = &strata;
+  o.checkpoint_every = 3;
+  o.on_checkpoint = [&](const RunCheckpoint& c) { checkpoints.push_back(c); };
+  const RunResult whole = run(t, d, o, &y0);
+  ASSERT_GE(checkpoints.size(), 2u);
+  const RunCheckpoint middle = checkpoints[checkpoints.size() / 2];
+  ASSERT_EQ(middle.layers.size(), static_cast<std::size_t>(p.N));
+  RunOptions again = o;
+  again.stratigraphy = nullptr;  // the checkpoint's own
+  again.resume = &middle;
+  again.on_checkpoint = {};
+  const RunResult resumed = run(t, d, again, &y0);
+  EXPECT_EQ(resumed.y, whole.y);
+  EXPECT_EQ(resumed.t, whole.t);
+  ASSERT_EQ(resumed.samples.size(), whole.samples.size());
+  for (std::size_t k = 0; k < whole.samples.size(); ++k) {
+    EXPECT_EQ(resumed.samples[k].t, whole.samples[k].t);
+    EXPECT_EQ(resumed.samples[k].mass_rel_err, whole.samples[k].mass_rel_err);
+    EXPECT_EQ(resumed.samples[k].steps, whole.samples[k].steps);
+  }
+  EXPECT_EQ(resumed.species_balance_rel_err, whole.species_balance_rel_err);
+  ASSERT_EQ(resumed.stratigraphy.cells().size(), whole.stratigraphy.cells().size());
+  for (std::size_t i = 0; i < whole.stratigraphy.cells().size(); ++i) {
+    const auto &a = resumed.stratigraphy.cells()[i], &b = whole.stratigraphy.cells()[i];
+    ASSERT_EQ(a.size(), b.size()) << "cell " << i;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].top, b[k].top);
+      EXPECT_EQ(a[k].phi_up, b[k].phi_up);
+    }
+  }
+  RunCheckpoint bare = middle;
+  bare.layers.clear();
+  bare.buried_phi.clear();
+  again.resume = &bare;
+  EXPECT_THROW(run(t, d, again, &y0), std::invalid_argument);
+}
+
+// Erosion below the floor (the model's h may fall under 0 next to the far wall) leaves a layer of no
+// thickness; the next deposits must set its composition, not mix with a negative thickness (that gave a
+// NaN up fraction: 63 NaN entries in continuum-matrix.toml's stratigraphy.csv before the fix).
+TEST(PdeMatrix, DepositOnAnErodedFloorTakesTheDepositComposition) {
+  TheoryParams t = mixture_silo(0.003);
+  PdeParams d;
+  d.N = 4;
+  d.closure = Closure::matrix;
+  d.matrix.active_layer = 1.0;  // resolution 0.1
+  const Problem p = make_problem(t, d);
+  Stratigraphy s(p);
+  std::vector<double> a = empty_silo(p), b = a;
+  const int h = p.h_index(1), S = p.S_index(1);
+  b[static_cast<std::size_t>(h)] = -0.5;  // eroded under the floor
+  s.record(p, 0.0, a, 0.0, b);
+  a = b;
+  b[static_cast<std::size_t>(h)] = -0.45;  // a deposit still below 0, half up
+  b[static_cast<std::size_t>(S)] = 0.025;
+  s.record(p, 0.0, a, 0.0, b);
+  a = b;
+  b[static_cast<std::size_t>(h)] = -0.5 + 0.1;  // and another, all up, joining the thin layer
+  b[static_cast<std::size_t>(S)] = 0.075;
+  s.record(p, 0.0, a, 0.0, b);
+  ASSERT_FALSE(s.cells()[1].empty());
+  for (const Layer& l : s.cells()[1]) EXPECT_TRUE(std::isfinite(l.phi_up)) << l.top;
+  const double phi = s.top_phi(1, -1);
+  EXPECT_GE(phi, 0.5 - 1e-12);
+  EXPECT_LE(phi, 1.0);
+}
+
 TEST(PdeMatrix, NewtonRefusesTheMatrix) {
   PdeParams d;
   d.closure = Closure::matrix;

@@ -44,17 +44,22 @@ struct RunCheckpoint {
   double mass0 = 0;
   double mass_balance_rel_err = 0, R_min = 0, t_steady = 0;
   bool steady = false, finite = true;
+  // The matrix closure's history (empty otherwise): the stratigraphy's layers per cell, the buried
+  // composition the next step erodes, the up mass at t = 0 and the largest species imbalance so far.
+  std::vector<std::vector<Layer>> layers;
+  std::vector<double> buried_phi;
+  double up0 = 0, species_balance_rel_err = 0;
 };
 
 struct RunOptions {
   bool stop_when_steady = true;
-  std::optional<double> t_end;  // stop here (default: params.t_max)
-  Source source;                // manufactured source (tests)
+  std::optional<double> t_end;                 // stop here (default: params.t_max)
+  Source source;                               // manufactured source (tests)
   const Stratigraphy* stratigraphy = nullptr;  // matrix closure: the pile's history below y0 (default: none)
-  int checkpoint_every = 0;                     // samples per segment (0: one segment, no checkpoints)
+  int checkpoint_every = 0;                    // samples per segment (0: one segment, no checkpoints)
   std::function<void(const RunCheckpoint&)> on_checkpoint;  // called at every segment boundary
-  const RunCheckpoint* resume = nullptr;        // start from this boundary instead of t = 0
-  const std::atomic<bool>* stop = nullptr;      // set: the run ends at the next sample, interrupted
+  const RunCheckpoint* resume = nullptr;                    // start from this boundary instead of t = 0
+  const std::atomic<bool>* stop = nullptr;  // set: the run ends at the next sample, interrupted
 };
 
 struct RunResult {
@@ -62,12 +67,12 @@ struct RunResult {
   std::vector<double> y;  // final state (co-moving frame)
   double t = 0;
   bool steady = false;
-  double t_steady = 0;              // first sample found steady (0 if never)
-  double mass_balance_rel_err = 0;  // the largest over the samples
+  double t_steady = 0;                 // first sample found steady (0 if never)
+  double mass_balance_rel_err = 0;     // the largest over the samples
   double species_balance_rel_err = 0;  // matrix closure: the largest per-species imbalance over the samples
-  Stratigraphy stratigraphy;        // matrix closure: the layers at the end
-  double R_min = 0;                 // the smallest over the samples
-  bool finite = true;               // no NaN/Inf in any sample
+  Stratigraphy stratigraphy;           // matrix closure: the layers at the end
+  double R_min = 0;                    // the smallest over the samples
+  bool finite = true;                  // no NaN/Inf in any sample
   std::vector<Sample> samples;
   SolverStats stats;
   double wall_seconds = 0;
