@@ -22,6 +22,7 @@ add_library(silofill_app
   src/scene_reference.cpp
   src/diagnostic.cpp
   src/output_header.cpp
+  src/checkpointed_ensemble.cpp
   src/command_check.cpp
   src/command_theory.cpp
   src/command_reproduce.cpp

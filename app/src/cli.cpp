@@ -90,6 +90,12 @@ int run_cli(int argc, const char* const* argv) {
   run_cmd->add_option("--bootstrap", run.bootstrap,
                       "Bootstrap resamples over members (0: none; default 200)");
   run_cmd->add_flag("!--no-plot", run.plot, "Do not write the figures");
+  run_cmd
+      ->add_option("--checkpoint-every", run.checkpoint_every,
+                   "Write DIR/checkpoint/ after every N finished members (SIGINT/SIGTERM always write one)")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_flag("--resume", run.resume, "Continue from DIR/checkpoint/ (used by `silofill resume`)")
+      ->group("");  // hidden
 
   ReproduceOptions reproduce;
   reproduce.command_line = command_line;
@@ -104,6 +110,14 @@ int run_cli(int argc, const char* const* argv) {
   reproduce_cmd->add_option("--bootstrap", reproduce.bootstrap,
                             "Bootstrap resamples over members (default 200)");
   reproduce_cmd->add_flag("!--no-plot", reproduce.plot, "Do not write the figures");
+  reproduce_cmd
+      ->add_option("--checkpoint-every", reproduce.checkpoint_every,
+                   "Per scene: write DIR/<scene>/checkpoint/ after every N finished members (SIGINT/SIGTERM "
+                   "always write one)")
+      ->check(CLI::NonNegativeNumber);
+  reproduce_cmd
+      ->add_flag("--resume", reproduce.resume, "Continue from DIR/checkpoint/ (used by `silofill resume`)")
+      ->group("");  // hidden
 
   RtOptions rt;
   rt.command_line = command_line;
@@ -177,6 +191,8 @@ int run_cli(int argc, const char* const* argv) {
       ->add_flag("--resume", continuum.resume, "Continue from DIR/checkpoint/ (used by `silofill resume`)")
       ->group("");  // hidden
   continuum.args = lattice.args;
+  run.args = lattice.args;
+  reproduce.args = lattice.args;
 
   auto* bench_cmd = app.add_subcommand("bench", "What accuracy costs in time");
   bench_cmd->require_subcommand(1);

@@ -13,10 +13,11 @@
 #include <thread>
 #include <utility>
 
+#include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
-#include "silofill/app/lattice_checkpoint.hpp"
 #include "lattice_setup.hpp"
 #include "silofill/app/build_info.hpp"
+#include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/plot_profiles.hpp"
@@ -24,7 +25,6 @@
 #include "silofill/compare/snapshot_image.hpp"
 #include "silofill/lattice/ensemble.hpp"
 #include "silofill/lattice/geometry.hpp"
-#include "silofill/lattice/member_io.hpp"
 
 namespace silofill::app {
 namespace {
@@ -166,38 +166,13 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   const std::string command_line = result_relevant_command_line(options.command_line);
 
   const auto start = std::chrono::steady_clock::now();
-  Progress progress("silofill lattice");
-  lattice::EnsembleControl control;
-  if (options.resume) {
-    try {
-      control.finished = read_member_checkpoint(dir, params->members, params->columns);
-    } catch (const lattice::CheckpointError& e) {
-      fmt::print(err, "silofill lattice: cannot resume: {}\n", e.what());
-      return kExitBadInput;
-    }
-  }
-  const StopSignal stop;
-  control.stop = &stop.flag();
-  int since_checkpoint = 0;
-  control.member_done = [&](int) {  // under the ensemble's lock
-    if (options.checkpoint_every > 0 && ++since_checkpoint >= options.checkpoint_every) {
-      since_checkpoint = 0;
-      write_member_checkpoint(dir, control.finished, params->columns);
-    }
-  };
-  if (options.checkpoint_every > 0) write_resume_file(dir, options.args);
-  try {
-    lattice::run_members(*params, thread_count(options.threads), control, std::ref(progress));
-  } catch (const lattice::Interrupted& stopped) {
-    write_resume_file(dir, options.args);
-    write_member_checkpoint(dir, control.finished, params->columns);
-    fmt::print(err, "silofill lattice: {}; checkpoint in {}; continue with `silofill resume {}`\n", stopped.what(),
-               checkpoint_dir(dir).string(), dir.string());
-    return kExitInterrupted;
-  }
-  std::vector<lattice::MemberProfiles> members;
-  for (auto& m : control.finished) members.push_back(std::move(*m));
-  const lattice::EnsembleProfiles e = lattice::combine_members(*params, std::move(members));
+  int code = kExitOk;
+  const std::optional<lattice::EnsembleProfiles> ensemble = run_checkpointed_ensemble(
+      *params, thread_count(options.threads),
+      {"silofill lattice", dir, dir, options.args, options.checkpoint_every, options.resume, false}, err,
+      code);
+  if (!ensemble) return code;
+  const lattice::EnsembleProfiles& e = *ensemble;
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::int64_t injected = 0, present = 0, lost = 0, blocked = 0, steady_members = 0, samples = 0;
@@ -281,12 +256,11 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
 
   // The one output that differs between identical runs: kept out of summary.json so that the same seed
   // gives byte-identical outputs (issue 8).
-  compare::write_file_atomically(dir / "timing.json",
-                                 ordered_json{{"wall_seconds", wall_seconds},
-                                              {"threads", thread_count(options.threads)},
-                                              {"resumed", options.resume}}
-                                         .dump(2) +
-                                     "\n");
+  compare::write_file_atomically(dir / "timing.json", ordered_json{{"wall_seconds", wall_seconds},
+                                                                   {"threads", thread_count(options.threads)},
+                                                                   {"resumed", options.resume}}
+                                                              .dump(2) +
+                                                          "\n");
   std::vector<fs::path> written{dir / "profiles.csv", dir / "summary.json", dir / "timing.json"};
   if (options.plot) {
     const std::string title = fmt::format("{}: member 0 after {} particles", scene->name, params->particles);

@@ -16,6 +16,7 @@
 #include "lattice_setup.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
+#include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/figure_files.hpp"
 
@@ -183,6 +184,8 @@ int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::o
                options.bootstrap);
     return kExitBadInput;
   }
+  const StopSignal stop;  // a signal between two scenes stops before the next
+  if (options.checkpoint_every > 0 && !options.args.empty()) write_resume_file(options.out_dir, options.args);
   const auto scenes = paper_scenes();
   std::vector<RunOutcome> runs(scenes.size());
   std::vector<ordered_json> summaries;
@@ -197,6 +200,17 @@ int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::o
     run.plot = options.plot;
     run.command_line = options.command_line;
     run.outcome = &runs[k];
+    run.checkpoint_every = options.checkpoint_every;
+    run.resume = options.resume;
+    run.resume_optional = true;
+    run.args = options.args;
+    run.resume_file_dir = options.out_dir;
+    if (stop.flag().load()) {
+      if (!options.args.empty()) write_resume_file(options.out_dir, options.args);
+      fmt::print(err, "silofill reproduce: interrupted before {}; continue with `silofill resume {}`\n", name,
+                 options.out_dir.string());
+      return kExitInterrupted;
+    }
     fmt::print(out, "silofill reproduce: {}\n", name);
     const int code = run_pipeline_command(run, out, err);
     if (code != kExitOk) return code;
@@ -207,6 +221,7 @@ int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::o
   for (const fs::path& p : figure) fmt::print(out, "  wrote {}\n", p.string());
   compare::write_file_atomically(options.out_dir / "report.md", report(options, runs, summaries, figure));
   fmt::print(out, "  wrote {}\n", (options.out_dir / "report.md").string());
+  remove_checkpoint(options.out_dir);  // complete: nothing left to resume
   return kExitOk;
 }
 

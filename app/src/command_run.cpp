@@ -14,10 +14,12 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
+#include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/figure_files.hpp"
 #include "silofill/compare/plot_profiles.hpp"
@@ -452,15 +454,16 @@ std::string fmt_value(double v, double e) {
 
 std::string report_markdown(const Scene& scene, const compare::Study& st, const std::vector<Headline>& heads,
                             const std::vector<Reference>& refs, const std::vector<fs::path>& figures,
-                            const std::string& command_line, double lattice_seconds, double total_seconds) {
+                            const std::string& command_line) {
   std::string md;
   md += fmt::format("# silofill run: {}\n\n", scene.name);
   md += fmt::format("{}\n\n", scene.description);
   md += fmt::format(
       "- command: `{}`\n- scene source: {}\n- silofill {} ({})\n- seed {}, {} members, bootstrap: {} "
-      "resamples (seed {})\n- lattice {:.1f} s, whole run {:.1f} s\n\n",
+      "resamples (seed {})\n- wall times: timing.json (the one file that differs between identical "
+      "runs)\n\n",
       command_line, scene.source, version(), git_describe(), scene.lattice.seed, st.members,
-      st.bootstrap.resamples, st.bootstrap.seed, lattice_seconds, total_seconds);
+      st.bootstrap.resamples, st.bootstrap.seed);
   md += "## Fitted values against the paper\n\n";
   md +=
       "Errors: the bootstrap standard error over members (σ_boot) where there is one, else the fit's own "
@@ -531,9 +534,8 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
     md += "```\n";
   }
   md += "\n## Continuum overlay\n\n" + st.overlay.note +
-        fmt::format(" ({}, {:.3f} s).\n",
-                    st.overlay.ok ? (st.overlay.steady ? "steady" : "not steady") : "failed",
-                    st.overlay.seconds);
+        fmt::format(" ({}; its wall time in timing.json).\n",
+                    st.overlay.ok ? (st.overlay.steady ? "steady" : "not steady") : "failed");
   std::vector<std::string> notes = o.notes;
   notes.insert(notes.end(), st.mix.notes.begin(), st.mix.notes.end());
   if (!notes.empty()) {
@@ -579,8 +581,14 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
 
   const int threads =
       options.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  Progress progress("silofill run: lattice");
-  const lattice::EnsembleProfiles e = lattice::run_ensemble(*params, threads, std::ref(progress));
+  int code = kExitOk;
+  const std::optional<lattice::EnsembleProfiles> ensemble =
+      run_checkpointed_ensemble(*params, threads,
+                                {"silofill run", dir, options.resume_file_dir.value_or(dir), options.args,
+                                 options.checkpoint_every, options.resume, options.resume_optional},
+                                err, code);
+  if (!ensemble) return code;
+  const lattice::EnsembleProfiles& e = *ensemble;
   const double lattice_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -726,7 +734,7 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   outputs.push_back((dir / "timing.json").string());
   s["outputs"] = outputs;
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::string report = report_markdown(scene, st, heads, refs, figures, command_line, lattice_seconds, total);
+  std::string report = report_markdown(scene, st, heads, refs, figures, command_line);
   const std::string slope_line = fmt::format(
       "The lattice's own angle of its outer region [0.5 L, 0.9 L) (the slope of h there): {:.2f} ± {:.2f} "
       "degrees; θ_rep above is the extrapolation of θ(x) = θ_rep − c/x to 1/x → 0 over the outer region "
@@ -761,6 +769,7 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
       o.r_range = {st.mix.exponent.range.x_lo, st.mix.exponent.range.x_hi};
     }
   }
+  remove_checkpoint(dir);  // complete: nothing left to resume
   fmt::print(out, "silofill run: scene '{}' ({}), {} members x {} particles, seed {}\n", scene.name,
              scene.source, st.members, params->particles, scene.lattice.seed);
   for (const Headline& h : heads)

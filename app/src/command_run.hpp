@@ -39,6 +39,13 @@ struct RunOptions {
   // Instead of a file: a compiled-in scene text and the source name to record (used by reproduce).
   std::optional<std::pair<std::string_view, std::string>> scene_text;
   RunOutcome* outcome = nullptr;  // filled on success when given
+  // Checkpoints of the lattice ensemble (issue 8, as for `silofill lattice`): DIR/checkpoint/members.bin
+  // after every checkpoint_every finished members and on SIGINT/SIGTERM (exit 130, no output written).
+  int checkpoint_every = 0;
+  bool resume = false;            // continue from DIR/checkpoint/ (`silofill resume`)
+  bool resume_optional = false;   // reproduce: a scene without a checkpoint simply runs
+  std::vector<std::string> args;  // the command's arguments for resume.json (empty: none written)
+  std::optional<std::filesystem::path> resume_file_dir;  // where resume.json goes (default: DIR)
 };
 
 int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostream& err);
@@ -54,6 +61,9 @@ struct ReproduceOptions {
   int bootstrap = 200;
   bool plot = true;
   std::string command_line;
+  int checkpoint_every = 0;       // per scene, as for run
+  bool resume = false;            // scenes with a checkpoint continue from it; the others run again
+  std::vector<std::string> args;  // for DIR/checkpoint/resume.json
 };
 int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::ostream& err);
 std::vector<std::pair<std::string, std::string_view>> paper_scenes();  // name, scene text

@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/lattice/member_io.hpp"
@@ -16,6 +19,7 @@ std::atomic<bool> g_stop{false};  // lock-free: safe to set from a signal handle
 static_assert(std::atomic<bool>::is_always_lock_free);
 
 extern "C" void on_stop_signal(int) { g_stop.store(true); }
+int g_depth = 0;  // nested StopSignals (reproduce around each run) share the flag; only the outer resets it
 
 std::string read_all(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -28,12 +32,13 @@ std::string read_all(const std::filesystem::path& p) {
 }  // namespace
 
 StopSignal::StopSignal() {
-  g_stop.store(false);
+  if (g_depth++ == 0) g_stop.store(false);
   previous_int_ = std::signal(SIGINT, on_stop_signal);
   previous_term_ = std::signal(SIGTERM, on_stop_signal);
 }
 
 StopSignal::~StopSignal() {
+  --g_depth;
   std::signal(SIGINT, previous_int_ == SIG_ERR ? SIG_DFL : previous_int_);
   std::signal(SIGTERM, previous_term_ == SIG_ERR ? SIG_DFL : previous_term_);
 }
@@ -63,8 +68,10 @@ ResumeCommand parse_resume_file(std::string_view text) {
   ResumeCommand c;
   c.args = j.at("args").get<std::vector<std::string>>();
   c.cwd = j.at("cwd").get<std::string>();
-  if (c.args.empty() || (c.args.front() != "lattice" && c.args.front() != "continuum"))
-    throw std::runtime_error("args: not a `silofill lattice` or `silofill continuum` command");
+  static constexpr std::string_view kResumable[] = {"lattice", "continuum", "run", "reproduce"};
+  if (c.args.empty() ||
+      std::find(std::begin(kResumable), std::end(kResumable), c.args.front()) == std::end(kResumable))
+    throw std::runtime_error("args: not a `silofill lattice`, `continuum`, `run` or `reproduce` command");
   return c;
 }
 

@@ -29,16 +29,19 @@ constexpr ShippedScene kShipped[] = {
     {"default.toml",
      "Monodisperse silo, mu = 0.25 (theta_rep = 57 deg), velocity correction lambda = 0.1 (paper Fig. 3)"},
     {"mixture-A.toml",
-     "Lattice mixture A: mu_up = 0.25, mu_dn = 0.152 (psi = 0.156 rad), Q_up = Q_dn = 0.15, 1e5 particles x 20 "
+     "Lattice mixture A: mu_up = 0.25, mu_dn = 0.152 (psi = 0.156 rad), Q_up = Q_dn = 0.15, 1e5 particles x "
+     "20 "
      "members"},
     {"mixture-B.toml",
-     "Lattice mixture B: mu_up = 0.25, mu_dn = 0.073 (psi = 0.502 rad), Q_up = Q_dn = 0.15, 1e5 particles x 20 "
+     "Lattice mixture B: mu_up = 0.25, mu_dn = 0.073 (psi = 0.502 rad), Q_up = Q_dn = 0.15, 1e5 particles x "
+     "20 "
      "members"},
     {"mixture-small.toml",
      "Lattice mixture, small: L = 60, mu_up = 0.25, mu_dn = 0.073, Q_up = Q_dn = 0.15, 8000 particles x 8 "
      "members"},
     {"mono-small.toml", "One species, small: L = 60, Q = 0.3, mu = 0.25, 8000 particles x 4 members"},
-    {"mono.toml", "One species at the paper's scale: L = 200, Q = 0.3, mu = 0.25, 1e5 particles x 20 members"},
+    {"mono.toml",
+     "One species at the paper's scale: L = 200, Q = 0.3, mu = 0.25, 1e5 particles x 20 members"},
     {"paper-mixture-A.toml",
      "Mixture A: theta_up = 57 deg, psi = 0.15 rad, r = 0.19 as measured in the paper"},
     {"paper-mixture-B.toml",

@@ -38,7 +38,6 @@ void set_entry(std::optional<double>& entry, double x) {
 }
 std::string show_entry(const std::optional<double>& entry) { return entry ? show_double(*entry) : "preset"; }
 
-
 // One row per key, laid out for reading as a table rather than in the formatter's style.
 // clang-format off
 std::vector<TableSpec> build_tables() {
@@ -563,7 +562,8 @@ std::optional<ValueProblem> check_range(const KeySpec& spec, bool degrees, doubl
       if (x >= 2 && x <= 10'000'000) return std::nullopt;
       return ValueProblem{shown + " is out of range", range};
     case Bound::int_range:
-      if (x >= static_cast<double>(spec.min_int) && x <= static_cast<double>(spec.max_int)) return std::nullopt;
+      if (x >= static_cast<double>(spec.min_int) && x <= static_cast<double>(spec.max_int))
+        return std::nullopt;
       return ValueProblem{shown + " is out of range", range};
   }
   return std::nullopt;

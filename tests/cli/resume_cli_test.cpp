@@ -55,6 +55,14 @@ bool appears(const fs::path& file) {
   return false;
 }
 
+// Starts the command, waits for `marker` (a checkpoint file) and stops it with `signal`; its exit code.
+int start_and_stop(const std::vector<std::string>& args, const fs::path& marker, int signal = SIGTERM) {
+  const pid_t pid = start(args);
+  EXPECT_TRUE(appears(marker)) << marker;
+  kill(pid, signal);
+  return wait_for(pid);
+}
+
 // 40 members of mixture-small (~0.15 s each on one thread): long enough to be stopped part-way.
 std::vector<std::string> lattice_args(const fs::path& out) {
   return {"lattice", kSmall,  "--members", "40", "--threads", "1", "--checkpoint-every",
@@ -120,10 +128,7 @@ TEST(ResumeCli, ContinuumInterruptedAndResumedEqualsUninterrupted) {
                                       dir.string()};
   ASSERT_EQ(wait_for(start(args)), 0);
   fs::rename(dir, reference);
-  const pid_t pid = start(args);
-  ASSERT_TRUE(appears(dir / "checkpoint" / "continuum.json"));
-  kill(pid, SIGTERM);
-  const int code = wait_for(pid);
+  const int code = start_and_stop(args, dir / "checkpoint" / "continuum.json");
   if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
   EXPECT_EQ(code, 130);
   EXPECT_FALSE(fs::exists(dir / "profiles.csv"));
@@ -147,10 +152,7 @@ TEST(ResumeCli, MatrixClosureInterruptedAndResumedEqualsUninterrupted) {
                                       dir.string()};
   ASSERT_EQ(wait_for(start(args)), 0);
   fs::rename(dir, reference);
-  const pid_t pid = start(args);
-  ASSERT_TRUE(appears(dir / "checkpoint" / "continuum.json"));
-  kill(pid, SIGTERM);
-  const int code = wait_for(pid);
+  const int code = start_and_stop(args, dir / "checkpoint" / "continuum.json");
   if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
   EXPECT_EQ(code, 130);
   EXPECT_FALSE(fs::exists(dir / "stratigraphy.csv"));
@@ -158,6 +160,76 @@ TEST(ResumeCli, MatrixClosureInterruptedAndResumedEqualsUninterrupted) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   for (const char* f : {"profiles.csv", "approach.csv", "summary.json", "stratigraphy.csv"})
     EXPECT_EQ(read_file(dir / f), read_file(reference / f)) << f << " differs after resume";
+  fs::remove_all(base);
+}
+
+// `silofill run` (lattice + comparison + figures) stopped during its ensemble and resumed: every output
+// byte-identical to the uninterrupted run's (timing.json, the wall times, aside).
+TEST(ResumeCli, RunPipelineInterruptedAndResumedEqualsUninterrupted) {
+  const fs::path base = scratch_dir("resume-run");
+  const fs::path dir = base / "run", reference = base / "reference";
+  const std::vector<std::string> args{
+      "run",         kSmall, "--members",          "40", "--threads", "1",
+      "--bootstrap", "20",   "--checkpoint-every", "1",  "--out",     dir.string()};
+  ASSERT_EQ(wait_for(start(args)), 0);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint"));
+  fs::rename(dir, reference);
+  const int code = start_and_stop(args, dir / "checkpoint" / "members.bin");
+  if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
+  EXPECT_EQ(code, 130);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint" / "resume.json"));
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "report.md"));
+  const auto resumed = run_silofill("resume " + dir.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(reference)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "timing.json") continue;
+    EXPECT_EQ(read_file(dir / name), read_file(entry.path())) << name << " differs after resume";
+    ++compared;
+  }
+  EXPECT_GE(compared, 15);  // summary, report, 7 figures with their csv and gp
+  EXPECT_FALSE(fs::exists(dir / "checkpoint"));
+  fs::remove_all(base);
+}
+
+// `silofill reproduce` stopped in its second scene (mixture-A) and resumed with `silofill resume DIR`: the
+// finished scene runs again, the stopped one continues from its checkpoint, and every summary and the
+// combined report equal the uninterrupted run's (small scenes: 8 members x 3e4 particles, ~8 s).
+TEST(ResumeCli, ReproduceInterruptedAndResumedEqualsUninterrupted) {
+  const fs::path base = scratch_dir("resume-reproduce");
+  const fs::path dir = base / "run", reference = base / "reference";
+  const std::vector<std::string> args{"reproduce",
+                                      "--set",
+                                      "lattice.particles=30000",
+                                      "--set",
+                                      "lattice.members=8",
+                                      "--threads",
+                                      "1",
+                                      "--bootstrap",
+                                      "0",
+                                      "--no-plot",
+                                      "--checkpoint-every",
+                                      "1",
+                                      "--out",
+                                      dir.string()};
+  ASSERT_EQ(wait_for(start(args)), 0);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint"));
+  fs::rename(dir, reference);
+  const int code = start_and_stop(args, dir / "mixture-A" / "checkpoint" / "members.bin");
+  if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
+  EXPECT_EQ(code, 130);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint" / "resume.json"));
+  EXPECT_FALSE(fs::exists(dir / "report.md"));
+  const auto resumed = run_silofill("resume " + dir.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(read_file(dir / "report.md"), read_file(reference / "report.md"));
+  for (const char* scene : {"mono", "mixture-A", "mixture-B"})
+    for (const char* f : {"summary.json", "report.md"})
+      EXPECT_EQ(read_file(dir / scene / f), read_file(reference / scene / f)) << scene << "/" << f;
+  EXPECT_FALSE(fs::exists(dir / "checkpoint"));
+  EXPECT_FALSE(fs::exists(dir / "mixture-A" / "checkpoint"));
   fs::remove_all(base);
 }
 

@@ -1,0 +1,55 @@
+#include "checkpointed_ensemble.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <functional>
+
+#include "command_support.hpp"
+#include "lattice_setup.hpp"
+#include "silofill/app/lattice_checkpoint.hpp"
+#include "silofill/lattice/member_io.hpp"
+
+namespace silofill::app {
+
+std::optional<lattice::EnsembleProfiles> run_checkpointed_ensemble(const lattice::LatticeParams& params,
+                                                                   int threads, const EnsembleCheckpoints& c,
+                                                                   std::ostream& err, int& code) {
+  Progress progress(c.who + ": lattice");
+  lattice::EnsembleControl control;
+  if (c.resume && (!c.resume_optional || std::filesystem::exists(checkpoint_dir(c.dir) / "members.bin"))) {
+    try {
+      control.finished = read_member_checkpoint(c.dir, params.members, params.columns);
+    } catch (const lattice::CheckpointError& e) {
+      fmt::print(err, "{}: cannot resume: {}\n", c.who, e.what());
+      code = kExitBadInput;
+      return std::nullopt;
+    }
+  }
+  const StopSignal stop;
+  control.stop = &stop.flag();
+  int since_checkpoint = 0;
+  control.member_done = [&](int) {  // under the ensemble's lock
+    if (c.checkpoint_every > 0 && ++since_checkpoint >= c.checkpoint_every) {
+      since_checkpoint = 0;
+      write_member_checkpoint(c.dir, control.finished, params.columns);
+    }
+  };
+  if (c.checkpoint_every > 0 && !c.args.empty()) write_resume_file(c.resume_dir, c.args);
+  try {
+    lattice::run_members(params, threads, control, std::ref(progress));
+  } catch (const lattice::Interrupted& stopped) {
+    if (!c.args.empty()) write_resume_file(c.resume_dir, c.args);
+    write_member_checkpoint(c.dir, control.finished, params.columns);
+    fmt::print(err, "{}: {}; checkpoint in {}; continue with `silofill resume {}`\n", c.who, stopped.what(),
+               checkpoint_dir(c.dir).string(), c.resume_dir.string());
+    code = kExitInterrupted;
+    return std::nullopt;
+  }
+  std::vector<lattice::MemberProfiles> members;
+  for (auto& m : control.finished) members.push_back(std::move(*m));
+  code = kExitOk;
+  return lattice::combine_members(params, std::move(members));
+}
+
+}  // namespace silofill::app

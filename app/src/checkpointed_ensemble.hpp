@@ -1,0 +1,33 @@
+// The lattice ensemble of a command with checkpoints and clean stops (issue 8), shared by `silofill
+// lattice`, `run` and `reproduce`: members already in DIR/checkpoint/ are not run again, a checkpoint is
+// written after every `checkpoint_every` finished members, and SIGINT/SIGTERM let the running members
+// finish, write the checkpoint and resume.json, and end the command with kExitInterrupted.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "silofill/lattice/ensemble.hpp"
+
+namespace silofill::app {
+
+struct EnsembleCheckpoints {
+  std::string who;                   // "silofill lattice", for the messages
+  std::filesystem::path dir;         // the run's output directory (its checkpoint/ holds members.bin)
+  std::filesystem::path resume_dir;  // where resume.json goes (the command's own DIR)
+  std::vector<std::string> args;     // the command's arguments for resume.json (empty: none written)
+  int checkpoint_every = 0;
+  bool resume = false;           // read DIR/checkpoint/members.bin first
+  bool resume_optional = false;  // with resume: no checkpoint is not an error (the run starts afresh)
+};
+
+// The ensemble's profiles; or the exit code (kExitInterrupted, or kExitBadInput for an unusable
+// checkpoint, with its message on err) in `code` and an empty result.
+std::optional<lattice::EnsembleProfiles> run_checkpointed_ensemble(const lattice::LatticeParams& params,
+                                                                   int threads, const EnsembleCheckpoints& c,
+                                                                   std::ostream& err, int& code);
+
+}  // namespace silofill::app
