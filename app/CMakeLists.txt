@@ -25,10 +25,12 @@ add_library(silofill_app
   src/checkpointed_ensemble.cpp
   src/command_check.cpp
   src/command_theory.cpp
+  src/command_plan.cpp
   src/command_reproduce.cpp
   src/command_run.cpp
   src/command_rt.cpp
   src/command_version.cpp
+  src/target_ensemble.cpp
   src/command_continuum.cpp
   src/command_lattice.cpp
   src/lattice_setup.cpp

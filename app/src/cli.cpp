@@ -94,6 +94,14 @@ int run_cli(int argc, const char* const* argv) {
       ->add_option("--checkpoint-every", run.checkpoint_every,
                    "Write DIR/checkpoint/ after every N finished members (SIGINT/SIGTERM always write one)")
       ->check(CLI::NonNegativeNumber);
+  run_cmd
+      ->add_option("--target", run.targets,
+                   "Run members until a standard error is reached, e.g. --target r_err=0.01 (also "
+                   "theta_rep_deg_err, gamma_err, v0_err, a_err, lambda_paper_err, ...; repeatable)")
+      ->type_name("NAME_err=VALUE");
+  run_cmd
+      ->add_option("--max-members", run.max_members, "With --target: the most members to run (default 1000)")
+      ->check(CLI::Range(2, 1000000));
   run_cmd->add_flag("--resume", run.resume, "Continue from DIR/checkpoint/ (used by `silofill resume`)")
       ->group("");  // hidden
 
@@ -139,6 +147,25 @@ int run_cli(int argc, const char* const* argv) {
 
   LatticeOptions lattice;
   lattice.command_line = command_line;
+  PlanOptions plan;
+  plan.run.command_line = command_line;
+  auto* plan_cmd = app.add_subcommand(
+      "plan", "Predict the members and wall time `silofill run --target` needs, from a short pilot");
+  plan_cmd->add_option("scene", plan.run.scene.file, "Scene file (default: the run default, mixture-small)")
+      ->check(CLI::ExistingFile);
+  plan_cmd->add_option("--set", plan.run.scene.overrides, "Override a scene key (repeatable)");
+  plan_cmd->add_option("--out", plan.run.out_dir, "The run's output directory (plan.json goes there)");
+  plan_cmd->add_option("--target", plan.run.targets, "e.g. --target r_err=0.01 (repeatable)")
+      ->type_name("NAME_err=VALUE")
+      ->required();
+  plan_cmd->add_option("--pilot", plan.pilot,
+                       "Members of the pilot (default 8, a targeted run's first round)");
+  plan_cmd->add_option("--threads", plan.run.threads, "Worker threads (the prediction is for this many)");
+  plan_cmd->add_option("--bootstrap", plan.run.bootstrap, "Bootstrap resamples, as for run (default 200)");
+  plan_cmd->add_option("--max-members", plan.run.max_members, "As for run (default 1000)")
+      ->check(CLI::Range(2, 1000000));
+  plan_cmd->add_option("--seed", plan.run.seed, "Random seed (overrides lattice.seed)");
+
   auto* lattice_cmd = app.add_subcommand(
       "lattice", "Fill a silo with the granular lattice gas; ensemble profiles, summary and snapshot");
   add_scene_arguments(lattice_cmd, lattice.scene);
@@ -231,6 +258,7 @@ int run_cli(int argc, const char* const* argv) {
   if (theory_cmd->parsed()) return theory_command(theory, std::cout, std::cerr);
   if (run_cmd->parsed()) return run_pipeline_command(run, std::cout, std::cerr);
   if (reproduce_cmd->parsed()) return reproduce_command(reproduce, std::cout, std::cerr);
+  if (plan_cmd->parsed()) return plan_command(plan, std::cout, std::cerr);
   if (rt_cmd->parsed()) {
     rt.form = *continuum::rt_form_from_string(form_name);
     return rt_command(rt, std::cout, std::cerr);

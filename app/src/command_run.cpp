@@ -28,6 +28,7 @@
 #include "silofill/lattice/ensemble.hpp"
 #include "silofill/lattice/geometry.hpp"
 #include "silofill/lattice/snapshot.hpp"
+#include "target_ensemble.hpp"
 
 namespace silofill::app {
 namespace {
@@ -127,6 +128,13 @@ std::vector<Headline> headlines(const compare::Study& st) {
     h[i].bootstrap_undefined = st.bootstrap.estimates[i].undefined;
   }
   return h;
+}
+
+// The headline numbers a --target may name (NAME_err=VALUE).
+const std::vector<std::string>& target_quantities() {
+  static const std::vector<std::string> q{
+      "theta_rep_deg", "gamma", "v0", "a", "lambda_paper", "lambda_minus", "lambda_conservative", "r"};
+  return q;
 }
 
 ordered_json measurement_json(double value, double error) {
@@ -554,8 +562,7 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
 
 }  // namespace
 
-int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostream& err) {
-  const auto start = std::chrono::steady_clock::now();
+std::optional<Scene> run_scene(const RunOptions& options, std::ostream& err) {
   LoadResult loaded =
       options.scene_text
           ? load_scene_text(options.scene_text->first, options.scene_text->second, options.scene.overrides)
@@ -564,38 +571,112 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
           : load_scene_text(run_default_scene_text(), "<built-in run default: mixture-small>",
                             options.scene.overrides);
   for (const Diagnostic& d : loaded.problems) fmt::print(err, "{}\n", d.format());
-  if (!loaded.scene) return kExitBadInput;
+  if (!loaded.scene) return std::nullopt;
   Scene scene = *loaded.scene;
   if (options.members) scene.lattice.members = *options.members;
   if (options.seed) scene.lattice.seed = *options.seed;
   if (options.bootstrap < 0 || options.bootstrap == 1) {
     fmt::print(err, "silofill run: --bootstrap {}: expected 0 (none) or at least 2 resamples\n",
                options.bootstrap);
-    return kExitBadInput;
+    return std::nullopt;
   }
+  return scene;
+}
+
+fs::path run_dir(const RunOptions& options, const Scene& scene) {
+  return options.out_dir.value_or(options.scene.file ? fs::path("out") / scene.name
+                                                     : fs::path("silofill-out"));
+}
+
+std::optional<std::vector<Target>> run_targets(const std::vector<std::string>& texts, std::ostream& err) {
+  std::vector<Target> targets;
+  for (const std::string& t : texts) {
+    std::string problem;
+    const std::optional<Target> target = parse_target(t, target_quantities(), problem);
+    if (!target) {
+      fmt::print(err, "silofill: {}\n", problem);
+      return std::nullopt;
+    }
+    targets.push_back(*target);
+  }
+  return targets;
+}
+
+std::vector<double> target_errors(const lattice::EnsembleProfiles& ensemble, const Scene& scene,
+                                  int bootstrap, const std::vector<Target>& targets) {
+  compare::StudyOptions so;
+  so.slope_window = scene.lattice.slope_window;
+  so.bootstrap_resamples = bootstrap;
+  so.bootstrap_seed = scene.lattice.seed;
+  so.run_continuum = false;
+  const std::vector<Headline> h = headlines(compare::analyse(ensemble, scene.theory, scene.pde, so));
+  std::vector<double> se;
+  for (const Target& t : targets)
+    for (const Headline& x : h)
+      if (x.name == t.quantity) se.push_back(x.best().error);
+  return se;
+}
+
+int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<Scene> loaded_scene = run_scene(options, err);
+  if (!loaded_scene) return kExitBadInput;
+  Scene scene = *loaded_scene;
   const std::optional<lattice::LatticeParams> params = lattice_params_of(scene, err);
   if (!params) return kExitBadInput;
-  const fs::path dir =
-      options.out_dir.value_or(options.scene.file ? fs::path("out") / scene.name : fs::path("silofill-out"));
+  const fs::path dir = run_dir(options, scene);
   const std::string command_line = result_relevant_command_line(options.command_line);
 
   const int threads =
       options.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  int code = kExitOk;
-  const std::optional<lattice::EnsembleProfiles> ensemble =
-      run_checkpointed_ensemble(*params, threads,
-                                {"silofill run", dir, options.resume_file_dir.value_or(dir), options.args,
-                                 options.checkpoint_every, options.resume, options.resume_optional},
-                                err, code);
-  if (!ensemble) return code;
-  const lattice::EnsembleProfiles& e = *ensemble;
-  const double lattice_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
   compare::StudyOptions so;
   so.slope_window = scene.lattice.slope_window;
   so.bootstrap_resamples = options.bootstrap;
   so.bootstrap_seed = scene.lattice.seed;
+
+  const std::optional<std::vector<Target>> parsed_targets = run_targets(options.targets, err);
+  if (!parsed_targets) return kExitBadInput;
+  const std::vector<Target>& targets = *parsed_targets;
+  if (!targets.empty() && (options.checkpoint_every > 0 || options.resume)) {
+    fmt::print(err,
+               "silofill run: --target cannot be combined with --checkpoint-every (a targeted run has no "
+               "fixed member count to checkpoint)\n");
+    return kExitBadInput;
+  }
+  int code = kExitOk;
+  std::optional<lattice::EnsembleProfiles> ensemble;
+  TargetOutcome targeted;
+  if (targets.empty()) {
+    ensemble =
+        run_checkpointed_ensemble(*params, threads,
+                                  {"silofill run", dir, options.resume_file_dir.value_or(dir), options.args,
+                                   options.checkpoint_every, options.resume, options.resume_optional},
+                                  err, code);
+    if (!ensemble) return code;
+  } else {
+    // Each round's errors are those the run reports: the same analysis and bootstrap, without the
+    // continuum overlay, so the final errors are the last round's.
+    auto errors = [&](const lattice::EnsembleProfiles& ens) {
+      return target_errors(ens, scene, options.bootstrap, targets);
+    };
+    const StopSignal stop;
+    try {
+      targeted = run_to_target(*params, threads, targets, options.members.value_or(8), options.max_members,
+                               errors, &stop.flag(), err);
+    } catch (const lattice::Interrupted& stopped) {
+      fmt::print(err, "silofill run: {}; a targeted run writes no checkpoint\n", stopped.what());
+      return kExitInterrupted;
+    } catch (const std::exception& ex) {
+      fmt::print(err, "silofill run: the comparison failed: {}\n", ex.what());
+      return kExitBadInput;
+    }
+    ensemble = std::move(targeted.ensemble);
+    scene.lattice.members = targeted.rounds.back().members;  // recorded with the resolved parameters
+  }
+  const lattice::EnsembleProfiles& e = *ensemble;
+  const double lattice_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
   compare::Study st;
   try {
     st = compare::analyse(e, scene.theory, scene.pde, so);
@@ -642,6 +723,19 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   s["scene"] = {{"name", scene.name}, {"source", scene.source}};
   s["seed"] = scene.lattice.seed;
   s["members"] = st.members;
+  if (!targets.empty()) {
+    ordered_json t = {{"reached", targeted.reached},
+                      {"targets", ordered_json::object()},
+                      {"rounds", ordered_json::array()}};
+    for (const Target& x : targets) t["targets"][x.quantity + "_err"] = x.value;
+    for (const TargetRound& round : targeted.rounds) {
+      ordered_json row = {{"members", round.members}};
+      for (std::size_t k = 0; k < targets.size(); ++k)
+        row[targets[k].quantity + "_err"] = finite_or_null(round.errors[k]);
+      t["rounds"].push_back(row);
+    }
+    s["target"] = t;
+  }
   const auto head = [&](const char* name) -> const Headline& {
     for (const Headline& h : heads)
       if (h.name == name) return h;
@@ -749,10 +843,18 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   compare::write_file_atomically(dir / "report.md", report);
   compare::write_file_atomically(dir / "summary.json", s.dump(2) + "\n");
   // Timings, the one thing that differs between identical runs, are kept out of summary.json.
-  const ordered_json timing = {{"lattice_seconds", lattice_seconds},
-                               {"continuum_seconds", st.overlay.seconds},
-                               {"wall_seconds", total}};
+  ordered_json timing = {{"lattice_seconds", lattice_seconds},
+                         {"continuum_seconds", st.overlay.seconds},
+                         {"wall_seconds", total}};
+  if (!targeted.rounds.empty()) {
+    timing["target_rounds"] = ordered_json::array();
+    for (const TargetRound& round : targeted.rounds)
+      timing["target_rounds"].push_back({{"members", round.members}, {"seconds", round.seconds}});
+  }
   compare::write_file_atomically(dir / "timing.json", timing.dump(2) + "\n");
+  if (!targets.empty())
+    if (const std::optional<std::string> check = plan_check(dir))
+      fmt::print(out, "silofill run: {}\n", *check);
 
   if (options.outcome) {
     RunOutcome& o = *options.outcome;

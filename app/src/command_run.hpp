@@ -13,6 +13,8 @@
 #include "silofill/app/commands.hpp"
 #include "silofill/app/scene.hpp"
 #include "silofill/compare/nonlinear_fit.hpp"
+#include "silofill/lattice/ensemble.hpp"
+#include "target_ensemble.hpp"
 
 namespace silofill::app {
 
@@ -46,9 +48,36 @@ struct RunOptions {
   bool resume_optional = false;   // reproduce: a scene without a checkpoint simply runs
   std::vector<std::string> args;  // the command's arguments for resume.json (empty: none written)
   std::optional<std::filesystem::path> resume_file_dir;  // where resume.json goes (default: DIR)
+  // Accuracy targets (issue 7): "r_err=0.01", ...; the ensemble grows from --members (default 8) until
+  // every standard error is at most its target, or max_members (target_ensemble.hpp).
+  std::vector<std::string> targets;
+  int max_members = 1000;
 };
 
 int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+// Shared with `silofill plan`: the scene of a run (file, compiled-in text or the built-in default, with
+// --members and --seed; messages on err), its output directory, its --target list (a message on err for a
+// bad one), and the standard errors the run would report for the targets on an ensemble (the comparison
+// with `bootstrap` resamples, no continuum).
+std::optional<Scene> run_scene(const RunOptions& options, std::ostream& err);
+std::filesystem::path run_dir(const RunOptions& options, const Scene& scene);
+std::optional<std::vector<Target>> run_targets(const std::vector<std::string>& texts, std::ostream& err);
+std::vector<double> target_errors(const lattice::EnsembleProfiles& ensemble, const Scene& scene,
+                                  int bootstrap, const std::vector<Target>& targets);
+
+// `silofill plan [SCENE] --target NAME_err=VALUE [--pilot N] [--out DIR]` (command_plan.cpp): runs a pilot
+// of N members (default 8, as a targeted run's first round), predicts from the 1/sqrt(n) law the members
+// and the wall time `silofill run --target` will need (its rounds simulated), writes DIR/plan.json, and
+// says how far the last plan in DIR was off if a targeted run has finished there since.
+struct PlanOptions {
+  RunOptions run;  // scene, --out, --threads, --bootstrap, --target (run.targets), --max-members
+  int pilot = 8;
+};
+int plan_command(const PlanOptions& options, std::ostream& out, std::ostream& err);
+// "the plan predicted N members in T s; the targeted run took ..." when DIR holds a plan.json and a
+// targeted run's summary.json written after it; empty otherwise.
+std::optional<std::string> plan_check(const std::filesystem::path& dir);
 
 // `silofill reproduce` (command_reproduce.cpp): the paper's scenes (mono, mixture-A, mixture-B; compiled
 // in) at paper scale, each through run_pipeline_command into DIR/<scene>/; then DIR/report.md (the headline

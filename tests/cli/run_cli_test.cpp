@@ -2,6 +2,7 @@
 // figures (each PNG with its .csv and .gp), the built-in default, and what it refuses.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -94,6 +95,73 @@ TEST(RunCli, ReproduceRunsEveryPaperSceneAndWritesTheIndex) {
   const nlohmann::json s = nlohmann::json::parse(read_file(dir / "mono" / "summary.json"));
   EXPECT_TRUE(s["lambda"].contains("paper"));
   EXPECT_EQ(s["parameters"]["lattice.particles"], "4000");
+  fs::remove_all(dir);
+}
+
+// --target: rounds of 8, then as predicted from 1/sqrt(n), until r_err <= 0.012; the reported error is the
+// last round's, the members grew, the rounds are recorded, and the run is the same on 1 and 2 threads.
+TEST(RunCli, TargetGrowsTheEnsembleUntilTheErrorIsReached) {
+  const fs::path dir = scratch_dir("run-target");
+  const std::string args = "run --target r_err=0.012 --bootstrap 50 --no-plot --out " + dir.string();
+  const auto one = run_silofill(args + " --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::string first = read_file(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(first);
+  EXPECT_TRUE(s["target"]["reached"].get<bool>());
+  EXPECT_LE(s["r_err"].get<double>(), 0.012);
+  const auto& rounds = s["target"]["rounds"];
+  ASSERT_GE(rounds.size(), 2u);
+  EXPECT_EQ(rounds[0]["members"], 8);
+  for (std::size_t k = 1; k < rounds.size(); ++k)
+    EXPECT_GT(rounds[k]["members"].get<int>(), rounds[k - 1]["members"].get<int>());
+  EXPECT_GT(rounds[rounds.size() - 2]["r_err"].get<double>(), 0.012);  // it stopped at the first success
+  EXPECT_EQ(s["members"], rounds.back()["members"]);
+  EXPECT_EQ(s["r_err"], rounds.back()["r_err"]);
+  EXPECT_EQ(s["parameters"]["lattice.members"], std::to_string(s["members"].get<int>()));
+  EXPECT_NE(one.err.find("target reached"), std::string::npos) << one.err;
+  ASSERT_EQ(run_silofill(args + " --threads 2").exit_code, 0);
+  EXPECT_EQ(first, read_file(dir / "summary.json"));
+  fs::remove_all(dir);
+}
+
+// plan: a pilot of 8 predicts the targeted run's rounds (from 8, by the 1/sqrt(n) law) and its time into
+// DIR/plan.json; the targeted run into the same DIR then says how far the plan was off, and so does the
+// next plan. Without --target plan is a usage error.
+TEST(RunCli, PlanPredictsTheTargetedRunAndReportsHowFarItWasOff) {
+  const fs::path dir = scratch_dir("plan");
+  const std::string target = " --target r_err=0.012 --bootstrap 50 --threads 2 --out " + dir.string();
+  const auto plan = run_silofill("plan" + target);
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const nlohmann::json p = nlohmann::json::parse(read_file(dir / "plan.json"));
+  EXPECT_EQ(p["pilot"]["members"], 8);
+  const auto& rounds = p["predicted"]["rounds"];
+  ASSERT_GE(rounds.size(), 1u);
+  EXPECT_EQ(rounds[0], 8);
+  EXPECT_EQ(p["predicted"]["members"], rounds.back());
+  EXPECT_GT(p["predicted"]["wall_seconds"].get<double>(), 0.0);
+  // the pilot's error falls as 1/sqrt(n): the predicted count reaches the target
+  const double se = p["pilot"]["errors"]["r_err"].get<double>();
+  EXPECT_LE(se * std::sqrt(8.0 / p["predicted"]["members"].get<double>()), 0.012);
+  const auto run = run_silofill("run --no-plot" + target);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("the plan predicted"), std::string::npos) << run.out;
+  const auto again = run_silofill("plan" + target);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("last time the plan predicted"), std::string::npos) << again.out;
+  EXPECT_EQ(run_silofill("plan --out " + dir.string()).exit_code, 2);
+  fs::remove_all(dir);
+}
+
+TEST(RunCli, BadTargetIsAClearError) {
+  const fs::path dir = scratch_dir("run-bad-target");
+  for (const char* t : {"r=0.01", "q_err=0.01", "r_err=-1", "r_err=abc"}) {
+    const auto r = run_silofill(std::string("run --target ") + t + " --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << t;
+    EXPECT_NE(r.err.find("--target"), std::string::npos) << r.err;
+  }
+  const auto r = run_silofill("run --target r_err=0.01 --checkpoint-every 1 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
   fs::remove_all(dir);
 }
 
