@@ -21,6 +21,7 @@ target_sources(silofill_compare PRIVATE
   src/mixture_exponent.cpp
   src/bootstrap.cpp
   src/model_selection.cpp
+  src/continuum_cost.cpp
   src/study.cpp
   src/figure_files.cpp
 )

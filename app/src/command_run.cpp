@@ -396,6 +396,37 @@ std::vector<fs::path> write_figures(const fs::path& dir, const Scene& scene,
           {"continuum (Newton)", ov.profiles.x, ov.profiles.phi_dn, {}, "lines lw 2 dt 4 lc rgb '#2ca02c'"});
     add(compare::write_figure(dir, "fig4b", f));
   }
+  // continuum-cost: the overlay's work-precision (error against wall time), the scene's N marked. Its
+  // times make it (with timing.json) the one figure that differs between identical runs.
+  if (!ov.cost.points.empty()) {
+    FigureSpec f;
+    f.comments = provenance;
+    f.title = fmt::format("{}: what the continuum's accuracy costs (grid-sequenced Newton)", scene.name);
+    f.main = {fmt::format("error where the lattice is compared, against N = {} cells; labels: N",
+                          ov.cost.reference_N),
+              "wall time of one steady solve (s)",
+              "max(|R/R_ref - 1|, |theta - theta_ref|/max|theta_ref|)",
+              {},
+              "top right"};
+    f.main.log_x = f.main.log_y = true;
+    PlotSeries all{"Newton, N = N0/8 ... 2 N0", {}, {}, {}, "linespoints pt 7 ps 1 lc rgb '#1f77b4'"};
+    PlotSeries chosen{"", {}, {}, {}, "points pt 6 ps 3 lw 2 lc rgb '#d62728'"};
+    std::string labels;
+    for (const compare::CostPoint& c : ov.cost.points) {
+      all.x.push_back(c.seconds);
+      all.y.push_back(c.error);
+      labels += fmt::format("set label 'N = {}' at {},{} offset 1,0.5\n", c.N, c.seconds, c.error);
+      if (c.is_default) {
+        chosen.label = fmt::format("the scene's continuum.N = {} (the overlay)", c.N);
+        chosen.x.push_back(c.seconds);
+        chosen.y.push_back(c.error);
+      }
+    }
+    f.main.series.push_back(all);
+    if (!chosen.x.empty()) f.main.series.push_back(chosen);
+    f.main.extra = labels;
+    add(compare::write_figure(dir, "continuum-cost", f));
+  }
   // fig5: local r(x).
   {
     FigureSpec f;
@@ -544,6 +575,17 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
   md += "\n## Continuum overlay\n\n" + st.overlay.note +
         fmt::format(" ({}; its wall time in timing.json).\n",
                     st.overlay.ok ? (st.overlay.steady ? "steady" : "not steady") : "failed");
+  if (!st.overlay.cost.points.empty()) {
+    md += fmt::format(
+        "\nWhat its accuracy costs (continuum-cost.png; the times are in the figure and timing.json): the "
+        "profile error where the lattice is compared, against N = {} cells.\n\n| N | error | "
+        "|\n|---|---|---|\n",
+        st.overlay.cost.reference_N);
+    for (const compare::CostPoint& c : st.overlay.cost.points)
+      md +=
+          fmt::format("| {} | {:.2g} | {} |\n", c.N, c.error, c.is_default ? "the scene's continuum.N" : "");
+    for (const std::string& n : st.overlay.cost.notes) md += "- not measured: " + n + "\n";
+  }
   std::vector<std::string> notes = o.notes;
   notes.insert(notes.end(), st.mix.notes.begin(), st.mix.notes.end());
   if (!notes.empty()) {
@@ -633,6 +675,7 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   so.slope_window = scene.lattice.slope_window;
   so.bootstrap_resamples = options.bootstrap;
   so.bootstrap_seed = scene.lattice.seed;
+  so.continuum_cost = options.plot;  // the figure is the point of it
 
   const std::optional<std::vector<Target>> parsed_targets = run_targets(options.targets, err);
   if (!parsed_targets) return kExitBadInput;
@@ -846,6 +889,11 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   ordered_json timing = {{"lattice_seconds", lattice_seconds},
                          {"continuum_seconds", st.overlay.seconds},
                          {"wall_seconds", total}};
+  if (!st.overlay.cost.points.empty()) {
+    timing["continuum_cost"] = ordered_json::array();
+    for (const compare::CostPoint& c : st.overlay.cost.points)
+      timing["continuum_cost"].push_back({{"N", c.N}, {"seconds", c.seconds}, {"error", c.error}});
+  }
   if (!targeted.rounds.empty()) {
     timing["target_rounds"] = ordered_json::array();
     for (const TargetRound& round : targeted.rounds)

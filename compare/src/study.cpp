@@ -484,7 +484,18 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
         },
         bo);
   }
-  if (options.run_continuum) st.overlay = overlay(st, theory, pde);
+  if (options.run_continuum) {
+    st.overlay = overlay(st, theory, pde);
+    if (options.continuum_cost && st.overlay.ok) {
+      try {
+        continuum::pde::PdeParams p = pde;
+        p.advection = continuum::pde::Advection::conservative;
+        st.overlay.cost = continuum_cost(st.overlay.theory, p);
+      } catch (const std::exception& ex) {
+        st.overlay.cost.notes.push_back(std::string("the reference grid failed: ") + ex.what());
+      }
+    }
+  }
   return st;
 }
 

@@ -164,7 +164,8 @@ TEST(ResumeCli, MatrixClosureInterruptedAndResumedEqualsUninterrupted) {
 }
 
 // `silofill run` (lattice + comparison + figures) stopped during its ensemble and resumed: every output
-// byte-identical to the uninterrupted run's (timing.json, the wall times, aside).
+// byte-identical to the uninterrupted run's (the wall times aside: timing.json and the continuum-cost
+// figure).
 TEST(ResumeCli, RunPipelineInterruptedAndResumedEqualsUninterrupted) {
   const fs::path base = scratch_dir("resume-run");
   const fs::path dir = base / "run", reference = base / "reference";
@@ -185,7 +186,7 @@ TEST(ResumeCli, RunPipelineInterruptedAndResumedEqualsUninterrupted) {
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(reference)) {
     const std::string name = entry.path().filename().string();
-    if (name == "timing.json") continue;
+    if (name == "timing.json" || name.rfind("continuum-cost.", 0) == 0) continue;  // wall times
     EXPECT_EQ(read_file(dir / name), read_file(entry.path())) << name << " differs after resume";
     ++compared;
   }

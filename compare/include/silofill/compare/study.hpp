@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "silofill/compare/bootstrap.hpp"
+#include "silofill/compare/continuum_cost.hpp"
 #include "silofill/compare/linearity_fit.hpp"
 #include "silofill/compare/mixture_exponent.hpp"
 #include "silofill/compare/model_selection.hpp"
@@ -38,6 +39,7 @@ struct StudyOptions {
   int bootstrap_resamples = 200;  // 0: no bootstrap
   std::uint64_t bootstrap_seed = 1;
   bool run_continuum = true;
+  bool continuum_cost = false;  // with the overlay: its work-precision study (continuum_cost.hpp)
 };
 
 struct OneSpeciesStudy {
@@ -86,6 +88,7 @@ struct ContinuumOverlay {
   continuum::pde::PdeProfiles profiles;
   bool steady = false;
   double seconds = 0;
+  ContinuumCost cost;  // when asked for and the overlay solved; empty points otherwise
 };
 
 struct Study {
