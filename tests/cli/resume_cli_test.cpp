@@ -115,13 +115,14 @@ TEST(ResumeCli, KillNineNeverLeavesATruncatedFile) {
   fs::remove_all(dir.parent_path());
 }
 
-// The continuum transient in segments of 5 samples: stopped after a checkpoint, resumed, and compared
-// with the uninterrupted run of the same segments (N = 400: about 1 s, long enough to be stopped).
-TEST(ResumeCli, ContinuumInterruptedAndResumedEqualsUninterrupted) {
-  const fs::path base = scratch_dir("resume-continuum");
+// A continuum scene in segments of 5 samples: run uninterrupted, then stopped after a checkpoint (no
+// `absent` output yet), resumed, and `files` compared with the uninterrupted run's.
+void expect_continuum_resume(const char* scene, const char* tag, const char* absent,
+                             const std::vector<const char*>& files) {
+  const fs::path base = scratch_dir(tag);
   const fs::path dir = base / "run", reference = base / "reference";
   const std::vector<std::string> args{"continuum",
-                                      std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/continuum-mono.toml",
+                                      std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/" + scene,
                                       "--checkpoint-every",
                                       "5",
                                       "--out",
@@ -131,36 +132,25 @@ TEST(ResumeCli, ContinuumInterruptedAndResumedEqualsUninterrupted) {
   const int code = start_and_stop(args, dir / "checkpoint" / "continuum.json");
   if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
   EXPECT_EQ(code, 130);
-  EXPECT_FALSE(fs::exists(dir / "profiles.csv"));
+  EXPECT_FALSE(fs::exists(dir / absent));
   const auto resumed = run_silofill("resume " + dir.string());
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  for (const char* f : {"profiles.csv", "approach.csv", "summary.json", "profiles.png"})
+  for (const char* f : files)
     EXPECT_EQ(read_file(dir / f), read_file(reference / f)) << f << " differs after resume";
   fs::remove_all(base);
 }
 
-// The matrix closure in segments of 5 samples: its checkpoint carries the stratigraphy, so the resumed
-// run writes the same profiles and the same stratigraphy.csv as the uninterrupted one.
+// The continuum transient (N = 400: about 1 s, long enough to be stopped).
+TEST(ResumeCli, ContinuumInterruptedAndResumedEqualsUninterrupted) {
+  expect_continuum_resume("continuum-mono.toml", "resume-continuum", "profiles.csv",
+                          {"profiles.csv", "approach.csv", "summary.json", "profiles.png"});
+}
+
+// The matrix closure: its checkpoint carries the stratigraphy, so the resumed run writes the same profiles
+// and the same stratigraphy.csv as the uninterrupted one.
 TEST(ResumeCli, MatrixClosureInterruptedAndResumedEqualsUninterrupted) {
-  const fs::path base = scratch_dir("resume-matrix");
-  const fs::path dir = base / "run", reference = base / "reference";
-  const std::vector<std::string> args{"continuum",
-                                      std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/continuum-matrix.toml",
-                                      "--checkpoint-every",
-                                      "5",
-                                      "--out",
-                                      dir.string()};
-  ASSERT_EQ(wait_for(start(args)), 0);
-  fs::rename(dir, reference);
-  const int code = start_and_stop(args, dir / "checkpoint" / "continuum.json");
-  if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
-  EXPECT_EQ(code, 130);
-  EXPECT_FALSE(fs::exists(dir / "stratigraphy.csv"));
-  const auto resumed = run_silofill("resume " + dir.string());
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  for (const char* f : {"profiles.csv", "approach.csv", "summary.json", "stratigraphy.csv"})
-    EXPECT_EQ(read_file(dir / f), read_file(reference / f)) << f << " differs after resume";
-  fs::remove_all(base);
+  expect_continuum_resume("continuum-matrix.toml", "resume-matrix", "stratigraphy.csv",
+                          {"profiles.csv", "approach.csv", "summary.json", "stratigraphy.csv"});
 }
 
 // `silofill run` (lattice + comparison + figures) stopped during its ensemble and resumed: every output

@@ -62,31 +62,49 @@ TEST(PdeMatrix, PresetIsClosureAWithoutErosion) {
 // Spontaneous erosion of a pile built as dn below and a layer of up on top: the rolling layer first fills
 // with up grains, then, when the up layer is gone, with dn. Without the history the same pile (whose
 // surface is up) erodes up grains only. Both keep the per-species balance.
-RunResult erode(bool with_history, double* dn_rolling, double* up_rolling) {
-  TheoryParams t = mixture_silo(0.0);  // no collisions: erosion only
-  t.mixture->Q_up = t.mixture->Q_dn = 1e-6;
-  t.Q = 2e-6;
+// The erosion scene: a steep pile (slope 1.2, its surface up) with no feed to speak of and no collisions;
+// with the history, 1 of up lies on dn in every cell.
+struct ErosionScene {
+  TheoryParams t;
   PdeParams d;
-  d.N = 40;
-  d.closure = Closure::matrix;
-  d.matrix.active_layer = 0.5;
-  d.theta_max = 1.1;
-  d.erosion_rate = 0.05;
-  d.t_max = 400.0;
-  const Problem p = make_problem(t, d);
-  std::vector<double> y0 = empty_silo(p);
-  Stratigraphy strata(p);
-  for (int i = 0; i < p.N; ++i) {
-    const double h = 1.2 * p.xc[static_cast<std::size_t>(i)];
-    y0[static_cast<std::size_t>(p.h_index(i))] = h;
-    y0[static_cast<std::size_t>(p.phi_index(i))] = 1.0;                  // the surface is up
-    if (with_history) strata.set_layers(i, {{h - 1.0, 0.0}, {h, 1.0}});  // 1 of up on dn
+  Problem p;
+  std::vector<double> y0;
+  Stratigraphy strata;
+};
+
+ErosionScene erosion_scene(bool with_history) {
+  ErosionScene e;
+  e.t = mixture_silo(0.0);  // no collisions: erosion only
+  e.t.mixture->Q_up = e.t.mixture->Q_dn = 1e-6;
+  e.t.Q = 2e-6;
+  e.d.N = 40;
+  e.d.closure = Closure::matrix;
+  e.d.matrix.active_layer = 0.5;
+  e.d.theta_max = 1.1;
+  e.d.erosion_rate = 0.05;
+  e.d.t_max = 400.0;
+  e.p = make_problem(e.t, e.d);
+  e.y0 = empty_silo(e.p);
+  e.strata = Stratigraphy(e.p);
+  for (int i = 0; i < e.p.N; ++i) {
+    const double h = 1.2 * e.p.xc[static_cast<std::size_t>(i)];
+    e.y0[static_cast<std::size_t>(e.p.h_index(i))] = h;
+    e.y0[static_cast<std::size_t>(e.p.phi_index(i))] = 1.0;                // the surface is up
+    if (with_history) e.strata.set_layers(i, {{h - 1.0, 0.0}, {h, 1.0}});  // 1 of up on dn
   }
+  return e;
+}
+
+RunResult erode(bool with_history, double* dn_rolling, double* up_rolling) {
+  const ErosionScene e = erosion_scene(with_history);
+  const TheoryParams& t = e.t;
+  const PdeParams& d = e.d;
+  const Problem& p = e.p;
   RunOptions o;
   o.stop_when_steady = false;
   o.t_end = 400.0;  // e S(0.1) t = 0.05 * 0.1 * 400 = 2 of erosion: through the up layer into the dn
-  if (with_history) o.stratigraphy = &strata;
-  const RunResult r = run(t, d, o, &y0);
+  if (with_history) o.stratigraphy = &e.strata;
+  const RunResult r = run(t, d, o, &e.y0);
   *dn_rolling = *up_rolling = 0;
   for (int i = 0; i < p.N; ++i) {
     *up_rolling += r.y[static_cast<std::size_t>(p.R_index(i, 0))] * p.dx[static_cast<std::size_t>(i)];
@@ -146,26 +164,13 @@ TEST(PdeMatrix, StratigraphyRecordsDepositsAndErosion) {
 // stratigraphy's layers and the species balance — because the checkpoint carries the layers, the buried
 // composition and the up mass at t = 0. Without the history a resume is refused.
 TEST(PdeMatrix, ResumedRunEqualsUninterruptedWithItsStratigraphy) {
-  TheoryParams t = mixture_silo(0.0);
-  t.mixture->Q_up = t.mixture->Q_dn = 1e-6;
-  t.Q = 2e-6;
-  PdeParams d;
-  d.N = 40;
-  d.closure = Closure::matrix;
-  d.matrix.active_layer = 0.5;
-  d.theta_max = 1.1;
-  d.erosion_rate = 0.05;
-  d.t_max = 400.0;
-  d.sample_interval = 20.0;  // 20 samples: 6 segments
-  const Problem p = make_problem(t, d);
-  std::vector<double> y0 = empty_silo(p);
-  Stratigraphy strata(p);
-  for (int i = 0; i < p.N; ++i) {
-    const double h = 1.2 * p.xc[static_cast<std::size_t>(i)];
-    y0[static_cast<std::size_t>(p.h_index(i))] = h;
-    y0[static_cast<std::size_t>(p.phi_index(i))] = 1.0;
-    strata.set_layers(i, {{h - 1.0, 0.0}, {h, 1.0}});
-  }
+  ErosionScene e = erosion_scene(true);
+  e.d.sample_interval = 20.0;  // 20 samples: 6 segments
+  const TheoryParams& t = e.t;
+  const PdeParams& d = e.d;
+  const Problem& p = e.p;
+  const std::vector<double>& y0 = e.y0;
+  const Stratigraphy& strata = e.strata;
   std::vector<RunCheckpoint> checkpoints;
   RunOptions o;
   o.stop_when_steady = false;
