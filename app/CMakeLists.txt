@@ -26,6 +26,7 @@ add_library(silofill_app
   src/command_check.cpp
   src/command_theory.cpp
   src/command_plan.cpp
+  src/command_bench_lattice.cpp
   src/command_reproduce.cpp
   src/command_run.cpp
   src/command_rt.cpp

@@ -22,6 +22,7 @@ target_sources(silofill_compare PRIVATE
   src/bootstrap.cpp
   src/model_selection.cpp
   src/continuum_cost.cpp
+  src/error_time.cpp
   src/study.cpp
   src/figure_files.cpp
 )

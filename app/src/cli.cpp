@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "command_bench_lattice.hpp"
 #include "command_run.hpp"
 #include "silofill/app/command_continuum.hpp"
 #include "silofill/app/command_lattice.hpp"
@@ -113,6 +114,10 @@ int run_cli(int argc, const char* const* argv) {
   reproduce_cmd->add_option("--out", reproduce.out_dir, "Output directory (default ./silofill-reproduce)");
   reproduce_cmd->add_option("--set", reproduce.overrides, "Override a key of every scene (repeatable)")
       ->type_name("KEY=VALUE");
+  reproduce_cmd
+      ->add_option("--members", reproduce.members,
+                   fmt::format("Members per scene (default {}, or --set lattice.members=N)", kReproduceMembers))
+      ->check(CLI::Range(2, 100000));
   reproduce_cmd->add_option("--threads", reproduce.threads, "Worker threads (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   reproduce_cmd->add_option("--bootstrap", reproduce.bootstrap,
@@ -237,6 +242,31 @@ int run_cli(int argc, const char* const* argv) {
       ->add_option("--budget", continuum_bench.budget_seconds,
                    "Seconds per point: a series stops growing N after the first point slower than this")
       ->check(CLI::PositiveNumber);
+  LatticeBenchOptions lattice_bench;
+  lattice_bench.run.command_line = command_line;
+  auto* bench_lattice_cmd = bench_cmd->add_subcommand(
+      "lattice", "Error against time of the lattice estimates: ensemble size, run length, systematic shifts");
+  bench_lattice_cmd
+      ->add_option("scene", lattice_bench.run.scene.file, "Scene file (default: the run default, mixture-small)")
+      ->check(CLI::ExistingFile);
+  bench_lattice_cmd->add_option("--set", lattice_bench.run.scene.overrides, "Override a scene key (repeatable)");
+  bench_lattice_cmd->add_option("--out", lattice_bench.run.out_dir, "Output directory (default out/bench-lattice)");
+  bench_lattice_cmd->add_option("--threads", lattice_bench.run.threads, "Worker threads (the times are for this many)")
+      ->check(CLI::Range(1, 4096));
+  bench_lattice_cmd->add_option("--bootstrap", lattice_bench.run.bootstrap, "Bootstrap resamples, as for run (default 200)");
+  bench_lattice_cmd->add_option("--seed", lattice_bench.run.seed, "Random seed (overrides lattice.seed)");
+  bench_lattice_cmd->add_option("--max-members", lattice_bench.max_members,
+                                "The ensemble-size series: 4, 8, ... this many members (default 64)");
+  bench_lattice_cmd->add_option("--length-members", lattice_bench.length_members,
+                                "Members per run length: 1/2, 1, 2, 4 x lattice.particles (default 8)");
+  bench_lattice_cmd->add_option("--systematic-members", lattice_bench.systematic_members,
+                                "Members per systematic variant (default 16)");
+  bench_lattice_cmd
+      ->add_option("--systematic", lattice_bench.systematics,
+                   "A systematic variant NAME:table.key=value[,...] (repeatable; default: finite L, transient, "
+                   "rule variant)")
+      ->type_name("NAME:KEY=VALUE,...");
+  bench_lattice_cmd->add_flag("--quick", lattice_bench.quick, "16 / 4 / 4 members and run lengths 1, 2 x (for tests)");
 
   auto* version_cmd = app.add_subcommand("version", "Print the version, git commit and library versions");
   auto* schema_cmd = app.add_subcommand("scene-doc", "Print the scene-format reference (docs/scenes.md)");
@@ -282,6 +312,7 @@ int run_cli(int argc, const char* const* argv) {
   if (calibrate_cmd->parsed()) return calibrate_command(calibrate, std::cout, std::cerr);
   if (continuum_cmd->parsed()) return continuum_command(continuum, std::cout, std::cerr);
   if (bench_continuum_cmd->parsed()) return continuum_bench_command(continuum_bench, std::cout, std::cerr);
+  if (bench_lattice_cmd->parsed()) return lattice_bench_command(lattice_bench, std::cout, std::cerr);
   if (version_cmd->parsed()) return version_command(std::cout);
   if (schema_cmd->parsed()) {
     std::cout << scene_reference_markdown();

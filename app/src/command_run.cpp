@@ -644,18 +644,30 @@ std::optional<std::vector<Target>> run_targets(const std::vector<std::string>& t
   return targets;
 }
 
-std::vector<double> target_errors(const lattice::EnsembleProfiles& ensemble, const Scene& scene,
-                                  int bootstrap, const std::vector<Target>& targets) {
+std::vector<compare::Measurement> headline_measurements(const lattice::EnsembleProfiles& ensemble, const Scene& scene,
+                                               int bootstrap, const std::vector<std::string>& names) {
   compare::StudyOptions so;
   so.slope_window = scene.lattice.slope_window;
   so.bootstrap_resamples = bootstrap;
   so.bootstrap_seed = scene.lattice.seed;
   so.run_continuum = false;
   const std::vector<Headline> h = headlines(compare::analyse(ensemble, scene.theory, scene.pde, so));
+  std::vector<compare::Measurement> m;
+  for (const std::string& name : names) {
+    const auto it = std::find_if(h.begin(), h.end(), [&](const Headline& x) { return x.name == name; });
+    if (it == h.end()) throw std::invalid_argument("headline_measurements: no headline number " + name);
+    m.push_back(it->best());
+  }
+  return m;
+}
+
+std::vector<double> target_errors(const lattice::EnsembleProfiles& ensemble, const Scene& scene,
+                                  int bootstrap, const std::vector<Target>& targets) {
+  std::vector<std::string> names;
+  for (const Target& t : targets) names.push_back(t.quantity);
   std::vector<double> se;
-  for (const Target& t : targets)
-    for (const Headline& x : h)
-      if (x.name == t.quantity) se.push_back(x.best().error);
+  for (const compare::Measurement& m : headline_measurements(ensemble, scene, bootstrap, names))
+    se.push_back(m.error);
   return se;
 }
 

@@ -65,6 +65,11 @@ std::filesystem::path run_dir(const RunOptions& options, const Scene& scene);
 std::optional<std::vector<Target>> run_targets(const std::vector<std::string>& texts, std::ostream& err);
 std::vector<double> target_errors(const lattice::EnsembleProfiles& ensemble, const Scene& scene,
                                   int bootstrap, const std::vector<Target>& targets);
+// The same comparison's headline numbers by name (summary.json's names, e.g. "r", "theta_rep_deg", "v0"):
+// value and reported error (bootstrap when there is one). NaN where the ensemble does not define one.
+std::vector<compare::Measurement> headline_measurements(const lattice::EnsembleProfiles& ensemble,
+                                                        const Scene& scene, int bootstrap,
+                                                        const std::vector<std::string>& names);
 
 // `silofill plan [SCENE] --target NAME_err=VALUE [--pilot N] [--out DIR]` (command_plan.cpp): runs a pilot
 // of N members (default 8, as a targeted run's first round), predicts from the 1/sqrt(n) law the members
@@ -83,9 +88,13 @@ std::optional<std::string> plan_check(const std::filesystem::path& dir);
 // in) at paper scale, each through run_pipeline_command into DIR/<scene>/; then DIR/report.md (the headline
 // numbers of all scenes, every fitted value beside the paper's with its deviation, the model selection of
 // each scene) and DIR/fig5.{png,csv,gp} (r(x) of mixtures A and B in one figure, as the paper's Fig. 5).
+inline constexpr int kReproduceMembers = 100;  // issue 7: the paper's scenes, 100 members each, in minutes
 struct ReproduceOptions {
   std::filesystem::path out_dir = "silofill-reproduce";
   std::vector<std::string> overrides;  // applied to every scene (for quick looks and tests)
+  // Members per scene: --members, else a --set lattice.members=N among the overrides, else
+  // kReproduceMembers (the scene files' own 20 are what `silofill run SCENE` uses).
+  std::optional<int> members;
   std::optional<int> threads;
   int bootstrap = 200;
   bool plot = true;

@@ -323,6 +323,12 @@ std::vector<TableSpec> build_tables() {
      .description = "Columns in the windowed least-squares fit of dh/dx that gives theta(x).",
      .apply = [](Scene& s, const Value& v) { s.lattice.slope_window = static_cast<int>(std::get<std::int64_t>(v)); },
      .show = [](const Scene& s) { return std::to_string(s.lattice.slope_window); }},
+    {.table = "lattice", .name = "steady_after", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{2}}, .default_doc = "2", .unit = "t_reach", .min_int = 1, .max_int = 100,
+     .description = "The measuring window opens at this multiple of the step at which the pile first touches "
+                    "the far wall (the transient toe has left; 2 waits one more rise time).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.steady_after = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.steady_after); }},
   }});
   t.push_back({"continuum", false,
                "Numerics of the time-dependent surface-flow integration (`silofill continuum`); the physics "

@@ -190,7 +190,8 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
       "lattice.collisions", "lattice.reflection", "lattice.stop_site", "lattice.support", "lattice.wall_support",
       "lattice.injection", "lattice.rest_rule", "lattice.drop_height", "lattice.rest_capacity",
       "lattice.mu_up", "lattice.mu_dn", "lattice.mu_up_dn", "lattice.mu_dn_up",
-      "lattice.particles", "lattice.members", "lattice.seed", "lattice.sample_rows", "lattice.slope_window"};
+      "lattice.particles", "lattice.members", "lattice.seed", "lattice.sample_rows", "lattice.slope_window",
+      "lattice.steady_after"};
   // The tables before [continuum] exactly, in schema order; [continuum] (the PDE integration) comes last.
   const std::vector<std::string> keys = keys_of(params);
   ASSERT_GE(keys.size(), want.size());

@@ -187,15 +187,16 @@ TEST(ResumeCli, RunPipelineInterruptedAndResumedEqualsUninterrupted) {
 
 // `silofill reproduce` stopped in its second scene (mixture-A) and resumed with `silofill resume DIR`: the
 // finished scene runs again, the stopped one continues from its checkpoint, and every summary and the
-// combined report equal the uninterrupted run's (small scenes: 8 members x 3e4 particles, ~8 s).
+// combined report equal the uninterrupted run's (small scenes: 6 members x 1.5e4 particles, ~1 s per
+// run; about 0.15 s per member leaves the signal time to arrive while mixture-A runs).
 TEST(ResumeCli, ReproduceInterruptedAndResumedEqualsUninterrupted) {
   const fs::path base = scratch_dir("resume-reproduce");
   const fs::path dir = base / "run", reference = base / "reference";
   const std::vector<std::string> args{"reproduce",
                                       "--set",
-                                      "lattice.particles=30000",
+                                      "lattice.particles=15000",
                                       "--set",
-                                      "lattice.members=8",
+                                      "lattice.members=6",
                                       "--threads",
                                       "1",
                                       "--bootstrap",

@@ -95,6 +95,26 @@ TEST(RunCli, ReproduceRunsEveryPaperSceneAndWritesTheIndex) {
   const nlohmann::json s = nlohmann::json::parse(read_file(dir / "mono" / "summary.json"));
   EXPECT_TRUE(s["lambda"].contains("paper"));
   EXPECT_EQ(s["parameters"]["lattice.particles"], "4000");
+  EXPECT_EQ(s["parameters"]["lattice.members"], "2");  // --set lattice.members is honoured
+  fs::remove_all(dir);
+}
+
+// Without a member count reproduce runs 100 members per scene (issue 7), the scene files' 20 notwithstanding;
+// --members sets another count. Silos a few columns wide keep it to seconds.
+TEST(RunCli, ReproduceRunsAHundredMembersPerSceneByDefault) {
+  const fs::path dir = scratch_dir("reproduce-members");
+  const std::string toy = "--threads 2 --bootstrap 0 --no-plot --set silo.L=12 --set lattice.particles=300 --out ";
+  const auto r = run_silofill("reproduce " + toy + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* scene : {"mono", "mixture-A", "mixture-B"}) {
+    const nlohmann::json s = nlohmann::json::parse(read_file(dir / scene / "summary.json"));
+    EXPECT_EQ(s["members"], 100) << scene;
+    EXPECT_EQ(s["parameters"]["lattice.members"], "100") << scene;
+  }
+  const auto three = run_silofill("reproduce --members 3 " + toy + dir.string());
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "mono" / "summary.json"))["members"], 3);
+  EXPECT_EQ(run_silofill("reproduce --members 1 " + toy + dir.string()).exit_code, 2);
   fs::remove_all(dir);
 }
 

@@ -12,3 +12,4 @@ silofill_add_test(model_selection_test model_selection_test.cpp LIBS silofill::c
 silofill_add_test(figure_files_test figure_files_test.cpp LIBS silofill::compare)
 target_compile_definitions(figure_files_test PRIVATE SILOFILL_GNUPLOT_TEST="${GNUPLOT_EXECUTABLE}")
 silofill_add_test(study_test study_test.cpp LIBS silofill::compare)
+silofill_add_test(error_time_test error_time_test.cpp LIBS silofill::compare)

@@ -86,6 +86,9 @@ struct LatticeParams {
   std::uint64_t seed = 1;
   int sample_rows = 2;   // sample the profiles each time the mean height grows this many rows
   int slope_window = 5;  // columns in the windowed fit of dh/dx for theta(x)
+  // The measuring window opens at steady_after x t_reach (t_reach: the pile first touches the far wall;
+  // physics.md §1.5 and §3 case 16). 2, the paper's, waits one more rise time.
+  int steady_after = 2;
 };
 
 // The resolved friction matrix, [mover species][obstacle species] (NaN fallbacks above applied).

@@ -1,6 +1,6 @@
 // What the lattice measures (physics.md §1.5), one member at a time, the way the paper does:
-//   - steady state: the pile has reached the far wall (a bulk node in column 0) at step t_reach, and one more
-//     rise time (another t_reach steps) has passed; profiles are recorded from then on;
+//   - steady state: the pile has reached the far wall (a bulk node in column 0) at step t_reach, and the step
+//     is at least steady_after x t_reach (default 2: one more rise time); profiles are recorded from then on;
 //   - h(x): each time the mean pile height has grown `sample_rows` rows, the column tops (highest bulk row,
 //     in lattice constants: rows x sqrt(3)/2) minus their mean — the co-moving frame — are added to the
 //     sample average;
