@@ -49,3 +49,11 @@ target_link_libraries(silofill_app
 add_executable(silofill src/main.cpp)
 target_link_libraries(silofill PRIVATE silofill::app silofill_warnings)
 set_target_properties(silofill PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+
+# Processes (issue 9): MPI ranks share an ensemble in the MPI build; the serial build links no MPI.
+if(SILOFILL_MPI)
+  target_sources(silofill_app PRIVATE src/processes_mpi.cpp)
+  target_link_libraries(silofill_app PUBLIC MPI::MPI_CXX)
+else()
+  target_sources(silofill_app PRIVATE src/processes_serial.cpp)
+endif()

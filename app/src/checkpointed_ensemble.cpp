@@ -8,6 +8,7 @@
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
+#include "silofill/app/processes.hpp"
 #include "silofill/lattice/member_io.hpp"
 
 namespace silofill::app {
@@ -17,6 +18,24 @@ std::optional<lattice::EnsembleProfiles> run_checkpointed_ensemble(const lattice
                                                                    std::ostream& err, int& code) {
   Progress progress(c.who + ": lattice");
   lattice::EnsembleControl control;
+  const Processes procs = processes();
+  if (procs.size > 1) {
+    // Every rank would write the same checkpoint files; across ranks a run is not checkpointed.
+    if (c.checkpoint_every > 0 || c.resume) {
+      if (procs.root())
+        fmt::print(err,
+                   "{}: --checkpoint-every and resume are not available across {} MPI processes (run "
+                   "with one process to checkpoint)\n",
+                   c.who, procs.size);
+      code = kExitBadInput;
+      return std::nullopt;
+    }
+    control.assigned = [procs](int m) { return procs.mine(m); };
+    int mine = 0;
+    for (int m = 0; m < params.members; ++m) mine += procs.mine(m);
+    fmt::print(err, "{}: MPI rank {} of {} runs {} of {} members\n", c.who, procs.rank, procs.size, mine,
+               params.members);
+  }
   if (c.resume && (!c.resume_optional || std::filesystem::exists(checkpoint_dir(c.dir) / "members.bin"))) {
     try {
       control.finished = read_member_checkpoint(c.dir, params.members, params.columns);
@@ -39,11 +58,20 @@ std::optional<lattice::EnsembleProfiles> run_checkpointed_ensemble(const lattice
   try {
     lattice::run_members(params, threads, control, std::ref(progress));
   } catch (const lattice::Interrupted& stopped) {
+    if (procs.size > 1) {
+      fmt::print(err, "{}: {} (MPI rank {}); nothing written\n", c.who, stopped.what(), procs.rank);
+      code = kExitInterrupted;
+      return std::nullopt;
+    }
     if (!c.args.empty()) write_resume_file(c.resume_dir, c.args);
     write_member_checkpoint(c.dir, control.finished, params.columns);
     fmt::print(err, "{}: {}; checkpoint in {}; continue with `silofill resume {}`\n", c.who, stopped.what(),
                checkpoint_dir(c.dir).string(), c.resume_dir.string());
     code = kExitInterrupted;
+    return std::nullopt;
+  }
+  if (!gather_members(control.finished, params.columns)) {
+    code = kExitOk;  // another rank's members are on their way to rank 0, which writes the outputs
     return std::nullopt;
   }
   std::vector<lattice::MemberProfiles> members;

@@ -25,7 +25,9 @@ struct EnsembleCheckpoints {
 };
 
 // The ensemble's profiles; or the exit code (kExitInterrupted, or kExitBadInput for an unusable
-// checkpoint, with its message on err) in `code` and an empty result.
+// checkpoint, with its message on err) in `code` and an empty result. Across MPI processes
+// (processes.hpp) each rank runs its share, and only rank 0 gets the profiles: the others get an empty
+// result with code kExitOk, and their command ends there, writing nothing.
 std::optional<lattice::EnsembleProfiles> run_checkpointed_ensemble(const lattice::LatticeParams& params,
                                                                    int threads, const EnsembleCheckpoints& c,
                                                                    std::ostream& err, int& code);

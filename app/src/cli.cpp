@@ -13,6 +13,7 @@
 #include "silofill/app/command_lattice.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
+#include "silofill/app/processes.hpp"
 #include "silofill/app/scene.hpp"
 
 namespace silofill::app {
@@ -115,8 +116,9 @@ int run_cli(int argc, const char* const* argv) {
   reproduce_cmd->add_option("--set", reproduce.overrides, "Override a key of every scene (repeatable)")
       ->type_name("KEY=VALUE");
   reproduce_cmd
-      ->add_option("--members", reproduce.members,
-                   fmt::format("Members per scene (default {}, or --set lattice.members=N)", kReproduceMembers))
+      ->add_option(
+          "--members", reproduce.members,
+          fmt::format("Members per scene (default {}, or --set lattice.members=N)", kReproduceMembers))
       ->check(CLI::Range(2, 100000));
   reproduce_cmd->add_option("--threads", reproduce.threads, "Worker threads (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
@@ -247,13 +249,18 @@ int run_cli(int argc, const char* const* argv) {
   auto* bench_lattice_cmd = bench_cmd->add_subcommand(
       "lattice", "Error against time of the lattice estimates: ensemble size, run length, systematic shifts");
   bench_lattice_cmd
-      ->add_option("scene", lattice_bench.run.scene.file, "Scene file (default: the run default, mixture-small)")
+      ->add_option("scene", lattice_bench.run.scene.file,
+                   "Scene file (default: the run default, mixture-small)")
       ->check(CLI::ExistingFile);
-  bench_lattice_cmd->add_option("--set", lattice_bench.run.scene.overrides, "Override a scene key (repeatable)");
-  bench_lattice_cmd->add_option("--out", lattice_bench.run.out_dir, "Output directory (default out/bench-lattice)");
-  bench_lattice_cmd->add_option("--threads", lattice_bench.run.threads, "Worker threads (the times are for this many)")
+  bench_lattice_cmd->add_option("--set", lattice_bench.run.scene.overrides,
+                                "Override a scene key (repeatable)");
+  bench_lattice_cmd->add_option("--out", lattice_bench.run.out_dir,
+                                "Output directory (default out/bench-lattice)");
+  bench_lattice_cmd
+      ->add_option("--threads", lattice_bench.run.threads, "Worker threads (the times are for this many)")
       ->check(CLI::Range(1, 4096));
-  bench_lattice_cmd->add_option("--bootstrap", lattice_bench.run.bootstrap, "Bootstrap resamples, as for run (default 200)");
+  bench_lattice_cmd->add_option("--bootstrap", lattice_bench.run.bootstrap,
+                                "Bootstrap resamples, as for run (default 200)");
   bench_lattice_cmd->add_option("--seed", lattice_bench.run.seed, "Random seed (overrides lattice.seed)");
   bench_lattice_cmd->add_option("--max-members", lattice_bench.max_members,
                                 "The ensemble-size series: 4, 8, ... this many members (default 64)");
@@ -262,11 +269,13 @@ int run_cli(int argc, const char* const* argv) {
   bench_lattice_cmd->add_option("--systematic-members", lattice_bench.systematic_members,
                                 "Members per systematic variant (default 16)");
   bench_lattice_cmd
-      ->add_option("--systematic", lattice_bench.systematics,
-                   "A systematic variant NAME:table.key=value[,...] (repeatable; default: finite L, transient, "
-                   "rule variant)")
+      ->add_option(
+          "--systematic", lattice_bench.systematics,
+          "A systematic variant NAME:table.key=value[,...] (repeatable; default: finite L, transient, "
+          "rule variant)")
       ->type_name("NAME:KEY=VALUE,...");
-  bench_lattice_cmd->add_flag("--quick", lattice_bench.quick, "16 / 4 / 4 members and run lengths 1, 2 x (for tests)");
+  bench_lattice_cmd->add_flag("--quick", lattice_bench.quick,
+                              "16 / 4 / 4 members and run lengths 1, 2 x (for tests)");
 
   auto* version_cmd = app.add_subcommand("version", "Print the version, git commit and library versions");
   auto* schema_cmd = app.add_subcommand("scene-doc", "Print the scene-format reference (docs/scenes.md)");
@@ -284,6 +293,17 @@ int run_cli(int argc, const char* const* argv) {
     return kExitBadInput;
   }
 
+  // Across MPI processes only the commands that share one ensemble's members run (processes.hpp); any
+  // other would run whole on every rank, each writing the same files.
+  if (const Processes procs = processes();
+      procs.size > 1 && !((run_cmd->parsed() && run.targets.empty()) || lattice_cmd->parsed())) {
+    if (procs.root())
+      fmt::print(std::cerr,
+                 "silofill: across {} MPI processes only `silofill run` (without --target) and `silofill "
+                 "lattice` share their ensemble; run this command with one process\n",
+                 procs.size);
+    return kExitBadInput;
+  }
   if (check_cmd->parsed()) return check_command(check, std::cout, std::cerr);
   if (theory_cmd->parsed()) return theory_command(theory, std::cout, std::cerr);
   if (run_cmd->parsed()) return run_pipeline_command(run, std::cout, std::cerr);

@@ -47,10 +47,11 @@ std::optional<Systematic> parse_systematic(const std::string& text, std::ostream
     start = comma + 1;
   }
   if (s.name.empty() || s.overrides.empty()) {
-    fmt::print(err,
-               "silofill bench lattice: --systematic '{}': expected NAME:table.key=value[,table.key=value...] "
-               "(e.g. 'wider:silo.L=120,lattice.particles=32000')\n",
-               text);
+    fmt::print(
+        err,
+        "silofill bench lattice: --systematic '{}': expected NAME:table.key=value[,table.key=value...] "
+        "(e.g. 'wider:silo.L=120,lattice.particles=32000')\n",
+        text);
     return std::nullopt;
   }
   return s;
@@ -59,10 +60,11 @@ std::optional<Systematic> parse_systematic(const std::string& text, std::ostream
 std::vector<Systematic> default_systematics(const Scene& scene) {
   const lattice::LatticeParams& l = scene.lattice;
   const bool all = l.collisions_on && l.collision_set == lattice::CollisionSet::all;
-  return {{"finite L",
-           {fmt::format("silo.L={}", 2 * scene.theory.L), fmt::format("lattice.particles={}", 4 * l.particles)}},
-          {"transient", {fmt::format("lattice.steady_after={}", 2 * l.steady_after)}},
-          {"rule variant", {all ? "lattice.collisions=fhp1" : "lattice.collisions=all"}}};
+  return {
+      {"finite L",
+       {fmt::format("silo.L={}", 2 * scene.theory.L), fmt::format("lattice.particles={}", 4 * l.particles)}},
+      {"transient", {fmt::format("lattice.steady_after={}", 2 * l.steady_after)}},
+      {"rule variant", {all ? "lattice.collisions=fhp1" : "lattice.collisions=all"}}};
 }
 
 struct Point {
@@ -101,7 +103,8 @@ class Bench {
     p.members = members;
     const auto t0 = Clock::now();
     lattice::run_members(p, threads_, control);
-    Point pt{axis, members, p.particles, before + std::chrono::duration<double>(Clock::now() - t0).count(), {}};
+    Point pt{
+        axis, members, p.particles, before + std::chrono::duration<double>(Clock::now() - t0).count(), {}};
     std::vector<lattice::MemberProfiles> finished;
     for (const auto& m : control.finished) finished.push_back(*m);
     const lattice::EnsembleProfiles e = lattice::combine_members(p, std::move(finished));
@@ -186,7 +189,8 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
     vo.scene.overrides.insert(vo.scene.overrides.end(), s.overrides.begin(), s.overrides.end());
     std::optional<Scene> v = run_scene(vo, err);
     if (!v || !lattice_params_of(*v, err)) {
-      fmt::print(err, "silofill bench lattice: the systematic '{}' does not give a scene the lattice can run\n",
+      fmt::print(err,
+                 "silofill bench lattice: the systematic '{}' does not give a scene the lattice can run\n",
                  s.name);
       return kExitBadInput;
     }
@@ -195,7 +199,8 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
   const std::vector<double> lengths = o.quick ? std::vector<double>{1, 2} : std::vector<double>{0.5, 1, 2, 4};
   std::vector<std::string> names{"theta_rep_deg", "v0"};
   if (scene->is_mixture()) names.insert(names.begin(), "r");
-  const int threads = o.run.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const int threads =
+      o.run.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   const fs::path dir = o.run.out_dir.value_or(fs::path("out") / "bench-lattice");
 
   fmt::print(out, "silofill bench lattice: scene '{}', {} threads\n", scene->name, threads);
@@ -225,7 +230,8 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
     }
     for (double f : lengths) {
       Scene s = *scene;
-      s.lattice.particles = std::max<std::int64_t>(1, std::llround(f * static_cast<double>(scene->lattice.particles)));
+      s.lattice.particles =
+          std::max<std::int64_t>(1, std::llround(f * static_cast<double>(scene->lattice.particles)));
       lattice::EnsembleControl fresh;
       fresh.stop = &stop.flag();
       by_length.push_back(bench.run(s, o.length_members, "length", fresh));
@@ -241,11 +247,11 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
   }
 
   for (const Systematic& sv : systematics)
-    if (scene->is_mixture() && std::any_of(sv.overrides.begin(), sv.overrides.end(), [](const std::string& x) {
-          return x.rfind("silo.L=", 0) == 0;
-        }))
+    if (scene->is_mixture() && std::any_of(sv.overrides.begin(), sv.overrides.end(),
+                                           [](const std::string& x) { return x.rfind("silo.L=", 0) == 0; }))
       bench.notes.push_back(fmt::format(
-          "'{}' changes L, and r depends on L by the theory itself (closure A: r = gamma psi L / Q): its shift "
+          "'{}' changes L, and r depends on L by the theory itself (closure A: r = gamma psi L / Q): its "
+          "shift "
           "of r is physics, not an error of the estimate; those of theta_rep and v0 are finite-size effects",
           sv.name));
 
@@ -312,7 +318,8 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
       s_base.push_back(base.m[k].value), s_base_err.push_back(base.m[k].error);
       s_variant.push_back(shifted[s].m[k].value), s_variant_err.push_back(shifted[s].m[k].error);
       s_shift.push_back(x.shift.value), s_shift_err.push_back(x.shift.error);
-      s_resolved.push_back(x.resolved ? 1 : 0), s_size.push_back(x.size), s_takeover.push_back(x.takeover_seconds);
+      s_resolved.push_back(x.resolved ? 1 : 0), s_size.push_back(x.size),
+          s_takeover.push_back(x.takeover_seconds);
     }
   st.add_column("base", s_base);
   st.add_column("base_err", s_base_err);
@@ -345,26 +352,28 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
     panel.series = {m, l};
     double t_hi = by_members.back().seconds;
     for (const auto& row : shifts)
-      if (std::isfinite(row[k].takeover_seconds)) t_hi = std::max(t_hi, std::min(row[k].takeover_seconds, 1e7));
+      if (std::isfinite(row[k].takeover_seconds))
+        t_hi = std::max(t_hi, std::min(row[k].takeover_seconds, 1e7));
     // The law is drawn from the earliest takeover (or the first point) to the latest.
     double t_lo = by_members.front().seconds;
     for (const auto& row : shifts)
-      if (std::isfinite(row[k].takeover_seconds)) t_lo = std::min(t_lo, std::max(row[k].takeover_seconds, 1e-3 * t_lo));
+      if (std::isfinite(row[k].takeover_seconds))
+        t_lo = std::min(t_lo, std::max(row[k].takeover_seconds, 1e-3 * t_lo));
     const ErrorLaw& law = law_members[k];
     if (std::isfinite(law.coefficient))
-      panel.series.push_back({fmt::format("c/sqrt(t) (fitted slope {:.2f} +- {:.2f})", law.exponent.value,
-                                          law.exponent.error),
-                              {t_lo, t_hi},
-                              {compare::law_error(law, t_lo), compare::law_error(law, t_hi)},
-                              "lines dt 2 lw 2 lc rgb 'black'"});
+      panel.series.push_back(
+          {fmt::format("c/sqrt(t) (fitted slope {:.2f} +- {:.2f})", law.exponent.value, law.exponent.error),
+           {t_lo, t_hi},
+           {compare::law_error(law, t_lo), compare::law_error(law, t_hi)},
+           "lines dt 2 lw 2 lc rgb 'black'"});
     for (std::size_t s = 0; s < shifts.size(); ++s) {
       const compare::SystematicShift& x = shifts[s][k];
       if (!std::isfinite(x.size) || !(x.size > 0)) continue;
-      panel.series.push_back({fmt::format("{}: {} {:.2g}", systematics[s].name, x.resolved ? "|shift|" : "|shift| <",
-                                          x.size),
-                              {t_lo, t_hi},
-                              {x.size, x.size},
-                              x.resolved ? "lines lw 3" : "lines dt 3 lw 2"});
+      panel.series.push_back(
+          {fmt::format("{}: {} {:.2g}", systematics[s].name, x.resolved ? "|shift|" : "|shift| <", x.size),
+           {t_lo, t_hi},
+           {x.size, x.size},
+           x.resolved ? "lines lw 3" : "lines dt 3 lw 2"});
     }
     fig.panels.push_back(panel);
   }
@@ -376,7 +385,8 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
     panel.key = "top right";
     auto add = [&](const std::vector<Point>& pts, const std::string& label, const std::string& style) {
       std::vector<double> lo, hi;
-      for (const Point& p : pts) lo.push_back(p.m[k].value - p.m[k].error), hi.push_back(p.m[k].value + p.m[k].error);
+      for (const Point& p : pts)
+        lo.push_back(p.m[k].value - p.m[k].error), hi.push_back(p.m[k].value + p.m[k].error);
       panel.series.push_back({label, seconds_of(pts), column(pts, k, false), "linespoints " + style});
       panel.series.push_back({"", seconds_of(pts), lo, "lines dt 3 " + style.substr(style.find("lc"))});
       panel.series.push_back({"", seconds_of(pts), hi, "lines dt 3 " + style.substr(style.find("lc"))});
@@ -387,8 +397,11 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
     for (std::size_t s = 0; s < shifted.size(); ++s) {
       const std::string colour = std::string("lc rgb ") + colours[s % 5];
       const Measurement& v = shifted[s].m[k];
-      panel.series.push_back({systematics[s].name, {shifted[s].seconds}, {v.value}, "points pt 9 ps 2 " + colour});
-      panel.series.push_back({"", {shifted[s].seconds, shifted[s].seconds}, {v.value - v.error, v.value + v.error},
+      panel.series.push_back(
+          {systematics[s].name, {shifted[s].seconds}, {v.value}, "points pt 9 ps 2 " + colour});
+      panel.series.push_back({"",
+                              {shifted[s].seconds, shifted[s].seconds},
+                              {v.value - v.error, v.value + v.error},
                               "lines lw 2 " + colour});
     }
     fig.panels.push_back(panel);
@@ -406,7 +419,8 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
     ordered_json q;
     q["ensemble_size_law"] = law_json(law_members[k]);
     q["run_length_law"] = law_json(law_length[k]);
-    q["base"] = {{"members", base.members}, {"value", number(base.m[k].value)}, {"err", number(base.m[k].error)}};
+    q["base"] = {
+        {"members", base.members}, {"value", number(base.m[k].value)}, {"err", number(base.m[k].error)}};
     ordered_json sys = ordered_json::array();
     for (std::size_t s = 0; s < shifts.size(); ++s) {
       const compare::SystematicShift& x = shifts[s][k];
@@ -441,9 +455,9 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
                law_length[k].exponent.value, law_length[k].exponent.error);
     for (std::size_t s = 0; s < shifts.size(); ++s) {
       const compare::SystematicShift& x = shifts[s][k];
-      fmt::print(out, "    {}: shift {:+.3g} +- {:.2g} ({}); takes over after {}{:.3g} s\n", systematics[s].name,
-                 x.shift.value, x.shift.error, x.resolved ? "resolved" : "not resolved", x.resolved ? "" : ">= ",
-                 x.takeover_seconds);
+      fmt::print(out, "    {}: shift {:+.3g} +- {:.2g} ({}); takes over after {}{:.3g} s\n",
+                 systematics[s].name, x.shift.value, x.shift.error, x.resolved ? "resolved" : "not resolved",
+                 x.resolved ? "" : ">= ", x.takeover_seconds);
     }
   }
   for (const std::string& n : bench.notes) fmt::print(out, "  note: {}\n", n);

@@ -1,6 +1,7 @@
 // Internal: `silofill bench lattice [SCENE] --out DIR` (issue 7), what the lattice half's accuracy costs in
 // time. Three measurements on one scene (default: the run default, mixture-small):
-//   - ensemble size: 4, 8, 16, ... max_members members (fewer than 4 give no bootstrap error worth the name) at the scene's run length, one growing ensemble;
+//   - ensemble size: 4, 8, 16, ... max_members members (fewer than 4 give no bootstrap error worth the name)
+//   at the scene's run length, one growing ensemble;
 //   - run length: length_members members at 1/2, 1, 2 and 4 x lattice.particles;
 //   - systematic shifts: the scene with one thing changed (default: the silo twice as wide with four times
 //     the particles, the measuring window opened twice as late, the other collision set), each on

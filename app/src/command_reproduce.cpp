@@ -194,9 +194,9 @@ int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::o
     RunOptions run;
     run.scene.overrides = options.overrides;
     run.members = options.members;
-    if (!run.members && std::none_of(options.overrides.begin(), options.overrides.end(), [](const std::string& o) {
-          return o.rfind("lattice.members=", 0) == 0;
-        }))
+    if (!run.members &&
+        std::none_of(options.overrides.begin(), options.overrides.end(),
+                     [](const std::string& o) { return o.rfind("lattice.members=", 0) == 0; }))
       run.members = kReproduceMembers;
     run.scene_text = std::pair{text, std::string("<built-in paper scene: ") + name + ">"};
     run.out_dir = options.out_dir / name;

@@ -644,8 +644,9 @@ std::optional<std::vector<Target>> run_targets(const std::vector<std::string>& t
   return targets;
 }
 
-std::vector<compare::Measurement> headline_measurements(const lattice::EnsembleProfiles& ensemble, const Scene& scene,
-                                               int bootstrap, const std::vector<std::string>& names) {
+std::vector<compare::Measurement> headline_measurements(const lattice::EnsembleProfiles& ensemble,
+                                                        const Scene& scene, int bootstrap,
+                                                        const std::vector<std::string>& names) {
   compare::StudyOptions so;
   so.slope_window = scene.lattice.slope_window;
   so.bootstrap_resamples = bootstrap;
@@ -898,9 +899,18 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   compare::write_file_atomically(dir / "report.md", report);
   compare::write_file_atomically(dir / "summary.json", s.dump(2) + "\n");
   // Timings, the one thing that differs between identical runs, are kept out of summary.json.
-  ordered_json timing = {{"lattice_seconds", lattice_seconds},
-                         {"continuum_seconds", st.overlay.seconds},
-                         {"wall_seconds", total}};
+  // Particle moves (mover streaming steps) per wall second of the ensemble, all threads together; for a
+  // resumed run only the members run since are in the time, so the rate is not comparable.
+  std::int64_t moves = 0;
+  for (const lattice::MemberProfiles& m : e.members) moves += m.counters.moves;
+  ordered_json timing = {
+      {"lattice_seconds", lattice_seconds},
+      {"continuum_seconds", st.overlay.seconds},
+      {"wall_seconds", total},
+      {"threads", threads},
+      {"particle_moves", moves},
+      {"moves_per_second",
+       options.resume ? ordered_json(nullptr) : ordered_json(static_cast<double>(moves) / lattice_seconds)}};
   if (!st.overlay.cost.points.empty()) {
     timing["continuum_cost"] = ordered_json::array();
     for (const compare::CostPoint& c : st.overlay.cost.points)

@@ -66,9 +66,16 @@ void run_members(const LatticeParams& params, int threads, EnsembleControl& cont
   const int members = params.members;
   control.finished.resize(static_cast<std::size_t>(members));
   std::vector<int> todo;
-  for (int m = 0; m < members; ++m)
-    if (!control.finished[static_cast<std::size_t>(m)]) todo.push_back(m);
-  const int already = members - static_cast<int>(todo.size());
+  auto mine = [&](int m) { return !control.assigned || control.assigned(m); };
+  int already = 0;
+  for (int m = 0; m < members; ++m) {
+    if (!mine(m)) continue;
+    if (control.finished[static_cast<std::size_t>(m)])
+      ++already;
+    else
+      todo.push_back(m);
+  }
+  const int total = already + static_cast<int>(todo.size());
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{already};
   std::exception_ptr failure;
@@ -87,7 +94,7 @@ void run_members(const LatticeParams& params, int threads, EnsembleControl& cont
         if (!failure) failure = std::current_exception();
       }
       const int finished = ++done;
-      if (progress) progress(finished, members);
+      if (progress) progress(finished, total);
     }
   };
   std::vector<std::thread> pool;
@@ -95,9 +102,10 @@ void run_members(const LatticeParams& params, int threads, EnsembleControl& cont
   for (int t = 0; t < workers && !todo.empty(); ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  for (const auto& m : control.finished)
-    if (!m) throw Interrupted("interrupted: " + std::to_string(done.load()) + " of " + std::to_string(members) +
-                              " members finished");
+  for (int m = 0; m < members; ++m)
+    if (mine(m) && !control.finished[static_cast<std::size_t>(m)])
+      throw Interrupted("interrupted: " + std::to_string(done.load()) + " of " + std::to_string(total) +
+                        " members finished");
 }
 
 EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
@@ -111,8 +119,8 @@ EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
 
 EnsembleProfiles combine_members(const LatticeParams& params, std::vector<MemberProfiles> members) {
   if (static_cast<int>(members.size()) != params.members)
-    throw std::invalid_argument("combine_members: " + std::to_string(members.size()) + " members for an ensemble of " +
-                                std::to_string(params.members));
+    throw std::invalid_argument("combine_members: " + std::to_string(members.size()) +
+                                " members for an ensemble of " + std::to_string(params.members));
   EnsembleProfiles out;
   out.members = std::move(members);
   const auto columns = static_cast<std::size_t>(params.columns);

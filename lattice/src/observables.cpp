@@ -59,7 +59,8 @@ double ProfileRecorder::accumulate(const Silo& silo) {
 void ProfileRecorder::observe(const Silo& silo) {
   const std::uint32_t step = silo.steps();
   if (out_.reach_step == 0 && silo.top()[0] > 0) out_.reach_step = step;
-  if (out_.reach_step == 0 || step < static_cast<std::uint64_t>(params_.steady_after) * out_.reach_step) return;
+  if (out_.reach_step == 0 || step < static_cast<std::uint64_t>(params_.steady_after) * out_.reach_step)
+    return;
   if (!out_.steady) {
     out_.steady = true;
     out_.steady_step = step;

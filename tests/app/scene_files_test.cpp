@@ -182,21 +182,52 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
   auto r = silofill::app::load_default_scene();
   ASSERT_TRUE(r.scene) << dump(r);
   const auto params = silofill::app::resolved_parameters(*r.scene);
-  const std::vector<std::string> want = {
-      "scene.name",      "scene.description", "scene.source",     "silo.L",        "silo.Q",
-      "theory.v0",       "theory.gamma",      "theory.theta_rep", "theory.lambda", "theory.rt_form",
-      "theory.flow",     "theory.theta_n",    "theory.slope",     "theory.x_min",  "theory.points",
-      "lattice.epsilon", "lattice.mu",        "lattice.mu_wall",  "lattice.g",     "lattice.gravity",
-      "lattice.collisions", "lattice.reflection", "lattice.stop_site", "lattice.support", "lattice.wall_support",
-      "lattice.injection", "lattice.rest_rule", "lattice.drop_height", "lattice.rest_capacity",
-      "lattice.mu_up", "lattice.mu_dn", "lattice.mu_up_dn", "lattice.mu_dn_up",
-      "lattice.particles", "lattice.members", "lattice.seed", "lattice.sample_rows", "lattice.slope_window",
-      "lattice.steady_after"};
+  const std::vector<std::string> want = {"scene.name",
+                                         "scene.description",
+                                         "scene.source",
+                                         "silo.L",
+                                         "silo.Q",
+                                         "theory.v0",
+                                         "theory.gamma",
+                                         "theory.theta_rep",
+                                         "theory.lambda",
+                                         "theory.rt_form",
+                                         "theory.flow",
+                                         "theory.theta_n",
+                                         "theory.slope",
+                                         "theory.x_min",
+                                         "theory.points",
+                                         "lattice.epsilon",
+                                         "lattice.mu",
+                                         "lattice.mu_wall",
+                                         "lattice.g",
+                                         "lattice.gravity",
+                                         "lattice.collisions",
+                                         "lattice.reflection",
+                                         "lattice.stop_site",
+                                         "lattice.support",
+                                         "lattice.wall_support",
+                                         "lattice.injection",
+                                         "lattice.rest_rule",
+                                         "lattice.drop_height",
+                                         "lattice.rest_capacity",
+                                         "lattice.mu_up",
+                                         "lattice.mu_dn",
+                                         "lattice.mu_up_dn",
+                                         "lattice.mu_dn_up",
+                                         "lattice.particles",
+                                         "lattice.members",
+                                         "lattice.seed",
+                                         "lattice.sample_rows",
+                                         "lattice.slope_window",
+                                         "lattice.steady_after"};
   // The tables before [continuum] exactly, in schema order; [continuum] (the PDE integration) comes last.
   const std::vector<std::string> keys = keys_of(params);
   ASSERT_GE(keys.size(), want.size());
-  EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(want.size())), want);
-  for (std::size_t i = want.size(); i < keys.size(); ++i) EXPECT_EQ(keys[i].rfind("continuum.", 0), 0u) << keys[i];
+  EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(want.size())),
+            want);
+  for (std::size_t i = want.size(); i < keys.size(); ++i)
+    EXPECT_EQ(keys[i].rfind("continuum.", 0), 0u) << keys[i];
   auto value = [&](const std::string& key) {
     for (const auto& [k, v] : params)
       if (k == key) return v;

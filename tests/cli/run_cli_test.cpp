@@ -103,7 +103,8 @@ TEST(RunCli, ReproduceRunsEveryPaperSceneAndWritesTheIndex) {
 // --members sets another count. Silos a few columns wide keep it to seconds.
 TEST(RunCli, ReproduceRunsAHundredMembersPerSceneByDefault) {
   const fs::path dir = scratch_dir("reproduce-members");
-  const std::string toy = "--threads 2 --bootstrap 0 --no-plot --set silo.L=12 --set lattice.particles=300 --out ";
+  const std::string toy =
+      "--threads 2 --bootstrap 0 --no-plot --set silo.L=12 --set lattice.particles=300 --out ";
   const auto r = run_silofill("reproduce " + toy + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* scene : {"mono", "mixture-A", "mixture-B"}) {

@@ -69,6 +69,36 @@ TEST(MemberIo, RoundTripIsExactAndResumedEnsembleEqualsUninterrupted) {
     expect_same(*resumed.finished[static_cast<std::size_t>(m)], *all.finished[static_cast<std::size_t>(m)]);
 }
 
+// What MPI ranks do (app/include/silofill/app/processes.hpp): each runs its share, the shares travel in
+// the checkpoint encoding, and the merged ensemble equals one process's bit for bit.
+TEST(MemberIo, SharesOfAnEnsembleMergeIntoTheWholeEnsemble) {
+  LatticeParams p = small_mixture();
+  p.members = 5;
+  EnsembleControl all;
+  run_members(p, 2, all);
+  std::vector<std::optional<MemberProfiles>> merged(static_cast<std::size_t>(p.members));
+  for (int rank = 0; rank < 2; ++rank) {
+    EnsembleControl share;
+    share.assigned = [rank](int m) { return m % 2 == rank; };
+    int done = 0;
+    run_members(p, 1, share, [&](int finished, int total) {
+      done = finished;
+      EXPECT_EQ(total, rank == 0 ? 3 : 2);  // progress counts the share, not the ensemble
+    });
+    EXPECT_EQ(done, rank == 0 ? 3 : 2);
+    for (int m = 0; m < p.members; ++m)
+      EXPECT_EQ(share.finished[static_cast<std::size_t>(m)].has_value(), m % 2 == rank) << m;
+    auto arrived = decode_members(encode_members(share.finished, p.columns), p.members, p.columns);
+    for (int m = 0; m < p.members; ++m)
+      if (arrived[static_cast<std::size_t>(m)])
+        merged[static_cast<std::size_t>(m)] = std::move(arrived[static_cast<std::size_t>(m)]);
+  }
+  for (int m = 0; m < p.members; ++m) {
+    ASSERT_TRUE(merged[static_cast<std::size_t>(m)]) << m;
+    expect_same(*merged[static_cast<std::size_t>(m)], *all.finished[static_cast<std::size_t>(m)]);
+  }
+}
+
 TEST(MemberIo, StopFlagInterruptsBeforeNewMembers) {
   LatticeParams p = small_mixture();
   std::atomic<bool> stop{false};

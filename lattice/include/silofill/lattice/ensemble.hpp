@@ -4,10 +4,9 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <stdexcept>
-
-#include <functional>
 #include <vector>
 
 #include "silofill/lattice/observables.hpp"
@@ -54,10 +53,13 @@ EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
 struct Interrupted : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// `assigned` (may be empty: every member) names the members this process runs, when several processes
+// share an ensemble (MPI, issue 9); the others are left empty in `finished` for the caller to fill.
 struct EnsembleControl {
   std::vector<std::optional<MemberProfiles>> finished;
   std::function<void(int member)> member_done;
   const std::atomic<bool>* stop = nullptr;
+  std::function<bool(int member)> assigned;
 };
 void run_members(const LatticeParams& params, int threads, EnsembleControl& control,
                  const std::function<void(int, int)>& progress = {});
