@@ -12,7 +12,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE
              "${PROJECT_SOURCE_DIR}/data/scenes/mixture-A.toml" "${PROJECT_SOURCE_DIR}/data/scenes/mixture-B.toml")
 configure_file(src/build_info.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp" @ONLY)
 
-add_library(silofill_app
+add_library(silofill_app_core
   "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/run_defaults.cpp"
@@ -27,6 +27,8 @@ add_library(silofill_app
   src/command_theory.cpp
   src/command_plan.cpp
   src/command_bench_lattice.cpp
+  src/command_sweep.cpp
+  src/sweep_spec.cpp
   src/command_reproduce.cpp
   src/command_run.cpp
   src/command_rt.cpp
@@ -40,20 +42,28 @@ add_library(silofill_app
   src/command_support.cpp
   src/cli.cpp
 )
-add_library(silofill::app ALIAS silofill_app)
-target_include_directories(silofill_app PUBLIC include PRIVATE src)
-target_link_libraries(silofill_app
+target_include_directories(silofill_app_core PUBLIC include PRIVATE src)
+target_link_libraries(silofill_app_core
   PUBLIC silofill::compare
   PRIVATE silofill_warnings tomlplusplus::tomlplusplus fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# Processes (issue 9, app/include/silofill/app/processes.hpp): one file each for one process and for MPI
+# ranks. silofill::app (every test, the fuzz bodies, `silofill`) is the serial one and links no MPI; with
+# SILOFILL_MPI the same build also makes `silofill-mpi`, which differs from `silofill` in that file alone.
+add_library(silofill_processes_serial STATIC src/processes_serial.cpp)
+target_link_libraries(silofill_processes_serial PUBLIC silofill_app_core PRIVATE silofill_warnings)
+add_library(silofill_app INTERFACE)
+target_link_libraries(silofill_app INTERFACE silofill_app_core silofill_processes_serial)
+add_library(silofill::app ALIAS silofill_app)
 
 add_executable(silofill src/main.cpp)
 target_link_libraries(silofill PRIVATE silofill::app silofill_warnings)
 set_target_properties(silofill PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 
-# Processes (issue 9): MPI ranks share an ensemble in the MPI build; the serial build links no MPI.
 if(SILOFILL_MPI)
-  target_sources(silofill_app PRIVATE src/processes_mpi.cpp)
-  target_link_libraries(silofill_app PUBLIC MPI::MPI_CXX)
-else()
-  target_sources(silofill_app PRIVATE src/processes_serial.cpp)
+  add_library(silofill_processes_mpi STATIC src/processes_mpi.cpp)
+  target_link_libraries(silofill_processes_mpi PUBLIC silofill_app_core MPI::MPI_CXX PRIVATE silofill_warnings)
+  add_executable(silofill-mpi src/main.cpp)
+  target_link_libraries(silofill-mpi PRIVATE silofill_app_core silofill_processes_mpi silofill_warnings)
+  set_target_properties(silofill-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 endif()

@@ -9,6 +9,7 @@
 
 #include "command_bench_lattice.hpp"
 #include "command_run.hpp"
+#include "command_sweep.hpp"
 #include "silofill/app/command_continuum.hpp"
 #include "silofill/app/command_lattice.hpp"
 #include "silofill/app/commands.hpp"
@@ -277,6 +278,17 @@ int run_cli(int argc, const char* const* argv) {
   bench_lattice_cmd->add_flag("--quick", lattice_bench.quick,
                               "16 / 4 / 4 members and run lengths 1, 2 x (for tests)");
 
+  SweepOptions sweep;
+  sweep.command_line = command_line;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep", "Run a grid of scenes (SWEEP.toml) into DIR/pNNNN/, restartable, serially or over MPI ranks");
+  sweep_cmd->add_option("sweep", sweep.file, "Sweep file (TOML: [sweep] and [[axis]] tables; data/sweeps/)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--out", sweep.out_dir, "Output directory")->required();
+  sweep_cmd->add_option("--threads", sweep.threads, "Worker threads per process")->check(CLI::Range(1, 4096));
+  sweep_cmd->add_flag("--point-plots", sweep.point_plots, "Write every point's figures too");
+
   auto* version_cmd = app.add_subcommand("version", "Print the version, git commit and library versions");
   auto* schema_cmd = app.add_subcommand("scene-doc", "Print the scene-format reference (docs/scenes.md)");
 
@@ -296,15 +308,18 @@ int run_cli(int argc, const char* const* argv) {
   // Across MPI processes only the commands that share one ensemble's members run (processes.hpp); any
   // other would run whole on every rank, each writing the same files.
   if (const Processes procs = processes();
-      procs.size > 1 && !((run_cmd->parsed() && run.targets.empty()) || lattice_cmd->parsed())) {
+      procs.size > 1 && !((run_cmd->parsed() && run.targets.empty()) || lattice_cmd->parsed() ||
+                          sweep_cmd->parsed())) {
     if (procs.root())
       fmt::print(std::cerr,
                  "silofill: across {} MPI processes only `silofill run` (without --target) and `silofill "
-                 "lattice` share their ensemble; run this command with one process\n",
+                 "lattice` share their ensemble, and `silofill sweep` its points; run this command with one "
+                 "process\n",
                  procs.size);
     return kExitBadInput;
   }
   if (check_cmd->parsed()) return check_command(check, std::cout, std::cerr);
+  if (sweep_cmd->parsed()) return sweep_command(sweep, std::cout, std::cerr);
   if (theory_cmd->parsed()) return theory_command(theory, std::cout, std::cerr);
   if (run_cmd->parsed()) return run_pipeline_command(run, std::cout, std::cerr);
   if (reproduce_cmd->parsed()) return reproduce_command(reproduce, std::cout, std::cerr);

@@ -14,6 +14,7 @@ namespace silofill::app {
 namespace {
 
 bool g_initialised = false;
+int g_local_depth = 0;  // LocalScope
 constexpr int kTagSize = 1, kTagBytes = 2;
 
 void check(int code, const char* what) {
@@ -37,7 +38,7 @@ ProcessSession::~ProcessSession() {
 
 Processes processes() {
   Processes p;
-  if (!g_initialised) return p;
+  if (!g_initialised || g_local_depth > 0) return p;
   MPI_Comm_rank(MPI_COMM_WORLD, &p.rank);
   MPI_Comm_size(MPI_COMM_WORLD, &p.size);
   return p;
@@ -77,5 +78,45 @@ bool gather_members(std::vector<std::optional<lattice::MemberProfiles>>& finishe
                                std::to_string(m % p.size));
   return true;
 }
+
+struct SharedCounter::Impl {
+  MPI_Win window = MPI_WIN_NULL;
+  int* value = nullptr;  // on rank 0
+  int local = 0;         // without MPI (no session)
+};
+
+SharedCounter::SharedCounter() : impl_(std::make_unique<Impl>()) {
+  if (!g_initialised) return;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const MPI_Aint bytes = rank == 0 ? static_cast<MPI_Aint>(sizeof(int)) : 0;
+  check(MPI_Win_allocate(bytes, sizeof(int), MPI_INFO_NULL, MPI_COMM_WORLD, &impl_->value, &impl_->window),
+        "MPI_Win_allocate");
+  if (rank == 0) *impl_->value = 0;
+  MPI_Barrier(MPI_COMM_WORLD);  // the counter is 0 before anyone takes from it
+  check(MPI_Win_lock_all(0, impl_->window), "MPI_Win_lock_all");
+}
+
+SharedCounter::~SharedCounter() {
+  if (impl_->window == MPI_WIN_NULL) return;
+  MPI_Win_unlock_all(impl_->window);
+  MPI_Win_free(&impl_->window);
+}
+
+int SharedCounter::next() {
+  if (impl_->window == MPI_WIN_NULL) return impl_->local++;
+  const int one = 1;
+  int taken = 0;
+  check(MPI_Fetch_and_op(&one, &taken, MPI_INT, 0, 0, MPI_SUM, impl_->window), "MPI_Fetch_and_op");
+  check(MPI_Win_flush(0, impl_->window), "MPI_Win_flush");
+  return taken;
+}
+
+void barrier() {
+  if (g_initialised) MPI_Barrier(MPI_COMM_WORLD);
+}
+
+LocalScope::LocalScope() { ++g_local_depth; }
+LocalScope::~LocalScope() { --g_local_depth; }
 
 }  // namespace silofill::app

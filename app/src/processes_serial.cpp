@@ -10,4 +10,16 @@ Processes processes() { return {}; }
 
 bool gather_members(std::vector<std::optional<lattice::MemberProfiles>>&, int) { return true; }
 
+struct SharedCounter::Impl {
+  int next = 0;
+};
+SharedCounter::SharedCounter() : impl_(std::make_unique<Impl>()) {}
+SharedCounter::~SharedCounter() = default;
+int SharedCounter::next() { return impl_->next++; }
+
+void barrier() {}
+
+LocalScope::LocalScope() = default;
+LocalScope::~LocalScope() = default;
+
 }  // namespace silofill::app

@@ -12,3 +12,5 @@ silofill_add_test(run_cli_test run_cli_test.cpp LIBS nlohmann_json::nlohmann_jso
 add_dependencies(run_cli_test silofill)
 silofill_add_test(bench_lattice_cli_test bench_lattice_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(bench_lattice_cli_test silofill)
+silofill_add_test(sweep_cli_test sweep_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(sweep_cli_test silofill)

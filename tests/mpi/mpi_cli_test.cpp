@@ -1,9 +1,10 @@
-// `mpirun -np 2 silofill run|lattice` (issue 9): the ranks share the ensemble's members and rank 0 writes
-// outputs byte-identical to one process's with the same seed; other commands refuse to run on several
-// ranks. Root in CI: mpirun needs --allow-run-as-root; two ranks on any machine: --oversubscribe.
+// `mpirun -np 2 silofill-mpi run|lattice|sweep` (issue 9): the ranks share the ensemble's members (or the
+// sweep's points) and rank 0 writes outputs byte-identical to those of the serial `silofill` with the same
+// seed; other commands refuse to run on several ranks. Root in CI: mpirun needs --allow-run-as-root; two ranks on any machine: --oversubscribe.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "run_silofill.hpp"
@@ -27,7 +28,7 @@ Invocation run_command(const std::string& command, const fs::path& base) {
 
 Invocation mpirun(int ranks, const std::string& arguments, const fs::path& base) {
   return run_command(std::string(SILOFILL_MPIEXEC) + " -np " + std::to_string(ranks) +
-                         " --allow-run-as-root --oversubscribe " + SILOFILL_BINARY + " " + arguments,
+                         " --allow-run-as-root --oversubscribe " + SILOFILL_MPI_BINARY + " " + arguments,
                      base);
 }
 
@@ -74,6 +75,30 @@ TEST(MpiCli, LatticeOnThreeRanksEqualsOneProcess) {
   const auto one = alone(args + (base / "out").string(), base);
   ASSERT_EQ(one.exit_code, 0) << one.err;
   expect_same_files(base / "ranks", base / "out", {"summary.json", "profiles.csv"});
+  fs::remove_all(base);
+}
+
+// A sweep over 2 ranks, each taking the next free point: every point done once, and the summary and each
+// point's summary.json the same as one process's.
+TEST(MpiCli, SweepOnTwoRanksEqualsOneProcess) {
+  const fs::path base = scratch_dir("mpi-sweep");
+  {
+    std::ofstream f(base / "toy.toml");
+    f << "[sweep]\nscene = \"" << SILOFILL_SOURCE_DIR << "/data/scenes/mixture-small.toml\"\n"
+      << "set = [\"silo.L=30\", \"lattice.particles=1500\", \"lattice.members=3\"]\nbootstrap = 0\n"
+      << "[[axis]]\nkey = \"lattice.mu_dn\"\nvalues = [0.073, 0.1, 0.152]\n"
+      << "[[axis]]\nkey = \"lattice.seed\"\nvalues = [1, 2]\n";
+  }
+  const std::string args = "sweep " + (base / "toy.toml").string() + " --threads 1 --out " + (base / "out").string();
+  const auto two = mpirun(2, args, base);
+  ASSERT_EQ(two.exit_code, 0) << two.err << two.out;
+  int done = 0;
+  for (std::size_t at = 0; (at = two.err.find(": done in ", at)) != std::string::npos; ++at) ++done;
+  EXPECT_EQ(done, 6) << two.err;
+  fs::rename(base / "out", base / "ranks");
+  const auto one = alone(args, base);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  expect_same_files(base / "ranks", base / "out", {"summary.csv", "report.md", "p0000/summary.json", "p0005/summary.json"});
   fs::remove_all(base);
 }
 

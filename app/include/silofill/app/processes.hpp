@@ -5,6 +5,7 @@
 // run. The serial build (the default) links none of MPI: one process, rank 0 of 1.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,5 +35,33 @@ Processes processes();  // rank 0 of 1 without a session, or in the serial build
 // Other ranks: send their members to rank 0 and return false. Throws std::runtime_error when a member is
 // missing afterwards or the bytes do not decode.
 bool gather_members(std::vector<std::optional<lattice::MemberProfiles>>& finished, int columns);
+
+// For work handed out one piece at a time (the points of `silofill sweep`): every rank calls next() when it
+// is free and gets the next unclaimed index, 0, 1, 2, ... (an atomic counter on rank 0: dynamic load
+// balancing without a master that does no work). Construct and destroy on every rank together.
+class SharedCounter {
+ public:
+  SharedCounter();
+  ~SharedCounter();
+  SharedCounter(const SharedCounter&) = delete;
+  SharedCounter& operator=(const SharedCounter&) = delete;
+  int next();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+void barrier();  // every rank waits for every other (no-op for one process)
+
+// While one exists, processes() is rank 0 of 1: work a rank does on its own (one sweep point) does not
+// share its ensemble with the other ranks, which are busy with their own.
+class LocalScope {
+ public:
+  LocalScope();
+  ~LocalScope();
+  LocalScope(const LocalScope&) = delete;
+  LocalScope& operator=(const LocalScope&) = delete;
+};
 
 }  // namespace silofill::app

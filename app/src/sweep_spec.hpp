@@ -1,0 +1,66 @@
+// Internal: the sweep file of `silofill sweep` (issue 9): a grid of scenes, one base scene with overrides
+// for every point and one axis per swept key.
+//
+//   [sweep]
+//   name = "psi"                         # the sweep's name (default: the file's stem)
+//   description = "r against psi"
+//   scene = "../scenes/mixture-B.toml"   # relative to the sweep file; default: the run default
+//   set = ["lattice.members=16"]         # overrides for every point (as --set)
+//   bootstrap = 50                       # resamples per point (0: none)
+//
+//   [[axis]]
+//   key = "lattice.mu_dn"                # any scene key, as for --set
+//   values = [0.073, 0.1, 0.152]         # numbers or strings
+//
+//   [[axis]]                             # keys that move together: one array of values per point
+//   key = ["lattice.mu_dn", "mixture.theta_dn_deg"]
+//   values = [[0.073, 28.07], [0.1, 36.66]]
+//
+// The grid is the Cartesian product of the axes, the last axis varying fastest.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "silofill/app/scene.hpp"
+
+namespace silofill::app {
+
+struct SweepAxis {
+  std::vector<std::string> keys;                 // "lattice.mu_dn" (several: linked keys)
+  std::vector<std::vector<std::string>> values;  // per point of the axis, one per key, as after "key="
+  std::vector<double> numbers;                   // the first key's values as numbers (NaN for a string)
+  int line = 1;                                  // of the axis's key in the sweep file
+  std::string key() const { return keys.front(); }  // the axis's name in the summary and the plots
+  std::string label(std::size_t i) const;           // "k1=v1, k2=v2" of the i-th value
+};
+
+struct SweepSpec {
+  std::filesystem::path file;
+  std::string name, description;
+  std::optional<std::filesystem::path> scene;  // resolved; empty: the run default (mixture-small)
+  std::vector<std::string> set;
+  std::vector<int> set_lines;
+  int bootstrap = 50;
+  std::vector<SweepAxis> axes;
+};
+
+struct SweepPoint {
+  int index = 0;
+  std::vector<int> at;                 // the value index on each axis
+  std::vector<std::string> overrides;  // spec.set, then one per axis
+  std::string label;                   // "lattice.mu_dn=0.1, lattice.epsilon=0.25"
+};
+
+// Reads and checks a sweep file; every problem as a Diagnostic (FILE:LINE:COL: key: what, expected).
+std::optional<SweepSpec> load_sweep(const std::filesystem::path& file, std::vector<Diagnostic>& problems);
+
+std::vector<SweepPoint> sweep_points(const SweepSpec& spec);
+
+// The sweep file's line of an override's position among a point's overrides (for the scene loader's
+// "--set" diagnostics).
+int sweep_line_of_override(const SweepSpec& spec, int override_index);
+
+}  // namespace silofill::app
