@@ -308,8 +308,8 @@ int run_cli(int argc, const char* const* argv) {
   // Across MPI processes only the commands that share one ensemble's members run (processes.hpp); any
   // other would run whole on every rank, each writing the same files.
   if (const Processes procs = processes();
-      procs.size > 1 && !((run_cmd->parsed() && run.targets.empty()) || lattice_cmd->parsed() ||
-                          sweep_cmd->parsed())) {
+      procs.size > 1 &&
+      !((run_cmd->parsed() && run.targets.empty()) || lattice_cmd->parsed() || sweep_cmd->parsed())) {
     if (procs.root())
       fmt::print(std::cerr,
                  "silofill: across {} MPI processes only `silofill run` (without --target) and `silofill "

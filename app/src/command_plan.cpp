@@ -25,18 +25,6 @@ namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
-std::optional<ordered_json> read_json_if(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  try {
-    return ordered_json::parse(ss.str());
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
 struct Prediction {
   std::vector<int> rounds;  // member counts of the targeted run's rounds
   double lattice_seconds = 0, analysis_seconds = 0;
@@ -84,8 +72,8 @@ std::optional<std::string> plan_check(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(plan_file, ec) || !fs::exists(summary_file, ec)) return std::nullopt;
   if (fs::last_write_time(summary_file, ec) < fs::last_write_time(plan_file, ec)) return std::nullopt;
-  const auto plan = read_json_if(plan_file), summary = read_json_if(summary_file),
-             timing = read_json_if(dir / "timing.json");
+  const auto plan = read_json_file(plan_file), summary = read_json_file(summary_file),
+             timing = read_json_file(dir / "timing.json");
   if (!plan || !summary || !timing || !summary->contains("target")) return std::nullopt;
   const int predicted = (*plan)["predicted"].value("members", 0), actual = summary->value("members", 0);
   const double predicted_s = (*plan)["predicted"].value("wall_seconds", 0.0),

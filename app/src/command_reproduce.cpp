@@ -28,11 +28,9 @@ using nlohmann::ordered_json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 ordered_json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw compare::OutputError("cannot read " + p.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ordered_json::parse(ss.str());
+  std::optional<ordered_json> j = read_json_file(p);
+  if (!j) throw compare::OutputError("cannot read " + p.string() + " as JSON");
+  return *std::move(j);
 }
 
 std::string num(const ordered_json& j) {

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <fstream>
+#include <sstream>
+
 namespace silofill::app {
 
 std::optional<Scene> load_selected_scene(const SceneSelection& selection, std::ostream& err) {
@@ -16,6 +19,18 @@ nlohmann::ordered_json resolved_parameters_json(const Scene& scene) {
   nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
   for (const auto& [key, value] : resolved_parameters(scene)) parameters[key] = value;
   return parameters;
+}
+
+std::optional<nlohmann::ordered_json> read_json_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return nlohmann::ordered_json::parse(ss.str());
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace silofill::app

@@ -1,6 +1,7 @@
 // Internal: what every scene-running subcommand does the same way.
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
@@ -16,6 +17,10 @@ std::optional<Scene> load_selected_scene(const SceneSelection& selection, std::o
 
 // Every resolved parameter as a JSON object (key -> value text), in schema order.
 nlohmann::ordered_json resolved_parameters_json(const Scene& scene);
+
+// A JSON file silofill wrote (summary.json, plan.json, status.json, ...); empty when it is missing or does
+// not parse.
+std::optional<nlohmann::ordered_json> read_json_file(const std::filesystem::path& path);
 
 // Degrees, for reports only.
 inline double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "command_run.hpp"
+#include "command_support.hpp"
 #include "lattice_setup.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/processes.hpp"
@@ -37,22 +38,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The headline numbers of summary.json collected per point.
 const std::vector<std::string> kQuantities{"r", "theta_rep_deg", "theta_outer_slope_deg", "gamma", "v0", "a"};
 
-std::optional<ordered_json> read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  try {
-    return ordered_json::parse(ss.str());
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
 fs::path point_dir(const fs::path& dir, int index) { return dir / fmt::format("p{:04d}", index); }
 
 bool point_done(const fs::path& dir, int index) {
-  const auto status = read_json(point_dir(dir, index) / "status.json");
+  const auto status = read_json_file(point_dir(dir, index) / "status.json");
   return status && status->value("status", "") == "done";
 }
 
@@ -62,8 +51,9 @@ bool check_points(const SweepSpec& spec, const std::vector<SweepPoint>& points, 
   std::set<std::string> reported;
   for (const SweepPoint& p : points) {
     const LoadResult loaded =
-        spec.scene ? load_scene_file(*spec.scene, p.overrides)
-                   : load_scene_text(run_default_scene_text(), "<built-in run default: mixture-small>", p.overrides);
+        spec.scene
+            ? load_scene_file(*spec.scene, p.overrides)
+            : load_scene_text(run_default_scene_text(), "<built-in run default: mixture-small>", p.overrides);
     std::vector<std::string> lines;
     for (const Diagnostic& d : loaded.problems) {
       if (d.file != "--set") {
@@ -110,11 +100,13 @@ Collected collect(const fs::path& dir, const std::vector<SweepPoint>& points) {
   Collected c;
   for (const SweepPoint& p : points) {
     c.index.push_back(p.index);
-    const auto status = read_json(point_dir(dir, p.index) / "status.json");
+    const auto status = read_json_file(point_dir(dir, p.index) / "status.json");
     c.status.push_back(status ? status->value("status", "missing") : "missing");
-    const auto summary = c.status.back() == "done" ? read_json(point_dir(dir, p.index) / "summary.json") : std::nullopt;
+    const auto summary =
+        c.status.back() == "done" ? read_json_file(point_dir(dir, p.index) / "summary.json") : std::nullopt;
     auto number = [&](const std::string& key) {
-      return summary && summary->contains(key) && (*summary)[key].is_number() ? (*summary)[key].get<double>() : kNaN;
+      return summary && summary->contains(key) && (*summary)[key].is_number() ? (*summary)[key].get<double>()
+                                                                              : kNaN;
     };
     for (const std::string& q : kQuantities)
       for (const std::string& key : {q, q + "_err"}) c.values[key].push_back(number(key));
@@ -122,15 +114,16 @@ Collected collect(const fs::path& dir, const std::vector<SweepPoint>& points) {
     // psi, L and Q: a prediction of r independent of r's own fit. And where r(x) is constant: the r range
     // as a fraction of L (the theory's domain of validity on this point).
     auto parameter = [&](const std::string& key) {
-      if (!summary || !summary->contains("parameters") || !(*summary)["parameters"].contains(key)) return kNaN;
+      if (!summary || !summary->contains("parameters") || !(*summary)["parameters"].contains(key))
+        return kNaN;
       try {
         return std::stod((*summary)["parameters"][key].get<std::string>());
       } catch (const std::exception&) {
         return kNaN;
       }
     };
-    const double scale = (parameter("mixture.theta_up") - parameter("mixture.theta_dn")) * parameter("silo.L") /
-                         parameter("silo.Q");
+    const double scale = (parameter("mixture.theta_up") - parameter("mixture.theta_dn")) *
+                         parameter("silo.L") / parameter("silo.Q");
     c.values["r_closure_A"].push_back(number("gamma") * scale);
     c.values["r_closure_A_err"].push_back(number("gamma_err") * scale);
     double lo = kNaN, hi = kNaN;
@@ -155,8 +148,9 @@ void write_outputs(const SweepOptions& o, const SweepSpec& spec, const std::vect
                                    spec.file.string(), points.size(),
                                    spec.scene ? spec.scene->string() : "<run default: mixture-small>",
                                    fmt::join(spec.set, " "), spec.bootstrap));
-  t.comments.push_back("one row per point (DIR/pNNNN/): the swept values and the headline numbers of its "
-                       "summary.json; NaN where the point failed or the number is undefined");
+  t.comments.push_back(
+      "one row per point (DIR/pNNNN/): the swept values and the headline numbers of its "
+      "summary.json; NaN where the point failed or the number is undefined");
   std::vector<double> index(c.index.begin(), c.index.end());
   t.add_column("point", index);
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
@@ -175,7 +169,8 @@ void write_outputs(const SweepOptions& o, const SweepSpec& spec, const std::vect
 
   // sweep.png: each quantity against the first axis, one line per combination of the others.
   const SweepAxis& first = spec.axes.front();
-  const bool numeric = std::none_of(first.numbers.begin(), first.numbers.end(), [](double v) { return std::isnan(v); });
+  const bool numeric =
+      std::none_of(first.numbers.begin(), first.numbers.end(), [](double v) { return std::isnan(v); });
   compare::Figure fig;
   fig.title = fmt::format("silofill sweep '{}': against {}", spec.name, first.key());
   fig.columns = 3;
@@ -205,9 +200,9 @@ void write_outputs(const SweepOptions& o, const SweepSpec& spec, const std::vect
   }
   compare::plot_png(o.out_dir / "sweep.png", fig);
 
-  std::string md = fmt::format("# silofill sweep '{}'\n\n{}\n\n- command: `{}`\n- sweep file: {}\n- points: {}\n\n",
-                               spec.name, spec.description, result_relevant_command_line(o.command_line),
-                               spec.file.string(), points.size());
+  std::string md = fmt::format(
+      "# silofill sweep '{}'\n\n{}\n\n- command: `{}`\n- sweep file: {}\n- points: {}\n\n", spec.name,
+      spec.description, result_relevant_command_line(o.command_line), spec.file.string(), points.size());
   md += "![sweep](sweep.png)\n\n| point |";
   for (const SweepAxis& a : spec.axes) md += fmt::format(" {} |", fmt::join(a.keys, ", "));
   md += " status | r | r of closure A (γψL/Q) | r range / L | theta_rep (deg) | v0 |\n|---|";
@@ -216,18 +211,22 @@ void write_outputs(const SweepOptions& o, const SweepSpec& spec, const std::vect
   auto pm = [&](const std::string& q, std::size_t k, int digits) {
     const double v = c.values.at(q)[k], e = c.values.at(q + "_err")[k];
     if (!std::isfinite(v)) return std::string("—");
-    return std::isfinite(e) ? fmt::format("{:.{}f} ± {:.{}f}", v, digits, e, digits) : fmt::format("{:.{}f}", v, digits);
+    return std::isfinite(e) ? fmt::format("{:.{}f} ± {:.{}f}", v, digits, e, digits)
+                            : fmt::format("{:.{}f}", v, digits);
   };
   for (std::size_t k = 0; k < points.size(); ++k) {
     md += fmt::format("| [p{:04d}](p{:04d}/report.md) |", points[k].index, points[k].index);
     for (std::size_t a = 0; a < spec.axes.size(); ++a)
-      md += fmt::format(" {} |", fmt::join(spec.axes[a].values[static_cast<std::size_t>(points[k].at[a])], ", "));
+      md += fmt::format(" {} |",
+                        fmt::join(spec.axes[a].values[static_cast<std::size_t>(points[k].at[a])], ", "));
     const double frac = c.values.at("r_range_fraction")[k];
     md += fmt::format(" {} | {} | {} | {} | {} | {} |\n", c.status[k], pm("r", k, 3), pm("r_closure_A", k, 3),
-                      std::isfinite(frac) ? fmt::format("{:.2f}", frac) : "—", pm("theta_rep_deg", k, 1), pm("v0", k, 3));
+                      std::isfinite(frac) ? fmt::format("{:.2f}", frac) : "—", pm("theta_rep_deg", k, 1),
+                      pm("v0", k, 3));
   }
   compare::write_file_atomically(o.out_dir / "report.md", md);
-  for (const char* f : {"summary.csv", "sweep.png", "report.md"}) fmt::print(out, "  wrote {}\n", (o.out_dir / f).string());
+  for (const char* f : {"summary.csv", "sweep.png", "report.md"})
+    fmt::print(out, "  wrote {}\n", (o.out_dir / f).string());
 }
 
 }  // namespace
@@ -247,13 +246,14 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
 
   // The grid is the sweep's identity: a DIR that holds another one is refused.
   const ordered_json grid = grid_json(*spec, points);
-  const auto existing = read_json(o.out_dir / "sweep.json");
+  const auto existing = read_json_file(o.out_dir / "sweep.json");
   if (existing && existing->value("grid", ordered_json()) != grid) {
     if (procs.root())
-      fmt::print(err,
-                 "silofill sweep: {} holds another sweep (its sweep.json has another scene, set, bootstrap or "
-                 "grid); use another --out\n",
-                 o.out_dir.string());
+      fmt::print(
+          err,
+          "silofill sweep: {} holds another sweep (its sweep.json has another scene, set, bootstrap or "
+          "grid); use another --out\n",
+          o.out_dir.string());
     return kExitBadInput;
   }
   std::vector<int> todo;
@@ -268,7 +268,8 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     j["grid"] = grid;
     compare::write_file_atomically(o.out_dir / "sweep.json", j.dump(2) + "\n");
     fmt::print(out, "silofill sweep '{}': {} points, {} done before, {} to run on {} process{}\n", spec->name,
-               points.size(), points.size() - todo.size(), todo.size(), procs.size, procs.size > 1 ? "es" : "");
+               points.size(), points.size() - todo.size(), todo.size(), procs.size,
+               procs.size > 1 ? "es" : "");
   }
   barrier();
 
@@ -302,13 +303,15 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       compare::write_file_atomically(pd / "log.txt", log_out.str() + log_err.str());
       const bool done = code == kExitOk;
       failed = failed || !done;
-      const ordered_json status = {{"status", done ? "done" : "failed"}, {"exit_code", code},
-                                   {"point", p.label},                   {"seconds", seconds},
+      const ordered_json status = {{"status", done ? "done" : "failed"},
+                                   {"exit_code", code},
+                                   {"point", p.label},
+                                   {"seconds", seconds},
                                    {"rank", procs.rank}};
       compare::write_file_atomically(pd / "status.json", status.dump(2) + "\n");
       fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}\n", p.index, p.label,
-                 done ? "done" : fmt::format("FAILED (exit {}; {})", code, (pd / "log.txt").string()), seconds,
-                 procs.rank);
+                 done ? "done" : fmt::format("FAILED (exit {}; {})", code, (pd / "log.txt").string()),
+                 seconds, procs.rank);
     }
   }
   barrier();

@@ -25,7 +25,8 @@ class Reader {
       line = static_cast<int>(at->source().begin.line);
       column = static_cast<int>(at->source().begin.column);
     }
-    problems_.push_back({file_.string(), line, column, std::move(key), std::move(message), std::move(expected)});
+    problems_.push_back(
+        {file_.string(), line, column, std::move(key), std::move(message), std::move(expected)});
   }
   static int line_of(const toml::node* n) {
     return n && n->source().begin.line > 0 ? static_cast<int>(n->source().begin.line) : 1;
@@ -69,8 +70,9 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
     root = toml::parse(content.str(), file.string());
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    problems.push_back({file.string(), std::max(1, static_cast<int>(b.line)), std::max(1, static_cast<int>(b.column)),
-                        "", fmt::format("syntax error: {}", e.description()), ""});
+    problems.push_back({file.string(), std::max(1, static_cast<int>(b.line)),
+                        std::max(1, static_cast<int>(b.column)), "",
+                        fmt::format("syntax error: {}", e.description()), ""});
     return std::nullopt;
   }
   SweepSpec spec;
@@ -140,7 +142,8 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
       SweepAxis axis;
       axis.line = Reader::line_of(&a);
       for (const auto& [k, node] : *t)
-        if (k != "key" && k != "values") r.report(&node, "axis." + std::string(k.str()), "unknown key", "key, values");
+        if (k != "key" && k != "values")
+          r.report(&node, "axis." + std::string(k.str()), "unknown key", "key, values");
       const toml::node* key_node = t->get("key");
       if (const auto* one = key_node ? key_node->as_string() : nullptr) {
         axis.keys.push_back(one->get());
@@ -149,9 +152,9 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
           if (const auto* v = k.as_string()) axis.keys.push_back(v->get());
         if (axis.keys.size() != many->size() || axis.keys.empty()) axis.keys.clear();
       }
-      const bool keys_ok = !axis.keys.empty() && std::all_of(axis.keys.begin(), axis.keys.end(), [](const std::string& k) {
-        return k.find('.') != std::string::npos;
-      });
+      const bool keys_ok = !axis.keys.empty() &&
+                           std::all_of(axis.keys.begin(), axis.keys.end(),
+                                       [](const std::string& k) { return k.find('.') != std::string::npos; });
       if (!keys_ok) {
         r.report(key_node ? key_node : &a, "axis.key", "missing or not table.key names",
                  "a scene key as for --set, e.g. \"lattice.mu_dn\", or an array of them");
@@ -159,7 +162,8 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
       }
       axis.line = Reader::line_of(key_node);
       for (const std::string& k : axis.keys)
-        if (!keys.insert(k).second) r.report(key_node, "axis.key", k + " swept twice", "each key on one axis");
+        if (!keys.insert(k).second)
+          r.report(key_node, "axis.key", k + " swept twice", "each key on one axis");
       const auto* values = t->get_as<toml::array>("values");
       if (!values || values->empty()) {
         r.report(values ? static_cast<const toml::node*>(values) : &a, "axis.values", "missing or empty",
@@ -200,7 +204,8 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
     }
     double points = 1;
     for (const SweepAxis& axis : spec.axes) points *= static_cast<double>(axis.values.size());
-    if (points > 100000) r.report(axes, "axis", fmt::format("{:.0f} points", points), "at most 100000 points");
+    if (points > 100000)
+      r.report(axes, "axis", fmt::format("{:.0f} points", points), "at most 100000 points");
   }
   if (problems.size() > before) return std::nullopt;
   return spec;
@@ -217,7 +222,8 @@ std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
     for (std::size_t a = 0; a < spec.axes.size(); ++a) {
       const SweepAxis& axis = spec.axes[a];
       const auto i = static_cast<std::size_t>(at[a]);
-      for (std::size_t k = 0; k < axis.keys.size(); ++k) p.overrides.push_back(axis.keys[k] + "=" + axis.values[i][k]);
+      for (std::size_t k = 0; k < axis.keys.size(); ++k)
+        p.overrides.push_back(axis.keys[k] + "=" + axis.values[i][k]);
       p.label += fmt::format("{}{}", a ? ", " : "", axis.label(i));
     }
     points.push_back(std::move(p));
@@ -241,7 +247,8 @@ int sweep_line_of_override(const SweepSpec& spec, int override_index) {
 
 std::string SweepAxis::label(std::size_t i) const {
   std::string s;
-  for (std::size_t k = 0; k < keys.size(); ++k) s += fmt::format("{}{}={}", k ? ", " : "", keys[k], values[i][k]);
+  for (std::size_t k = 0; k < keys.size(); ++k)
+    s += fmt::format("{}{}={}", k ? ", " : "", keys[k], values[i][k]);
   return s;
 }
 

@@ -29,10 +29,10 @@
 namespace silofill::app {
 
 struct SweepAxis {
-  std::vector<std::string> keys;                 // "lattice.mu_dn" (several: linked keys)
-  std::vector<std::vector<std::string>> values;  // per point of the axis, one per key, as after "key="
-  std::vector<double> numbers;                   // the first key's values as numbers (NaN for a string)
-  int line = 1;                                  // of the axis's key in the sweep file
+  std::vector<std::string> keys;                    // "lattice.mu_dn" (several: linked keys)
+  std::vector<std::vector<std::string>> values;     // per point of the axis, one per key, as after "key="
+  std::vector<double> numbers;                      // the first key's values as numbers (NaN for a string)
+  int line = 1;                                     // of the axis's key in the sweep file
   std::string key() const { return keys.front(); }  // the axis's name in the summary and the plots
   std::string label(std::size_t i) const;           // "k1=v1, k2=v2" of the i-th value
 };

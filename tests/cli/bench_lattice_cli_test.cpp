@@ -10,6 +10,7 @@
 #include "run_silofill.hpp"
 
 namespace fs = std::filesystem;
+using silofill::testing::count_of;
 using silofill::testing::read_file;
 using silofill::testing::run_silofill;
 using silofill::testing::scratch_dir;
@@ -18,12 +19,6 @@ namespace {
 
 // The run default (mixture-small) at two thirds of its width and 3/8 of its particles: seconds.
 const std::string kSmall = " --set silo.L=40 --set lattice.particles=3000 --bootstrap 20 --threads 2";
-
-int count(const std::string& text, const std::string& needle) {
-  int n = 0;
-  for (std::size_t at = 0; (at = text.find(needle, at)) != std::string::npos; ++at) ++n;
-  return n;
-}
 
 }  // namespace
 
@@ -58,10 +53,10 @@ TEST(BenchLatticeCli, WritesTheCurvesTheLawsAndTheSystematicShifts) {
   // Every point is a row: 3 ensemble sizes, 2 run lengths, 3 variants; the provenance comes first.
   const std::string csv = read_file(dir / "bench-lattice.csv");
   EXPECT_NE(csv.find("lattice.seed = 1"), std::string::npos);
-  EXPECT_EQ(count(csv, ",members\n"), 3) << csv;
-  EXPECT_EQ(count(csv, ",length\n"), 2) << csv;
-  EXPECT_EQ(count(csv, ",finite L\n"), 1) << csv;
-  EXPECT_EQ(count(read_file(dir / "systematics.csv"), ",transient,"), 3);
+  EXPECT_EQ(count_of(csv, ",members\n"), 3) << csv;
+  EXPECT_EQ(count_of(csv, ",length\n"), 2) << csv;
+  EXPECT_EQ(count_of(csv, ",finite L\n"), 1) << csv;
+  EXPECT_EQ(count_of(read_file(dir / "systematics.csv"), ",transient,"), 3);
   fs::remove_all(dir);
 }
 

@@ -32,6 +32,13 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   return dir;
 }
 
+// How many times `needle` occurs in `text` (lines of a CSV, messages in a log).
+inline int count_of(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (std::size_t at = 0; (at = text.find(needle, at)) != std::string::npos; ++at) ++n;
+  return n;
+}
+
 // `arguments` is appended to the binary path as shell text.
 inline Invocation run_silofill(const std::string& arguments) {
   static int counter = 0;

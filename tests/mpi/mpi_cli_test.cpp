@@ -1,6 +1,7 @@
 // `mpirun -np 2 silofill-mpi run|lattice|sweep` (issue 9): the ranks share the ensemble's members (or the
 // sweep's points) and rank 0 writes outputs byte-identical to those of the serial `silofill` with the same
-// seed; other commands refuse to run on several ranks. Root in CI: mpirun needs --allow-run-as-root; two ranks on any machine: --oversubscribe.
+// seed; other commands refuse to run on several ranks. Root in CI: mpirun needs --allow-run-as-root; two
+// ranks on any machine: --oversubscribe.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -89,16 +90,16 @@ TEST(MpiCli, SweepOnTwoRanksEqualsOneProcess) {
       << "[[axis]]\nkey = \"lattice.mu_dn\"\nvalues = [0.073, 0.1, 0.152]\n"
       << "[[axis]]\nkey = \"lattice.seed\"\nvalues = [1, 2]\n";
   }
-  const std::string args = "sweep " + (base / "toy.toml").string() + " --threads 1 --out " + (base / "out").string();
+  const std::string args =
+      "sweep " + (base / "toy.toml").string() + " --threads 1 --out " + (base / "out").string();
   const auto two = mpirun(2, args, base);
   ASSERT_EQ(two.exit_code, 0) << two.err << two.out;
-  int done = 0;
-  for (std::size_t at = 0; (at = two.err.find(": done in ", at)) != std::string::npos; ++at) ++done;
-  EXPECT_EQ(done, 6) << two.err;
+  EXPECT_EQ(silofill::testing::count_of(two.err, ": done in "), 6) << two.err;
   fs::rename(base / "out", base / "ranks");
   const auto one = alone(args, base);
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  expect_same_files(base / "ranks", base / "out", {"summary.csv", "report.md", "p0000/summary.json", "p0005/summary.json"});
+  expect_same_files(base / "ranks", base / "out",
+                    {"summary.csv", "report.md", "p0000/summary.json", "p0005/summary.json"});
   fs::remove_all(base);
 }
 
