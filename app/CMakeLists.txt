@@ -29,8 +29,11 @@ add_library(silofill_app_core
   src/command_bench_lattice.cpp
   src/command_sweep.cpp
   src/sweep_spec.cpp
+  src/sweep_results.cpp
+  src/sweep_products.cpp
   src/command_reproduce.cpp
   src/command_run.cpp
+  src/run_constancy.cpp
   src/command_rt.cpp
   src/command_version.cpp
   src/target_ensemble.cpp

@@ -19,6 +19,8 @@ target_sources(silofill_compare PRIVATE
   src/linearity_fit.cpp
   src/rt_transform_fit.cpp
   src/mixture_exponent.cpp
+  src/exponent_constancy.cpp
+  src/trend_fit.cpp
   src/bootstrap.cpp
   src/model_selection.cpp
   src/continuum_cost.cpp

@@ -17,6 +17,7 @@
 #include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "run_constancy.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
@@ -477,6 +478,20 @@ std::vector<fs::path> write_figures(const fs::path& dir, const Scene& scene,
                                {},
                                "lines lw 1 dt 2 lc rgb 'black'"});
     }
+    // The segment exponents of the constancy measure: each a bar over its segment.
+    const compare::ExponentConstancy& c = m.constancy;
+    PlotSeries seg{fmt::format("segment r: relative spread {:.0f} %", 100 * c.relative_spread),
+                   {},
+                   {},
+                   {},
+                   "lines lw 3 lc rgb '#1f77b4'"};
+    for (std::size_t k = 0; k < c.segments.size(); ++k) {
+      const compare::ExponentSegment& g = c.segments[k];
+      if (!std::isfinite(g.r.value)) continue;
+      seg.x.insert(seg.x.end(), {g.x_lo, g.x_hi, kNaN});
+      seg.y.insert(seg.y.end(), {g.r.value, g.r.value, kNaN});
+    }
+    if (!seg.x.empty()) f.main.series.push_back(seg);
     add(compare::write_figure(dir, "fig5", f));
   }
   return files;
@@ -563,6 +578,7 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
     } else {
       md += "- no well-defined range for r.\n";
     }
+    md += constancy_text(m);
   }
   md += "\n## Model selection\n\nVelocity-correction forms (R(x) on the profile window):\n\n```\n";
   md += o.velocity_forms.rows.empty() ? std::string("not fitted\n") : compare::to_text(o.velocity_forms);
@@ -805,6 +821,7 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   s["r_range"] = st.mix.ok ? ordered_json::array({st.mix.exponent.range.x_lo, st.mix.exponent.range.x_hi})
                            : ordered_json(nullptr);
   s["r_range_reason"] = st.mixture ? st.mix.exponent.range.reason : std::string("one species");
+  if (st.mixture) s["r_constancy"] = constancy_json(st.mix);
   s["theta_rep_deg"] = finite_or_null(head("theta_rep_deg").fit.value);
   s["theta_rep_deg_err"] = finite_or_null(head("theta_rep_deg").best().error);
   // The lattice's own angle of the outer region (the slope of h there), beside the extrapolated theta_rep.

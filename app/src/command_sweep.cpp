@@ -1,8 +1,8 @@
 // `silofill sweep SWEEP.toml --out DIR` (issue 9): every point of the grid through `silofill run` into
 // DIR/pNNNN/ with a status file, restartable (a point whose status is "done" is not run again), on one
-// process or over MPI ranks that each take the next free point (processes.hpp); then, on rank 0,
-// DIR/summary.csv (one row per point: the axes and the headline numbers), DIR/sweep.png and
-// DIR/report.md. DIR/sweep.json records the grid, so that a restart in another sweep's DIR is refused.
+// process or over MPI ranks that each take the next free point (processes.hpp); then, on rank 0, the
+// products of sweep_results.hpp (summary.csv, the plots, report.md). DIR/sweep.json records the grid, so
+// that a restart in another sweep's DIR is refused.
 #include "command_sweep.hpp"
 
 #include <fmt/format.h>
@@ -26,6 +26,7 @@
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/plot_profiles.hpp"
 #include "silofill/compare/profile_table.hpp"
+#include "sweep_results.hpp"
 #include "sweep_spec.hpp"
 
 namespace silofill::app {
@@ -35,13 +36,8 @@ namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The headline numbers of summary.json collected per point.
-const std::vector<std::string> kQuantities{"r", "theta_rep_deg", "theta_outer_slope_deg", "gamma", "v0", "a"};
-
-fs::path point_dir(const fs::path& dir, int index) { return dir / fmt::format("p{:04d}", index); }
-
 bool point_done(const fs::path& dir, int index) {
-  const auto status = read_json_file(point_dir(dir, index) / "status.json");
+  const auto status = read_json_file(sweep_point_dir(dir, index) / "status.json");
   return status && status->value("status", "") == "done";
 }
 
@@ -88,145 +84,6 @@ ordered_json grid_json(const SweepSpec& spec, const std::vector<SweepPoint>& poi
   g["points"] = ordered_json::array();
   for (const SweepPoint& p : points) g["points"].push_back(p.label);
   return g;
-}
-
-struct Collected {
-  std::vector<int> index;
-  std::vector<std::string> status;
-  std::map<std::string, std::vector<double>> values;  // quantity and quantity_err
-};
-
-Collected collect(const fs::path& dir, const std::vector<SweepPoint>& points) {
-  Collected c;
-  for (const SweepPoint& p : points) {
-    c.index.push_back(p.index);
-    const auto status = read_json_file(point_dir(dir, p.index) / "status.json");
-    c.status.push_back(status ? status->value("status", "missing") : "missing");
-    const auto summary =
-        c.status.back() == "done" ? read_json_file(point_dir(dir, p.index) / "summary.json") : std::nullopt;
-    auto number = [&](const std::string& key) {
-      return summary && summary->contains(key) && (*summary)[key].is_number() ? (*summary)[key].get<double>()
-                                                                              : kNaN;
-    };
-    for (const std::string& q : kQuantities)
-      for (const std::string& key : {q, q + "_err"}) c.values[key].push_back(number(key));
-    // Closure A's r = gamma psi L / Q from the point's own fitted gamma (R proportional to x) and its scene's
-    // psi, L and Q: a prediction of r independent of r's own fit. And where r(x) is constant: the r range
-    // as a fraction of L (the theory's domain of validity on this point).
-    auto parameter = [&](const std::string& key) {
-      if (!summary || !summary->contains("parameters") || !(*summary)["parameters"].contains(key))
-        return kNaN;
-      try {
-        return std::stod((*summary)["parameters"][key].get<std::string>());
-      } catch (const std::exception&) {
-        return kNaN;
-      }
-    };
-    const double scale = (parameter("mixture.theta_up") - parameter("mixture.theta_dn")) *
-                         parameter("silo.L") / parameter("silo.Q");
-    c.values["r_closure_A"].push_back(number("gamma") * scale);
-    c.values["r_closure_A_err"].push_back(number("gamma_err") * scale);
-    double lo = kNaN, hi = kNaN;
-    if (summary && summary->contains("r_range") && (*summary)["r_range"].is_array() &&
-        (*summary)["r_range"].size() == 2 && (*summary)["r_range"][0].is_number()) {
-      lo = (*summary)["r_range"][0].get<double>();
-      hi = (*summary)["r_range"][1].get<double>();
-    }
-    c.values["r_range_lo"].push_back(lo);
-    c.values["r_range_hi"].push_back(hi);
-    c.values["r_range_fraction"].push_back((hi - lo) / parameter("silo.L"));
-  }
-  return c;
-}
-
-void write_outputs(const SweepOptions& o, const SweepSpec& spec, const std::vector<SweepPoint>& points,
-                   std::ostream& out) {
-  const Collected c = collect(o.out_dir, points);
-  compare::ProfileTable t;
-  t.comments = provenance_lines(result_relevant_command_line(o.command_line));
-  t.comments.push_back(fmt::format("sweep '{}' ({}): {} points; scene {}; set {}; bootstrap {}", spec.name,
-                                   spec.file.string(), points.size(),
-                                   spec.scene ? spec.scene->string() : "<run default: mixture-small>",
-                                   fmt::join(spec.set, " "), spec.bootstrap));
-  t.comments.push_back(
-      "one row per point (DIR/pNNNN/): the swept values and the headline numbers of its "
-      "summary.json; NaN where the point failed or the number is undefined");
-  std::vector<double> index(c.index.begin(), c.index.end());
-  t.add_column("point", index);
-  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-    std::vector<double> v;
-    for (const SweepPoint& p : points) v.push_back(spec.axes[a].numbers[static_cast<std::size_t>(p.at[a])]);
-    t.add_column(spec.axes[a].key(), v);
-  }
-  for (const std::string& q : kQuantities) {
-    t.add_column(q, c.values.at(q));
-    t.add_column(q + "_err", c.values.at(q + "_err"));
-  }
-  for (const char* q : {"r_closure_A", "r_closure_A_err", "r_range_lo", "r_range_hi", "r_range_fraction"})
-    t.add_column(q, c.values.at(q));
-  t.add_text_column("status", c.status);
-  compare::write_csv(o.out_dir / "summary.csv", t);
-
-  // sweep.png: each quantity against the first axis, one line per combination of the others.
-  const SweepAxis& first = spec.axes.front();
-  const bool numeric =
-      std::none_of(first.numbers.begin(), first.numbers.end(), [](double v) { return std::isnan(v); });
-  compare::Figure fig;
-  fig.title = fmt::format("silofill sweep '{}': against {}", spec.name, first.key());
-  fig.columns = 3;
-  fig.width = 1800;
-  fig.height = 1300;
-  std::vector<std::string> panels = kQuantities;
-  panels.insert(panels.begin() + 1, {"r_closure_A", "r_range_fraction"});
-  for (const std::string& q : panels) {
-    compare::Panel panel{q, numeric ? first.key() : first.key() + " (value index)", q, {}};
-    panel.key = "outside bottom";
-    std::map<std::string, std::size_t> series;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      const SweepPoint& p = points[k];
-      std::string rest;
-      for (std::size_t a = 1; a < spec.axes.size(); ++a)
-        rest += fmt::format("{}{}", a > 1 ? ", " : "", spec.axes[a].label(static_cast<std::size_t>(p.at[a])));
-      if (!series.count(rest)) {
-        series[rest] = panel.series.size();
-        panel.series.push_back({rest.empty() ? q : rest, {}, {}, "linespoints pt 7 lw 2"});
-      }
-      compare::Series& s = panel.series[series[rest]];
-      const auto i0 = static_cast<std::size_t>(p.at[0]);
-      s.x.push_back(numeric ? first.numbers[i0] : static_cast<double>(i0));
-      s.y.push_back(c.values.at(q)[k]);
-    }
-    fig.panels.push_back(panel);
-  }
-  compare::plot_png(o.out_dir / "sweep.png", fig);
-
-  std::string md = fmt::format(
-      "# silofill sweep '{}'\n\n{}\n\n- command: `{}`\n- sweep file: {}\n- points: {}\n\n", spec.name,
-      spec.description, result_relevant_command_line(o.command_line), spec.file.string(), points.size());
-  md += "![sweep](sweep.png)\n\n| point |";
-  for (const SweepAxis& a : spec.axes) md += fmt::format(" {} |", fmt::join(a.keys, ", "));
-  md += " status | r | r of closure A (γψL/Q) | r range / L | theta_rep (deg) | v0 |\n|---|";
-  for (std::size_t a = 0; a < spec.axes.size(); ++a) md += "---|";
-  md += "---|---|---|---|---|---|\n";
-  auto pm = [&](const std::string& q, std::size_t k, int digits) {
-    const double v = c.values.at(q)[k], e = c.values.at(q + "_err")[k];
-    if (!std::isfinite(v)) return std::string("—");
-    return std::isfinite(e) ? fmt::format("{:.{}f} ± {:.{}f}", v, digits, e, digits)
-                            : fmt::format("{:.{}f}", v, digits);
-  };
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    md += fmt::format("| [p{:04d}](p{:04d}/report.md) |", points[k].index, points[k].index);
-    for (std::size_t a = 0; a < spec.axes.size(); ++a)
-      md += fmt::format(" {} |",
-                        fmt::join(spec.axes[a].values[static_cast<std::size_t>(points[k].at[a])], ", "));
-    const double frac = c.values.at("r_range_fraction")[k];
-    md += fmt::format(" {} | {} | {} | {} | {} | {} |\n", c.status[k], pm("r", k, 3), pm("r_closure_A", k, 3),
-                      std::isfinite(frac) ? fmt::format("{:.2f}", frac) : "—", pm("theta_rep_deg", k, 1),
-                      pm("v0", k, 3));
-  }
-  compare::write_file_atomically(o.out_dir / "report.md", md);
-  for (const char* f : {"summary.csv", "sweep.png", "report.md"})
-    fmt::print(out, "  wrote {}\n", (o.out_dir / f).string());
 }
 
 }  // namespace
@@ -278,7 +135,7 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     SharedCounter counter;
     for (int k = counter.next(); k < static_cast<int>(todo.size()); k = counter.next()) {
       const SweepPoint& p = points[static_cast<std::size_t>(todo[static_cast<std::size_t>(k)])];
-      const fs::path pd = point_dir(o.out_dir, p.index);
+      const fs::path pd = sweep_point_dir(o.out_dir, p.index);
       fs::create_directories(pd);
       RunOptions run;
       run.scene.file = spec->scene;
@@ -317,7 +174,7 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   barrier();
   if (!procs.root()) return failed ? kExitFailure : kExitOk;
   try {
-    write_outputs(o, *spec, points, out);
+    write_sweep_products(o.out_dir, o.command_line, *spec, points, out);
   } catch (const std::exception& ex) {
     fmt::print(err, "silofill sweep: {}\n", ex.what());
     return kExitFailure;

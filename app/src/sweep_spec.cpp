@@ -82,6 +82,7 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
     if (k.str() != "sweep" && k.str() != "axis")
       r.report(&node, std::string(k.str()), "unknown table", "[sweep] and [[axis]] tables");
 
+  const toml::node* against_node = nullptr;
   if (const toml::table* s = root["sweep"].as_table()) {
     for (const auto& [k, node] : *s) {
       const std::string key = "sweep." + std::string(k.str());
@@ -120,8 +121,16 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
           r.report(&node, key, "not a resample count", "0 (none) or an integer from 2 to 100000");
         else
           spec.bootstrap = static_cast<int>(v->get());
+      } else if (k == "against") {
+        const auto* v = node.as_string();
+        if (!v)
+          r.report(&node, key, "not a string", "an axis key, \"psi\" or \"q_ratio\"");
+        else {
+          spec.against = v->get();
+          against_node = &node;
+        }
       } else {
-        r.report(&node, key, "unknown key", "name, description, scene, set, bootstrap");
+        r.report(&node, key, "unknown key", "name, description, scene, set, bootstrap, against");
       }
     }
   } else if (root.contains("sweep")) {
@@ -206,6 +215,15 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
     for (const SweepAxis& axis : spec.axes) points *= static_cast<double>(axis.values.size());
     if (points > 100000)
       r.report(axes, "axis", fmt::format("{:.0f} points", points), "at most 100000 points");
+  }
+  if (spec.against.empty()) {
+    if (!spec.axes.empty()) spec.against = spec.axes.front().key();
+  } else {
+    std::vector<std::string> allowed = derived_sweep_variables();
+    for (const SweepAxis& axis : spec.axes) allowed.insert(allowed.end(), axis.keys.begin(), axis.keys.end());
+    if (std::find(allowed.begin(), allowed.end(), spec.against) == allowed.end())
+      r.report(against_node, "sweep.against", fmt::format("'{}' is neither an axis key nor derived", spec.against),
+               fmt::format("one of {}", fmt::join(allowed, ", ")));
   }
   if (problems.size() > before) return std::nullopt;
   return spec;

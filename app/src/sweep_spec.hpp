@@ -7,6 +7,8 @@
 //   scene = "../scenes/mixture-B.toml"   # relative to the sweep file; default: the run default
 //   set = ["lattice.members=16"]         # overrides for every point (as --set)
 //   bootstrap = 50                       # resamples per point (0: none)
+//   against = "psi"                      # the plots' and trend fits' x: an axis key, "psi" (theta_up -
+//                                        # theta_dn, rad) or "q_ratio" (Q_dn/Q_up); default: the first axis
 //
 //   [[axis]]
 //   key = "lattice.mu_dn"                # any scene key, as for --set
@@ -45,7 +47,14 @@ struct SweepSpec {
   std::vector<int> set_lines;
   int bootstrap = 50;
   std::vector<SweepAxis> axes;
+  std::string against;  // resolved: an axis key, "psi" or "q_ratio"
 };
+
+// The quantities a sweep can be plotted against besides its axes' keys, from each point's scene.
+inline const std::vector<std::string>& derived_sweep_variables() {
+  static const std::vector<std::string> v{"psi", "q_ratio"};
+  return v;
+}
 
 struct SweepPoint {
   int index = 0;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gnuplot-iostream.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <tuple>
@@ -25,12 +26,17 @@ std::string quoted(const std::string& s) {
   return out + "'";
 }
 
-std::vector<std::pair<double, double>> finite_points(const Series& s, const Panel& panel) {
-  std::vector<std::pair<double, double>> points;
-  for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
-    if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!panel.log_x || s.x[i] > 0) &&
-        (!panel.log_y || s.y[i] > 0))
-      points.emplace_back(s.x[i], s.y[i]);
+// The series' finite points, as (x, y) or (x, y, z) rows.
+std::vector<std::vector<double>> finite_points(const Series& s, const Panel& panel) {
+  std::vector<std::vector<double>> points;
+  for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+    if (!(std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!panel.log_x || s.x[i] > 0) &&
+          (!panel.log_y || s.y[i] > 0)))
+      continue;
+    std::vector<double> row{s.x[i], s.y[i]};
+    for (const std::vector<double>& c : s.more) row.push_back(i < c.size() ? c[i] : std::nan(""));
+    if (std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); })) points.push_back(row);
+  }
   return points;
 }
 
@@ -52,16 +58,21 @@ void plot_png(const std::filesystem::path& path, const Figure& figure) {
         gp << (panel.log_x ? "set logscale x\n" : "unset logscale x\n");
         gp << (panel.log_y ? "set logscale y\n" : "unset logscale y\n");
         gp << "set key " << panel.key << "\n";
-        std::vector<std::vector<std::pair<double, double>>> data;
+        if (!panel.extra.empty()) gp << panel.extra << "\n";
+        std::vector<std::vector<std::vector<double>>> data;
         std::string plot = "plot ";
         for (std::size_t i = 0; i < panel.series.size(); ++i) {
-          data.push_back(finite_points(panel.series[i], panel));
-          if (data.back().empty()) data.back().emplace_back(std::nan(""), std::nan(""));
-          plot += fmt::format("{}'-' with {} title {}", i ? ", " : "", panel.series[i].style,
-                              quoted(panel.series[i].label));
+          const Series& s = panel.series[i];
+          data.push_back(finite_points(s, panel));
+          if (data.back().empty()) data.back().push_back(std::vector<double>(2 + s.more.size(), std::nan("")));
+          std::string columns = "1:2";
+          for (std::size_t c = 0; c < s.more.size(); ++c) columns += fmt::format(":{}", c + 3);
+          plot += fmt::format("{}'-' using {} with {} title {}", i ? ", " : "", columns, s.style, quoted(s.label));
         }
         gp << plot << "\n";
         for (const auto& d : data) gp.send1d(d);
+        // What extra set stays with this panel.
+        if (!panel.extra.empty()) gp << "unset label\nunset colorbox\nset autoscale\nset xtics autofreq\nset ytics autofreq\n";
       }
       gp << "unset multiplot\nset output\n";
     }  // closing the pipe waits for gnuplot to finish

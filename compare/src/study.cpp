@@ -166,6 +166,19 @@ MixtureStudy mixture_part(const Setup& s, const Inputs& in, const lattice::Ensem
     m.notes.push_back(fmt::format("mixture exponent: {}", ex.what()));
     return m;
   }
+  LocalExponent first_pass;
+  try {
+    first_pass = logit_profile(m.profile, RangeCriterion{});
+    ConstancyOptions co;
+    co.lo = s.lo / s.L;
+    co.hi = s.hi / s.L;
+    m.constancy = exponent_constancy(first_pass, s.L, co);
+    if (!m.constancy.ok())
+      m.notes.push_back(fmt::format("r(x) constancy: {} of {} segments have an exponent", m.constancy.used,
+                                    m.constancy.segments.size()));
+  } catch (const std::exception& ex) {
+    m.notes.push_back(fmt::format("r(x) constancy: {}", ex.what()));
+  }
   if (!full || !m.ok) return m;
   try {
     m.phi = compare_phi(m.profile, m.exponent.r, m.exponent.logit_at_L, m.exponent.range.first,
@@ -174,7 +187,7 @@ MixtureStudy mixture_part(const Setup& s, const Inputs& in, const lattice::Ensem
     m.notes.push_back(fmt::format("Phi from r: {}", ex.what()));
   }
   try {
-    const LocalExponent first_pass = logit_profile(m.profile, RangeCriterion{});
+    if (first_pass.x.size() != m.profile.x.size()) throw std::runtime_error("no logit profile");
     m.closure_range = closure_range(first_pass, s.L, RangeCriterion{});
     if (m.closure_range.found) {
       m.closures = fit_closures(first_pass, s.L, m.closure_range.first, m.closure_range.last);
@@ -200,6 +213,14 @@ MixtureStudy mixture_part(const Setup& s, const Inputs& in, const lattice::Ensem
   return m;
 }
 
+// The constancy's numbers that the bootstrap resamples: each segment's r, then the relative spread.
+std::vector<double> constancy_values(const ExponentConstancy& c) {
+  std::vector<double> v(static_cast<std::size_t>(ConstancyOptions{}.segments) + 1, kNaN);
+  for (std::size_t k = 0; k < c.segments.size() && k + 1 < v.size(); ++k) v[k] = c.segments[k].r.value;
+  if (c.ok()) v.back() = c.relative_spread;
+  return v;
+}
+
 std::vector<double> headline(const OneSpeciesStudy& o, const MixtureStudy* m) {
   std::vector<double> h(headline_names().size(), kNaN);
   h[0] = o.outer.fit.points > 0 ? o.outer.theta_rep.value : kNaN;
@@ -211,6 +232,10 @@ std::vector<double> headline(const OneSpeciesStudy& o, const MixtureStudy* m) {
   for (std::size_t f = 0; f < o.rt.size() && f < 3; ++f)
     if (o.rt[f].usable()) h[4 + f] = o.rt[f].lambda.value;
   if (m && m->ok) h[7] = m->exponent.r.value;
+  if (m) {
+    const std::vector<double> c = constancy_values(m->constancy);
+    h.insert(h.end(), c.begin(), c.end());
+  }
   return h;
 }
 
@@ -483,6 +508,13 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
           return headline(o, &m);
         },
         bo);
+    const std::size_t nh = headline_names().size();
+    if (e.two_species && st.bootstrap.estimates.size() > nh) {
+      for (std::size_t k = nh; k + 1 < st.bootstrap.estimates.size(); ++k)
+        st.mix.constancy_r_boot.push_back(st.bootstrap.estimates[k].standard_error);
+      st.mix.relative_spread_boot = st.bootstrap.estimates.back().standard_error;
+      st.bootstrap.estimates.resize(nh);
+    }
   }
   if (options.run_continuum) {
     st.overlay = overlay(st, theory, pde);

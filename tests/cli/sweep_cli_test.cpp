@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,13 @@ using silofill::testing::scratch_dir;
 namespace {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+// As summary.csv writes a number.
+std::string fmt_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
 
 // mixture-small at a toy size: 2 x 2 points of a few tenths of a second each. The first axis moves the dn
 // species' friction and its angle of repose together.
@@ -64,7 +72,10 @@ TEST(SweepCli, RunsEveryPointOnceAndRestartsWhereItStopped) {
   EXPECT_EQ(p3["parameters"]["lattice.mu_dn"], "0.152");
   EXPECT_NEAR(std::stod(p3["parameters"]["mixture.theta_dn"].get<std::string>()), 47.9 * M_PI / 180, 1e-12);
   const std::string csv = read_file(dir / "out" / "summary.csv");
-  EXPECT_NE(csv.find("point,lattice.mu_dn,lattice.epsilon,r,r_err"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("point,lattice.mu_dn,lattice.epsilon,psi,q_ratio,r,r_err"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",r_spread,r_spread_err,r_constant_p,r_segment_mean,r_seg0,r_seg0_err,"), std::string::npos)
+      << csv;
+  for (const char* f : {"r.png", "validity.png"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   EXPECT_EQ(count_of(csv, ",done\n"), 4) << csv;
   EXPECT_TRUE(fs::exists(dir / "out" / "sweep.png"));
   EXPECT_NE(read_file(dir / "out" / "report.md").find("[p0003](p0003/report.md)"), std::string::npos);
@@ -104,6 +115,10 @@ TEST(SweepCli, BadSweepFilesAreClearErrorsAndRunNothing) {
        "silo.L: 30.5 is not a whole number of lattice columns"},
       {"[[axis]]\nkey = [\"lattice.mu_dn\", \"mixture.theta_dn_deg\"]\nvalues = [[0.1]]\n",
        "bad.toml:3:11: axis.values: not an array of 2 values"},
+      {"[sweep]\nagainst = \"lattice.epsilon\"\n[[axis]]\nkey = \"silo.L\"\nvalues = [30]\n",
+       "bad.toml:2:11: sweep.against: 'lattice.epsilon' is neither an axis key nor derived (expected one of psi, "
+       "q_ratio, silo.L)"},
+      {"[sweep]\nagainst = 2\n[[axis]]\nkey = \"silo.L\"\nvalues = [30]\n", "sweep.against: not a string"},
   };
   for (const Case& c : cases) {
     write(dir / "bad.toml", c.text);
@@ -128,5 +143,27 @@ TEST(SweepCli, ADirectoryOfAnotherSweepIsRefused) {
   const auto b = run_silofill("sweep " + (dir / "b.toml").string() + " --out " + (dir / "out").string());
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_NE(b.err.find("holds another sweep"), std::string::npos) << b.err;
+  fs::remove_all(dir);
+}
+
+// Plotted against a derived quantity: psi moves with the first axis (mu_dn and its angle together), so the
+// series are the restitutions; the report fits r against psi for each and maps r(x)'s constancy.
+TEST(SweepCli, AgainstPsiMakesOneSeriesPerOtherAxisValue) {
+  const fs::path dir = scratch_dir("sweep-psi");
+  std::string text = kToy;
+  text.replace(text.find("bootstrap = 0"), 13, "bootstrap = 0\nagainst = \"psi\"");
+  write(dir / "toy.toml", text);
+  const auto r = run_silofill("sweep " + (dir / "toy.toml").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const std::string md = read_file(dir / "out" / "report.md");
+  EXPECT_NE(md.find("## r against psi = theta_up - theta_dn (rad)"), std::string::npos) << md;
+  EXPECT_NE(md.find("**lattice.epsilon=0.25** (2 points)"), std::string::npos) << md;
+  EXPECT_NE(md.find("**lattice.epsilon=0.5** (2 points)"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Is r(x) constant? The validity map"), std::string::npos) << md;
+  // psi = theta_up - theta_dn of each point's own scene, in the summary.
+  const auto csv = read_file(dir / "out" / "summary.csv");
+  const auto p0 = nlohmann::json::parse(read_file(dir / "out" / "p0000" / "summary.json"));
+  const double psi = std::stod(p0["parameters"]["mixture.theta_up"].get<std::string>()) - 28.07 * M_PI / 180;
+  EXPECT_NE(csv.find(fmt_number(psi)), std::string::npos) << psi << "\n" << csv;
   fs::remove_all(dir);
 }

@@ -13,3 +13,5 @@ silofill_add_test(figure_files_test figure_files_test.cpp LIBS silofill::compare
 target_compile_definitions(figure_files_test PRIVATE SILOFILL_GNUPLOT_TEST="${GNUPLOT_EXECUTABLE}")
 silofill_add_test(study_test study_test.cpp LIBS silofill::compare)
 silofill_add_test(error_time_test error_time_test.cpp LIBS silofill::compare)
+silofill_add_test(exponent_constancy_test exponent_constancy_test.cpp LIBS silofill::compare)
+silofill_add_test(trend_fit_test trend_fit_test.cpp LIBS silofill::compare)

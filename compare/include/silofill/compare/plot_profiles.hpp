@@ -12,6 +12,11 @@ struct Series {
   std::string label;
   std::vector<double> x, y;
   std::string style = "lines lw 2";  // gnuplot "with" clause
+  // Further columns after x and y, each one value per point: y errors for an error-bar style
+  // ("yerrorbars", "yerrorlines"), the colour value of a "... palette" style, the cell edges of
+  // "boxxyerror" (x, y, x_lo, x_hi, y_lo, y_hi[, colour]). A point with a non-finite value in any column
+  // is dropped.
+  std::vector<std::vector<double>> more{};
 };
 
 struct Panel {
@@ -19,6 +24,7 @@ struct Panel {
   std::vector<Series> series;
   bool log_x = false, log_y = false;  // logarithmic axes (non-positive points are dropped)
   std::string key = "top left";       // gnuplot key placement, e.g. "outside right"
+  std::string extra{};                // further gnuplot commands for this panel (reset after it)
 };
 
 struct Figure {

@@ -14,11 +14,13 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "silofill/compare/bootstrap.hpp"
 #include "silofill/compare/continuum_cost.hpp"
+#include "silofill/compare/exponent_constancy.hpp"
 #include "silofill/compare/linearity_fit.hpp"
 #include "silofill/compare/mixture_exponent.hpp"
 #include "silofill/compare/model_selection.hpp"
@@ -71,10 +73,18 @@ struct MixtureStudy {
   // Fig. 4a inset: J = v_up R_up + v_dn R_dn against R, both fitted by b x on the r range.
   LinearityFit flux_linearity, R_linearity;
   bool flux_ok = false;
+  // Is r(x) constant? The segment exponents over the profile window and their spread (exponent_constancy.hpp),
+  // from the first-pass logit profile (errors from the measured points), whether or not the r range was
+  // found. With the bootstrap: the standard errors over members of each segment's r and of the relative
+  // spread (which include the correlation of neighbouring columns); empty / NaN without.
+  ExponentConstancy constancy;
+  std::vector<double> constancy_r_boot;
+  double relative_spread_boot = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> notes;
 };
 
-// Bootstrap over members of the headline numbers, in this order.
+// Bootstrap over members of the headline numbers, in this order (for a mixture, the constancy's segment
+// exponents and relative spread follow in the resamples; Study::bootstrap keeps the headline ones).
 inline const std::vector<std::string>& headline_names() {
   static const std::vector<std::string> names{
       "theta_rep", "gamma", "v0", "a", "lambda_paper", "lambda_minus", "lambda_conservative", "r"};
