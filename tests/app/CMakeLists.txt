@@ -5,3 +5,5 @@ silofill_add_test(scene_overrides_test scene_overrides_test.cpp LIBS silofill::a
 silofill_add_test(scene_files_test scene_files_test.cpp LIBS silofill::app)
 silofill_add_test(target_ensemble_test target_ensemble_test.cpp LIBS silofill::app)
 target_include_directories(target_ensemble_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)  # the internal header under test
+silofill_add_test(sweep_files_test sweep_files_test.cpp LIBS silofill::app)
+target_include_directories(sweep_files_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)  # sweep_spec.hpp

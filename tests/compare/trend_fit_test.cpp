@@ -24,18 +24,35 @@ TEST(TrendFit, ExactLawsAreRecoveredAndChosen) {
   EXPECT_NEAR(p.proportional.chi2, 0.0, 1e-18);
   EXPECT_NEAR(p.line.parameters(0), 0.0, 1e-12);
   EXPECT_EQ(p.table.best_name(), "proportional");  // one parameter fewer than the line, same chi2
-  EXPECT_NEAR(TrendFits::p_value(p.proportional), 1.0, 1e-12);
+  EXPECT_NEAR(p.proportional.p_value(), 1.0, 1e-12);
 
   const TrendFits l = fit_trend(kX, line, s);
   EXPECT_NEAR(l.line.parameters(0), 0.15, 1e-12);
   EXPECT_NEAR(l.line.parameters(1), 0.9, 1e-12);
   EXPECT_EQ(l.table.best_name(), "line");
-  EXPECT_LT(TrendFits::p_value(l.proportional), 1e-6);
+  EXPECT_LT(l.proportional.p_value(), 1e-6);
 
   const TrendFits c = fit_trend(kX, flat, s);
   EXPECT_NEAR(c.constant.parameters(0), 0.59, 1e-12);
   EXPECT_EQ(c.table.best_name(), "constant");
   EXPECT_EQ(c.points, 4);
+}
+
+TEST(TrendFit, APowerLawIsRecoveredAndNeedsPositiveValues) {
+  const std::vector<double> s(4, 0.01);
+  std::vector<double> y;
+  for (double x : kX) y.push_back(0.84 * std::pow(x, 0.53));
+  const TrendFits t = fit_trend(kX, y, s);
+  ASSERT_TRUE(t.power_fitted);
+  EXPECT_NEAR(t.power.parameters(0), 0.84, 1e-8);
+  EXPECT_NEAR(t.power.parameters(1), 0.53, 1e-8);
+  EXPECT_EQ(t.table.best_name(), "power law");
+  EXPECT_GT(t.table.rows[2].delta_aic, 10.0);  // the line misses the curvature at 0.01 errors
+  // x = 0 has no power law: listed, never chosen.
+  const TrendFits z = fit_trend({0.0, 0.1, 0.2, 0.3}, {0.0, 0.1, 0.2, 0.3}, s);
+  EXPECT_FALSE(z.power_fitted);
+  EXPECT_FALSE(z.table.rows[3].valid);
+  EXPECT_EQ(z.table.best_name(), "proportional");
 }
 
 // The fits' errors are the true ones: over many noisy trials the line's slope scatters by its error.
@@ -59,7 +76,8 @@ TEST(TrendFit, SlopeErrorMatchesTheScatter) {
 }
 
 TEST(TrendFit, UnusablePointsAreLeftOutAndTooFewThrow) {
-  const std::vector<double> x{0.1, 0.2, NAN, 0.4, 0.5}, y{0.1, 0.2, 0.3, NAN, 0.5}, s{0.01, 0.01, 0.01, 0.01, 0.0};
+  const std::vector<double> x{0.1, 0.2, NAN, 0.4, 0.5}, y{0.1, 0.2, 0.3, NAN, 0.5},
+      s{0.01, 0.01, 0.01, 0.01, 0.0};
   EXPECT_THROW(fit_trend(x, y, s), std::invalid_argument);  // 2 usable points
   const std::vector<double> s2{0.01, 0.01, 0.01, 0.01, 0.01};
   EXPECT_EQ(fit_trend(x, y, s2).points, 3);
