@@ -34,6 +34,7 @@ add_library(silofill_app_core
   src/command_reproduce.cpp
   src/command_run.cpp
   src/run_constancy.cpp
+  src/run_events.cpp
   src/command_rt.cpp
   src/command_version.cpp
   src/target_ensemble.cpp

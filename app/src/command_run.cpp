@@ -18,6 +18,7 @@
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
 #include "run_constancy.hpp"
+#include "run_events.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
@@ -795,6 +796,7 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   s["scene"] = {{"name", scene.name}, {"source", scene.source}};
   s["seed"] = scene.lattice.seed;
   s["members"] = st.members;
+  s["events"] = event_counts_json(e);
   if (!targets.empty()) {
     ordered_json t = {{"reached", targeted.reached},
                       {"targets", ordered_json::object()},

@@ -9,14 +9,9 @@
 #include <fmt/ostream.h>
 
 #include <chrono>
-#include <cmath>
-#include <fstream>
-#include <limits>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "command_run.hpp"
 #include "command_support.hpp"
@@ -24,8 +19,6 @@
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/processes.hpp"
 #include "silofill/compare/atomic_file.hpp"
-#include "silofill/compare/plot_profiles.hpp"
-#include "silofill/compare/profile_table.hpp"
 #include "sweep_results.hpp"
 #include "sweep_spec.hpp"
 
@@ -34,7 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool point_done(const fs::path& dir, int index) {
   const auto status = read_json_file(sweep_point_dir(dir, index) / "status.json");

@@ -24,12 +24,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const std::vector<std::string> kHeadline{"r", "theta_rep_deg", "theta_outer_slope_deg", "gamma", "v0", "a"};
 
-std::string x_label(const SweepSpec& spec) {
-  if (spec.against == "psi") return "psi = theta_up - theta_dn (rad)";
-  if (spec.against == "q_ratio") return "Q_dn/Q_up";
-  return spec.against;
-}
-
 // The points of each series, in order of first appearance.
 std::vector<std::pair<std::string, std::vector<std::size_t>>> series_of(const SweepResults& c) {
   std::vector<std::pair<std::string, std::vector<std::size_t>>> out;
@@ -102,8 +96,9 @@ void write_summary_csv(const fs::path& dir, const std::string& command_line, con
   }
   std::vector<std::string> columns{"psi", "q_ratio"};
   for (const std::string& q : kHeadline) columns.insert(columns.end(), {q, q + "_err"});
-  for (const char* q : {"r_closure_A", "r_closure_A_err", "r_range_lo", "r_range_hi", "r_range_fraction",
-                        "r_spread", "r_spread_err", "r_constant_p", "r_segment_mean"})
+  for (const char* q :
+       {"r_closure_A", "r_closure_A_err", "r_range_lo", "r_range_hi", "r_range_fraction", "r_spread",
+        "r_spread_err", "r_constant_p", "r_segment_mean", "collisions_per_grain", "friction_stops_per_grain"})
     columns.emplace_back(q);
   for (std::size_t s = 0; s < c.segments.size(); ++s)
     columns.insert(columns.end(), {fmt::format("r_seg{}", s), fmt::format("r_seg{}_err", s)});
@@ -114,14 +109,16 @@ void write_summary_csv(const fs::path& dir, const std::string& command_line, con
 
 void plot_everything(const fs::path& dir, const SweepSpec& spec, const SweepResults& c) {
   compare::Figure fig;
-  fig.title = fmt::format("silofill sweep '{}': against {}", spec.name, x_label(spec));
+  fig.title = fmt::format("silofill sweep '{}': against {}", spec.name, c.x_label);
   fig.columns = 3;
   fig.width = 1800;
-  fig.height = 1300;
-  for (const char* q : {"r", "r_closure_A", "r_spread", "r_range_fraction", "theta_rep_deg",
-                        "theta_outer_slope_deg", "gamma", "v0", "a"}) {
-    compare::Panel panel{q, x_label(spec), q, {}};
-    panel.key = "outside bottom";
+  fig.height = 1700;
+  for (const char* q :
+       {"r", "r_closure_A", "r_spread", "r_range_fraction", "theta_rep_deg", "theta_outer_slope_deg", "gamma",
+        "v0", "a", "collisions_per_grain", "friction_stops_per_grain"}) {
+    compare::Panel panel{q, c.x_label, q, {}};
+    // One key, in the first panel, below it (the series' colours are the same in every panel).
+    panel.key = fig.panels.empty() ? "below font ',9'" : "off";
     for (const auto& [label, ks] : series_of(c)) panel.series.push_back(series_line(c, q, label, ks));
     fig.panels.push_back(panel);
   }
@@ -131,17 +128,17 @@ void plot_everything(const fs::path& dir, const SweepSpec& spec, const SweepResu
 // r against x with the trend fits, per series. Returns the report's section.
 std::string r_section(const fs::path& dir, const SweepSpec& spec, const SweepResults& c) {
   compare::Figure fig;
-  fig.title = fmt::format("silofill sweep '{}': r against {}", spec.name, x_label(spec));
+  fig.title = fmt::format("silofill sweep '{}': r against {}", spec.name, c.x_label);
   fig.columns = 1;
   fig.width = 1100;
   fig.height = 800;
   compare::Panel panel{
       "points: r with its bootstrap error; lines: the weighted fits r = b x, r = a + b x and r = c x^alpha",
-      x_label(spec),
+      c.x_label,
       "r",
       {}};
   panel.extra = "set xrange [0:*]\nset yrange [0:*]";
-  std::string md = fmt::format("## r against {}\n\n![r](r.png)\n\n", x_label(spec));
+  std::string md = fmt::format("## r against {}\n\n![r](r.png)\n\n", c.x_label);
   int n = 0;
   for (const auto& [label, ks] : series_of(c)) {
     ++n;
@@ -206,7 +203,7 @@ std::string r_section(const fs::path& dir, const SweepSpec& spec, const SweepRes
     } catch (const std::exception& ex) {
       md += fmt::format("No trend fit: {}.\n\n", ex.what());
     }
-    md += fmt::format("| {} | r | closure A's γψL/Q | ratio |\n|---|---|---|---|\n", x_label(spec));
+    md += fmt::format("| {} | r | closure A's γψL/Q | ratio |\n|---|---|---|---|\n", c.x_label);
     for (std::size_t k : ks) {
       const double r = value(c, "r", k), ra = value(c, "r_closure_A", k);
       md += fmt::format("| {:.4g} | {} | {} | {} |\n", c.x[k], pm(c, "r", k, 3), pm(c, "r_closure_A", k, 3),
@@ -245,7 +242,7 @@ std::string validity_section(const fs::path& dir, const SweepSpec& spec, const S
   fig.height = 560 * static_cast<int>((all.size() + 1 + fig.columns - 1) / fig.columns);
   for (const auto& [label, ks] : all) {
     compare::Panel heat{fmt::format("r_k / mean r over the segments{}{}", label.empty() ? "" : ": ", label),
-                        x_label(spec),
+                        c.x_label,
                         "x/L (segment centre)",
                         {}};
     heat.log_y = true;
@@ -298,7 +295,7 @@ std::string validity_section(const fs::path& dir, const SweepSpec& spec, const S
     fig.panels.push_back(heat);
   }
   compare::Panel spread{
-      "relative spread of the segment exponents (0: r(x) constant)", x_label(spec), "tau / mean r", {}};
+      "relative spread of the segment exponents (0: r(x) constant)", c.x_label, "tau / mean r", {}};
   spread.key = "top right";
   spread.extra = "set yrange [0:*]\nset offsets graph 0.05, graph 0.05, 0, 0" + x_tics;
   spread.log_x = log_x;
@@ -338,7 +335,7 @@ std::string validity_section(const fs::path& dir, const SweepSpec& spec, const S
                         ex.what());
     }
   }
-  md += fmt::format("\n| {} | series | τ/r̄ | p (one r) |", x_label(spec));
+  md += fmt::format("\n| {} | series | τ/r̄ | p (one r) |", c.x_label);
   for (std::size_t s = 0; s < c.segments.size(); ++s)
     md += fmt::format(" r_{} [{:.2f}, {:.2f}] L |", s, c.segments[s].first, c.segments[s].second);
   md += "\n|---|---|---|---|";

@@ -39,6 +39,14 @@ TEST(RunCli, MixtureSceneWritesSummaryReportAndFigures) {
   EXPECT_GT(s["r_err"].get<double>(), 0.0);
   ASSERT_EQ(s["r_range"].size(), 2u);
   EXPECT_LT(s["r_range"][0].get<double>(), s["r_range"][1].get<double>());
+  // r(x) constancy over the profile window [6, 54] in 6 segments, with bootstrap errors.
+  const nlohmann::json& k = s["r_constancy"];
+  ASSERT_EQ(k["segments"].size(), 6u) << k.dump(2);
+  EXPECT_DOUBLE_EQ(k["window"][0].get<double>(), 6.0);
+  EXPECT_NEAR(k["window"][1].get<double>(), 54.0, 1e-12);
+  EXPECT_EQ(k["errors"], "r_err and relative_spread_err: bootstrap over members");
+  EXPECT_NE(read_file(dir / "report.md").find("r(x) constancy over x ∈ [6, 54] in 6 segments"),
+            std::string::npos);
   for (const char* stem : {"fig3a", "fig3b", "fig4a", "fig4b", "fig5"})
     for (const char* ext : {".png", ".csv", ".gp"})
       EXPECT_GT(fs::file_size(dir / (std::string(stem) + ext)), 0u) << stem << ext;
@@ -49,6 +57,32 @@ TEST(RunCli, MixtureSceneWritesSummaryReportAndFigures) {
        {"Fitted values against the paper", "Model selection", "fig5.png", "| r |", "lattice.seed"})
     EXPECT_NE(report.find(text), std::string::npos) << text;
   EXPECT_NE(r.out.find("r = "), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
+// The event counts per injected grain: the restitution acts only in mover-mover collisions, so at
+// epsilon = 1 none is dissipative, and the totals add up.
+TEST(RunCli, EventCountsFollowTheRestitution) {
+  const fs::path dir = scratch_dir("run-events");
+  for (const char* eps : {"1", "0.25"}) {
+    const auto r =
+        run_silofill("run " + kSource + "/data/scenes/mixture-small.toml --members 2 --threads 1 " +
+                     "--bootstrap 0 --no-plot --set lattice.epsilon=" + eps + " --out " + dir.string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json ev = nlohmann::json::parse(read_file(dir / "summary.json"))["events"];
+    const nlohmann::json& t = ev["totals"];
+    const nlohmann::json& per = ev["per_injected_grain"];
+    EXPECT_GE(t["injected"].get<std::int64_t>(), 2 * 8000) << ev.dump(2);  // mixture-small: 8000 per member
+    EXPECT_GT(t["elastic"].get<std::int64_t>(), 0) << eps;
+    EXPECT_NEAR(per["collisions"].get<double>() * t["injected"].get<double>(),
+                t["elastic"].get<double>() + t["dissipative"].get<double>(), 1e-6);
+    if (std::string(eps) == "1") {
+      EXPECT_EQ(t["dissipative"].get<std::int64_t>(), 0);
+      EXPECT_EQ(ev["elastic_fraction"].get<double>(), 1.0);
+    } else {
+      EXPECT_GT(t["dissipative"].get<std::int64_t>(), t["elastic"].get<std::int64_t>());
+    }
+  }
   fs::remove_all(dir);
 }
 

@@ -73,7 +73,9 @@ TEST(SweepCli, RunsEveryPointOnceAndRestartsWhereItStopped) {
   EXPECT_NEAR(std::stod(p3["parameters"]["mixture.theta_dn"].get<std::string>()), 47.9 * M_PI / 180, 1e-12);
   const std::string csv = read_file(dir / "out" / "summary.csv");
   EXPECT_NE(csv.find("point,lattice.mu_dn,lattice.epsilon,psi,q_ratio,r,r_err"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",r_spread,r_spread_err,r_constant_p,r_segment_mean,r_seg0,r_seg0_err,"), std::string::npos)
+  EXPECT_NE(csv.find(",r_spread,r_spread_err,r_constant_p,r_segment_mean,collisions_per_grain,friction_stops_"
+                     "per_grain,r_seg0,r_seg0_err,"),
+            std::string::npos)
       << csv;
   for (const char* f : {"r.png", "validity.png"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   EXPECT_EQ(count_of(csv, ",done\n"), 4) << csv;
@@ -116,7 +118,8 @@ TEST(SweepCli, BadSweepFilesAreClearErrorsAndRunNothing) {
       {"[[axis]]\nkey = [\"lattice.mu_dn\", \"mixture.theta_dn_deg\"]\nvalues = [[0.1]]\n",
        "bad.toml:3:11: axis.values: not an array of 2 values"},
       {"[sweep]\nagainst = \"lattice.epsilon\"\n[[axis]]\nkey = \"silo.L\"\nvalues = [30]\n",
-       "bad.toml:2:11: sweep.against: 'lattice.epsilon' is neither an axis key nor derived (expected one of psi, "
+       "bad.toml:2:11: sweep.against: 'lattice.epsilon' is neither an axis key nor derived (expected one of "
+       "psi, "
        "q_ratio, silo.L)"},
       {"[sweep]\nagainst = 2\n[[axis]]\nkey = \"silo.L\"\nvalues = [30]\n", "sweep.against: not a string"},
   };
@@ -165,5 +168,24 @@ TEST(SweepCli, AgainstPsiMakesOneSeriesPerOtherAxisValue) {
   const auto p0 = nlohmann::json::parse(read_file(dir / "out" / "p0000" / "summary.json"));
   const double psi = std::stod(p0["parameters"]["mixture.theta_up"].get<std::string>()) - 28.07 * M_PI / 180;
   EXPECT_NE(csv.find(fmt_number(psi)), std::string::npos) << psi << "\n" << csv;
+  fs::remove_all(dir);
+}
+
+// An axis of strings: plotted against the value's index along it, and said so.
+TEST(SweepCli, AnAxisOfStringsIsPlottedAgainstItsValueIndex) {
+  const fs::path dir = scratch_dir("sweep-strings");
+  write(dir / "s.toml",
+        "[sweep]\nscene = \"" + std::string(SILOFILL_SOURCE_DIR) +
+            "/data/scenes/mixture-small.toml\"\nset = [\"silo.L=30\", \"lattice.particles=1500\", "
+            "\"lattice.members=3\"]\nbootstrap = 0\n[[axis]]\nkey = \"lattice.collisions\"\nvalues = "
+            "[\"fhp1\", "
+            "\"all\", \"off\"]\n");
+  const auto r = run_silofill("sweep " + (dir / "s.toml").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const std::string md = read_file(dir / "out" / "report.md");
+  EXPECT_NE(md.find("## r against lattice.collisions (value index)"), std::string::npos) << md;
+  // Three points at x = 0, 1, 2, in the table of r beside closure A's.
+  for (const char* row : {"\n| 0 | ", "\n| 1 | ", "\n| 2 | "})
+    EXPECT_NE(md.find(row), std::string::npos) << row << md;
   fs::remove_all(dir);
 }
