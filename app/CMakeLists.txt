@@ -35,6 +35,7 @@ add_library(silofill_app_core
   src/command_run.cpp
   src/run_constancy.cpp
   src/run_events.cpp
+  src/run_figures.cpp
   src/command_rt.cpp
   src/command_version.cpp
   src/target_ensemble.cpp

@@ -109,59 +109,70 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   for (const SweepPoint& p : points)
     if (!point_done(o.out_dir, p.index)) todo.push_back(p.index);
   barrier();  // every rank has read the statuses before any point writes one
+  // From here on no rank may leave early: an error is reported and counted, and every rank still reaches
+  // every barrier (a rank that returned would leave the others waiting there for ever).
+  bool failed = false;
   if (procs.root()) {
-    fs::create_directories(o.out_dir);
-    ordered_json j;
-    j["sweep"] = {{"name", spec->name}, {"file", spec->file.string()}, {"description", spec->description}};
-    j["command"] = o.command_line;
-    j["grid"] = grid;
-    compare::write_file_atomically(o.out_dir / "sweep.json", j.dump(2) + "\n");
+    try {
+      fs::create_directories(o.out_dir);
+      ordered_json j;
+      j["sweep"] = {{"name", spec->name}, {"file", spec->file.string()}, {"description", spec->description}};
+      j["command"] = o.command_line;
+      j["grid"] = grid;
+      compare::write_file_atomically(o.out_dir / "sweep.json", j.dump(2) + "\n");
+    } catch (const std::exception& ex) {
+      fmt::print(err, "silofill sweep: {}\n", ex.what());
+      failed = true;
+    }
     fmt::print(out, "silofill sweep '{}': {} points, {} done before, {} to run on {} process{}\n", spec->name,
                points.size(), points.size() - todo.size(), todo.size(), procs.size,
                procs.size > 1 ? "es" : "");
   }
   barrier();
 
-  bool failed = false;
   {
     SharedCounter counter;
-    for (int k = counter.next(); k < static_cast<int>(todo.size()); k = counter.next()) {
-      const SweepPoint& p = points[static_cast<std::size_t>(todo[static_cast<std::size_t>(k)])];
-      const fs::path pd = sweep_point_dir(o.out_dir, p.index);
-      fs::create_directories(pd);
-      RunOptions run;
-      run.scene.file = spec->scene;
-      run.scene.overrides = p.overrides;
-      run.out_dir = pd;
-      run.threads = o.threads;
-      run.bootstrap = spec->bootstrap;
-      run.plot = o.point_plots;
-      run.command_line = fmt::format("{} [point {}: {}]", o.command_line, p.index, p.label);
-      const auto t0 = std::chrono::steady_clock::now();
-      std::ostringstream log_out, log_err;
-      int code = kExitFailure;
-      {
-        const LocalScope local;  // this rank runs the point's ensemble alone
-        try {
-          code = run_pipeline_command(run, log_out, log_err);
-        } catch (const std::exception& ex) {
-          log_err << "silofill sweep: " << ex.what() << "\n";
+    for (int k = counter.next(); k < static_cast<int>(todo.size()); k = counter.next()) try {
+        const SweepPoint& p = points[static_cast<std::size_t>(todo[static_cast<std::size_t>(k)])];
+        const fs::path pd = sweep_point_dir(o.out_dir, p.index);
+        fs::create_directories(pd);
+        RunOptions run;
+        run.scene.file = spec->scene;
+        run.scene.overrides = p.overrides;
+        run.out_dir = pd;
+        run.threads = o.threads;
+        run.bootstrap = spec->bootstrap;
+        run.plot = o.point_plots;
+        run.command_line = fmt::format("{} [point {}: {}]", o.command_line, p.index, p.label);
+        const auto t0 = std::chrono::steady_clock::now();
+        std::ostringstream log_out, log_err;
+        int code = kExitFailure;
+        {
+          const LocalScope local;  // this rank runs the point's ensemble alone
+          try {
+            code = run_pipeline_command(run, log_out, log_err);
+          } catch (const std::exception& ex) {
+            log_err << "silofill sweep: " << ex.what() << "\n";
+          }
         }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        compare::write_file_atomically(pd / "log.txt", log_out.str() + log_err.str());
+        const bool done = code == kExitOk;
+        failed = failed || !done;
+        const ordered_json status = {{"status", done ? "done" : "failed"},
+                                     {"exit_code", code},
+                                     {"point", p.label},
+                                     {"seconds", seconds},
+                                     {"rank", procs.rank}};
+        compare::write_file_atomically(pd / "status.json", status.dump(2) + "\n");
+        fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}\n", p.index, p.label,
+                   done ? "done" : fmt::format("FAILED (exit {}; {})", code, (pd / "log.txt").string()),
+                   seconds, procs.rank);
+      } catch (const std::exception& ex) {  // the point's directory, log or status could not be written
+        fmt::print(err, "silofill sweep: point {}: {} (rank {})\n", todo[static_cast<std::size_t>(k)],
+                   ex.what(), procs.rank);
+        failed = true;
       }
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      compare::write_file_atomically(pd / "log.txt", log_out.str() + log_err.str());
-      const bool done = code == kExitOk;
-      failed = failed || !done;
-      const ordered_json status = {{"status", done ? "done" : "failed"},
-                                   {"exit_code", code},
-                                   {"point", p.label},
-                                   {"seconds", seconds},
-                                   {"rank", procs.rank}};
-      compare::write_file_atomically(pd / "status.json", status.dump(2) + "\n");
-      fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}\n", p.index, p.label,
-                 done ? "done" : fmt::format("FAILED (exit {}; {})", code, (pd / "log.txt").string()),
-                 seconds, procs.rank);
-    }
   }
   barrier();
   if (!procs.root()) return failed ? kExitFailure : kExitOk;

@@ -103,6 +103,30 @@ TEST(MpiCli, SweepOnTwoRanksEqualsOneProcess) {
   fs::remove_all(base);
 }
 
+// An output that cannot be made: every rank reports its points as failed and reaches the final barrier, so
+// the job ends (a rank that left early would leave the other waiting for ever; `timeout` turns that into
+// exit 124) with a failure and nothing written.
+TEST(MpiCli, ASweepThatCannotWriteEndsOnEveryRank) {
+  const fs::path base = scratch_dir("mpi-sweep-unwritable");
+  {
+    std::ofstream f(base / "toy.toml");
+    f << "[sweep]\nscene = \"" << SILOFILL_SOURCE_DIR << "/data/scenes/mixture-small.toml\"\n"
+      << "set = [\"silo.L=30\", \"lattice.particles=1500\", \"lattice.members=2\"]\nbootstrap = 0\n"
+      << "[[axis]]\nkey = \"lattice.seed\"\nvalues = [1, 2, 3]\n";
+    std::ofstream(base / "out") << "a file\n";
+  }
+  const auto two =
+      run_command("timeout 120 " + std::string(SILOFILL_MPIEXEC) +
+                      " -np 2 --allow-run-as-root --oversubscribe " + SILOFILL_MPI_BINARY + " sweep " +
+                      (base / "toy.toml").string() + " --threads 1 --out " + (base / "out").string(),
+                  base);
+  EXPECT_NE(two.exit_code, 0) << two.err;
+  EXPECT_NE(two.exit_code, 124) << "the ranks did not end: " << two.err;
+  EXPECT_EQ(silofill::testing::count_of(two.err, "silofill sweep: point "), 3) << two.err;
+  EXPECT_EQ(read_file(base / "out"), "a file\n");
+  fs::remove_all(base);
+}
+
 // A command that cannot share its work refuses, once, with exit 2 and nothing written; so do
 // checkpoints across ranks.
 TEST(MpiCli, CommandsThatCannotShareRefuseOnSeveralRanks) {
