@@ -5,6 +5,7 @@ add_library(silofill_compare
   src/plot_profiles.cpp
   src/theory_figure.cpp
   src/snapshot_image.cpp
+  src/species_snapshot.cpp
 )
 add_library(silofill::compare ALIAS silofill_compare)
 target_include_directories(silofill_compare PUBLIC include PRIVATE ${GNUPLOT_IOSTREAM_INCLUDE_DIR})

@@ -23,6 +23,7 @@
 #include "silofill/compare/plot_profiles.hpp"
 #include "silofill/compare/profile_table.hpp"
 #include "silofill/compare/snapshot_image.hpp"
+#include "silofill/compare/species_snapshot.hpp"
 #include "silofill/lattice/ensemble.hpp"
 #include "silofill/lattice/geometry.hpp"
 
@@ -118,38 +119,6 @@ compare::Figure profiles_figure(const lattice::EnsembleProfiles& e, const std::s
                         {{"Phi_up(x)", e.x, s.phi_up}, {"Phi_dn(x)", e.x, s.phi_dn}}});
     f.height = 1300;
   }
-  return f;
-}
-
-// The paper's Fig. 2b: every node holding particles, coloured by the species in the majority there.
-compare::Figure species_snapshot_figure(const std::vector<std::uint8_t>& cells, int columns,
-                                        const std::string& title) {
-  compare::Series up{"up (sticky) in the majority", {}, {}, "points pt 5 ps 0.35 lc rgb '#d62728'"};
-  compare::Series dn{"dn (slippery) in the majority", {}, {}, "points pt 5 ps 0.35 lc rgb '#202020'"};
-  compare::Series tied{"tied", {}, {}, "points pt 5 ps 0.35 lc rgb '#9a9a9a'"};
-  const std::size_t n = static_cast<std::size_t>(columns);
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    const auto i = static_cast<int>(c % n), j = static_cast<int>(c / n);
-    const double x = i + 0.5 * (j & 1), y = j * lattice::kRowHeight;
-    compare::Series* target = cells[c] == lattice::kUpMajority   ? &up
-                              : cells[c] == lattice::kDnMajority ? &dn
-                              : cells[c] == lattice::kTied       ? &tied
-                                                                 : nullptr;
-    if (target) {
-      target->x.push_back(x);
-      target->y.push_back(y);
-    }
-  }
-  const int rows = columns > 0 ? static_cast<int>(cells.size() / n) : 0;
-  compare::Figure f;
-  f.title = title;
-  f.columns = 1;
-  f.width = std::clamp(columns * 3, 500, 2000);
-  f.height = std::clamp(static_cast<int>(rows * 3 * lattice::kRowHeight) + 120, 400, 2400);
-  f.panels.push_back({"majority species per node (paper Fig. 2b)",
-                      "x (lattice constants)",
-                      "height (lattice constants)",
-                      {dn, up, tied}});
   return f;
 }
 
@@ -265,8 +234,9 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   if (options.plot) {
     const std::string title = fmt::format("{}: member 0 after {} particles", scene->name, params->particles);
     if (e.two_species)
-      compare::plot_png(dir / "snapshot.png",
-                        species_snapshot_figure(e.members.front().species_snapshot, params->columns, title));
+      compare::plot_png(
+          dir / "snapshot.png",
+          compare::species_snapshot_figure(e.members.front().species_snapshot, params->columns, title));
     else
       compare::plot_snapshot(dir / "snapshot.png", e.members.front().snapshot, params->columns, title);
     compare::plot_png(dir / "profiles.png",

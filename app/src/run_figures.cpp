@@ -10,6 +10,7 @@
 #include "silofill/compare/figure_files.hpp"
 #include "silofill/compare/plot_profiles.hpp"
 #include "silofill/compare/snapshot_image.hpp"
+#include "silofill/compare/species_snapshot.hpp"
 #include "silofill/lattice/geometry.hpp"
 #include "silofill/lattice/snapshot.hpp"
 
@@ -34,32 +35,6 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
   return kNaN;
 }
 
-compare::Figure species_snapshot_figure(const std::vector<std::uint8_t>& cells, int columns,
-                                        const std::string& title) {
-  compare::Series up{"up (sticky) in the majority", {}, {}, "points pt 5 ps 0.35 lc rgb '#d62728'"};
-  compare::Series dn{"dn (slippery) in the majority", {}, {}, "points pt 5 ps 0.35 lc rgb '#202020'"};
-  const std::size_t n = static_cast<std::size_t>(columns);
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    const auto i = static_cast<int>(c % n), j = static_cast<int>(c / n);
-    compare::Series* target = cells[c] == lattice::kUpMajority   ? &up
-                              : cells[c] == lattice::kDnMajority ? &dn
-                                                                 : nullptr;
-    if (target) {
-      target->x.push_back(i + 0.5 * (j & 1));
-      target->y.push_back(j * lattice::kRowHeight);
-    }
-  }
-  const int rows = columns > 0 ? static_cast<int>(cells.size() / n) : 0;
-  compare::Figure f;
-  f.title = title;
-  f.columns = 1;
-  f.width = std::clamp(columns * 6, 600, 2000);
-  f.height = std::clamp(static_cast<int>(rows * 6 * lattice::kRowHeight) + 150, 400, 2400);
-  f.panels.push_back(
-      {"majority species per node (paper Fig. 2b)", kX, "height (lattice constants)", {dn, up}});
-  return f;
-}
-
 }  // namespace
 
 std::vector<fs::path> write_run_figures(const fs::path& dir, const Scene& scene,
@@ -76,8 +51,8 @@ std::vector<fs::path> write_run_figures(const fs::path& dir, const Scene& scene,
     files.push_back(dir / "fig2a.png");
   }
   if (e.two_species && !e.members.front().species_snapshot.empty()) {
-    compare::plot_png(dir / "fig2b.png",
-                      species_snapshot_figure(e.members.front().species_snapshot, columns, snap_title));
+    compare::plot_png(dir / "fig2b.png", compare::species_snapshot_figure(e.members.front().species_snapshot,
+                                                                          columns, snap_title, 6));
     files.push_back(dir / "fig2b.png");
   }
 
