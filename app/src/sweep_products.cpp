@@ -154,7 +154,10 @@ std::string r_section(const fs::path& dir, const SweepSpec& spec, const SweepRes
     md += fmt::format("**{}** ({} points)\n\n", label.empty() ? "all points" : label, ks.size());
     try {
       const compare::TrendFits t = compare::fit_trend(x, y, s);
-      const double x_hi = *std::max_element(x.begin(), x.end());
+      double x_hi = 0;  // the largest x of a point the fits used
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(s[i]) && s[i] > 0)
+          x_hi = std::max(x_hi, x[i]);
       const double b = t.proportional.parameters(0), a = t.line.parameters(0), bl = t.line.parameters(1);
       panel.series.push_back({fmt::format("r = {:.3g} x", b),
                               {0, x_hi},
@@ -194,12 +197,13 @@ std::string r_section(const fs::path& dir, const SweepSpec& spec, const SweepRes
       }
       md += fmt::format("\nAkaike's choice: {}. ", t.table.verdict());
       md += fmt::format(
-          "At the 1 % level, r ∝ x {} (p = {:.3g}) and r independent of x {} (p = {:.3g}). ",
+          "At the 1 % level, r ∝ x {} (p = {:.3g}) and r independent of x {} (p = {:.3g}).",
           t.proportional.p_value() >= 0.01 ? "is not rejected" : "is rejected", t.proportional.p_value(),
           t.constant.p_value() >= 0.01 ? "is not rejected" : "is rejected", t.constant.p_value());
       if (t.power_fitted)
-        md += fmt::format("The power law has α = {:.3f} ± {:.3f} (p = {:.3g}).\n\n", t.power.parameters(1),
+        md += fmt::format(" The power law has α = {:.3f} ± {:.3f} (p = {:.3g}).", t.power.parameters(1),
                           t.power.error(1), t.power.p_value());
+      md += "\n\n";
     } catch (const std::exception& ex) {
       md += fmt::format("No trend fit: {}.\n\n", ex.what());
     }

@@ -184,6 +184,9 @@ TEST(SweepCli, AnAxisOfStringsIsPlottedAgainstItsValueIndex) {
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   const std::string md = read_file(dir / "out" / "report.md");
   EXPECT_NE(md.find("## r against lattice.collisions (value index)"), std::string::npos) << md;
+  // x = 0 has no power law: the trend table says so, and the closure-A table starts a paragraph of its own.
+  EXPECT_NE(md.find("not fitted: needs every x > 0 and y > 0"), std::string::npos) << md;
+  EXPECT_NE(md.find(".\n\n| lattice.collisions (value index) | r | closure A"), std::string::npos) << md;
   // Three points at x = 0, 1, 2, in the table of r beside closure A's.
   for (const char* row : {"\n| 0 | ", "\n| 1 | ", "\n| 2 | "})
     EXPECT_NE(md.find(row), std::string::npos) << row << md;
