@@ -41,6 +41,7 @@ add_library(silofill_app_core
   src/target_ensemble.cpp
   src/command_continuum.cpp
   src/command_lattice.cpp
+  src/command_calibrate.cpp
   src/lattice_setup.cpp
   src/lattice_checkpoint.cpp
   src/continuum_checkpoint.cpp

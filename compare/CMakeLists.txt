@@ -11,7 +11,7 @@ add_library(silofill::compare ALIAS silofill_compare)
 target_include_directories(silofill_compare PUBLIC include PRIVATE ${GNUPLOT_IOSTREAM_INCLUDE_DIR})
 target_link_libraries(silofill_compare
   PUBLIC silofill::lattice silofill::continuum Eigen3::Eigen
-  PRIVATE silofill_warnings Boost::iostreams Boost::filesystem fmt::fmt)
+  PRIVATE silofill_warnings GSL::gsl Boost::iostreams Boost::filesystem fmt::fmt)
 target_compile_definitions(silofill_compare PRIVATE SILOFILL_GNUPLOT="${GNUPLOT_EXECUTABLE}")
 target_sources(silofill_compare PRIVATE
   src/nonlinear_fit.cpp
@@ -28,4 +28,5 @@ target_sources(silofill_compare PRIVATE
   src/error_time.cpp
   src/study.cpp
   src/figure_files.cpp
+  src/curve_root.cpp
 )

@@ -5,6 +5,7 @@ add_library(silofill_lattice
   src/collision_table.cpp
   src/rules.cpp
   src/silo.cpp
+  src/erosion.cpp
   src/silo_step.cpp
   src/injection.cpp
   src/support.cpp

@@ -207,6 +207,18 @@ int run_cli(int argc, const char* const* argv) {
   add_scene_arguments(calibrate_cmd, calibrate.scene);
   calibrate_cmd->add_option("--mu", calibrate.mu, "Comma-separated friction values (default 0.05..0.5)")
       ->delimiter(',');
+  calibrate_cmd
+      ->add_option("--sizes", calibrate.sizes,
+                   "Comma-separated silo widths L to measure the curve at, particles scaled with L^2 "
+                   "(default: the scene's L); reports the spread of theta over the sizes")
+      ->delimiter(',');
+  calibrate_cmd->add_option(
+      "--angle", calibrate.angle_deg,
+      "Solve the measured curve for the mu that gives this angle (degrees), with its error");
+  calibrate_cmd->add_option(
+      "--psi", calibrate.psi,
+      "With --mu-up: solve for the mu_dn whose angle is psi (radians) below theta(mu_up)");
+  calibrate_cmd->add_option("--mu-up", calibrate.mu_up, "The sticky species' friction, for --psi");
   add_ensemble_options(calibrate_cmd, calibrate.members, calibrate.threads);
   calibrate_cmd->add_option("--out", calibrate.out_dir, "Output directory (default out/calibration)");
 

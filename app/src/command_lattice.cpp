@@ -1,4 +1,4 @@
-// `silofill lattice` and `silofill calibrate`: fill silos with the GMLG and write what they measure.
+// `silofill lattice`: fill silos with the GMLG and write what they measure.
 #include "silofill/app/command_lattice.hpp"
 
 #include <fmt/format.h>
@@ -33,9 +33,34 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-int thread_count(const std::optional<int>& requested) {
-  if (requested) return *requested;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+// The steady window's rule, as summary.json states it.
+std::string steady_rule(const lattice::LatticeParams& p) {
+  const char* reach = p.steady_from == lattice::SteadyFrom::touch
+                          ? "pile first touched the far wall at t_reach"
+                          : "far wall's column first at least half as high as the pouring wall's at t_reach";
+  return fmt::format("{}; window from {} t_reach to the end", reach, p.steady_after);
+}
+
+// Quiet steps (no non-static particle in the silo) over all members' windows, and the distribution of the
+// quiet runs' lengths: the statistic of intermittent (avalanche) growth below Q ~ 0.1 (physics.md 1.1).
+ordered_json intermittency_json(std::int64_t quiet, std::int64_t steps,
+                                const std::vector<std::int64_t>& runs) {
+  ordered_json bins = ordered_json::array();
+  std::int64_t count = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    count += runs[k];
+    if (runs[k] > 0)
+      bins.push_back(
+          {{"from", std::int64_t{1} << k}, {"below", std::int64_t{1} << (k + 1)}, {"runs", runs[k]}});
+  }
+  return {
+      {"quiet_fraction", steps > 0 ? static_cast<double>(quiet) / static_cast<double>(steps) : 0.0},
+      {"quiet_runs", count},
+      {"mean_quiet_run", count > 0 ? static_cast<double>(quiet) / static_cast<double>(count) : 0.0},
+      {"quiet_run_lengths", bins},
+      {"meaning",
+       "steps of the members' windows in which the silo holds no non-static particle, and the runs of such "
+       "quiet steps by length (log2 bins, in steps): long quiet runs are intermittent (avalanche) growth"}};
 }
 
 compare::ProfileTable profiles_table(const Scene& scene, const lattice::EnsembleProfiles& e,
@@ -64,6 +89,15 @@ compare::ProfileTable profiles_table(const Scene& scene, const lattice::Ensemble
   t.add_column("J_err", e.J_err);
   t.add_column("v", e.v);
   t.add_column("v_err", e.v_err);
+  if (scene.lattice.flight_rows > 0) {
+    t.comments.push_back(fmt::format(
+        "free flight: F = non-bulk particles more than {} rows above their column's top (highest bulk row), "
+        "per column and step of the window; they are left out of R, J and v (and the species columns), "
+        "which are the rolling layer alone",
+        scene.lattice.flight_rows));
+    t.add_column("F", e.F);
+    t.add_column("F_err", e.F_err);
+  }
   if (e.two_species) {
     const lattice::SpeciesProfiles& s = e.species;
     t.comments.push_back(
@@ -147,6 +181,8 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   std::int64_t injected = 0, present = 0, lost = 0, blocked = 0, steady_members = 0, samples = 0;
   std::int64_t injected_up = 0, present_up = 0, lost_up = 0, blocked_up = 0;
   double rolling_mean = 0.0, rolling_cv = 0.0;
+  std::int64_t quiet_steps = 0, window_steps = 0;
+  std::vector<std::int64_t> quiet_runs;
   std::uint32_t window_start = 0, window_end = 0;
   for (const lattice::MemberProfiles& m : e.members) {
     injected += m.counters.injected;
@@ -161,6 +197,10 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
     samples += m.samples;
     rolling_mean += m.rolling_mean / static_cast<double>(e.members.size());
     rolling_cv += m.rolling_cv / static_cast<double>(e.members.size());
+    quiet_steps += m.quiet_steps;
+    window_steps += m.window_steps;
+    quiet_runs.resize(std::max(quiet_runs.size(), m.quiet_runs.size()), 0);
+    for (std::size_t k = 0; k < m.quiet_runs.size(); ++k) quiet_runs[k] += m.quiet_runs[k];
     window_start = std::max(window_start, m.steady_step);
     window_end = std::max(window_end, m.end_step);
   }
@@ -208,17 +248,26 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   summary["theta_rep_deg"] = degrees(e.theta_rep);
   summary["theta_rep_deg_err"] = degrees(e.theta_rep_err);
   summary["outer_region_columns"] = {e.outer_first, e.outer_last};
-  summary["steady_window"] = {
-      {"members_steady", steady_members},
-      {"latest_start_step", window_start},
-      {"latest_end_step", window_end},
-      {"height_samples", samples},
-      {"rule", "pile reached the far wall at t_reach; window from 2 t_reach to the end"}};
+  summary["steady_window"] = {{"members_steady", steady_members},
+                              {"latest_start_step", window_start},
+                              {"latest_end_step", window_end},
+                              {"height_samples", samples},
+                              {"rule", steady_rule(scene->lattice)}};
   summary["rolling_particles"] = {{"mean", rolling_mean},
                                   {"cv", rolling_cv},
                                   {"meaning",
                                    "all non-bulk particles per step of the window, member average; a "
                                    "large coefficient of variation is intermittent (avalanche) growth"}};
+  summary["rolling_layer"] =
+      scene->lattice.flight_rows > 0
+          ? fmt::format(
+                "R counts the non-bulk particles at most {} rows above their column's top; those "
+                "higher are in free flight (F in profiles.csv)",
+                scene->lattice.flight_rows)
+          : std::string(
+                "R counts every non-bulk particle of the column (no free-flight class: lattice.flight_rows = "
+                "0)");
+  summary["intermittency"] = intermittency_json(quiet_steps, window_steps, quiet_runs);
   summary["scene"] = {
       {"name", scene->name}, {"source", scene->source}, {"parameters", resolved_parameters_json(*scene)}};
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
@@ -262,67 +311,6 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
                "silofill lattice: warning: {} members never reached the steady state; feed more particles "
                "(lattice.particles)\n",
                e.members.size() - static_cast<std::size_t>(steady_members));
-  return kExitOk;
-}
-
-int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::ostream& err) {
-  std::optional<Scene> scene = load_selected_scene(options.scene, err);
-  if (!scene) return kExitBadInput;
-  if (options.members) scene->lattice.members = *options.members;
-  std::vector<double> mus = options.mu;
-  if (mus.empty())
-    for (int i = 1; i <= 10; ++i) mus.push_back(0.05 * i);
-  for (double mu : mus)
-    if (!(mu >= 0 && mu <= 1)) {
-      fmt::print(err, "silofill calibrate: --mu: {} is not a probability (expected 0 <= mu <= 1)\n", mu);
-      return kExitBadInput;
-    }
-  if (scene->is_mixture()) {
-    fmt::print(err,
-               "{}: mixture: calibrate sweeps the friction of one species (expected a scene without a "
-               "[mixture] table)\n",
-               scene->source);
-    return kExitBadInput;
-  }
-  std::optional<lattice::LatticeParams> params = lattice_params_of(*scene, err);
-  if (!params) return kExitBadInput;
-  const fs::path dir = options.out_dir.value_or(fs::path("out") / "calibration");
-
-  compare::ProfileTable table;
-  table.comments = scene_header_lines(*scene, result_relevant_command_line(options.command_line));
-  table.comments.push_back(
-      "theta_deg: slope angle of the upper part of the pile (columns [0.5 L, 0.9 L)), mean and standard "
-      "error over the members; lattice.mu is replaced by each mu in turn");
-  std::vector<double> theta_deg, theta_err;
-  for (double mu : mus) {
-    params->mu = mu;
-    params->friction_on = params->mu > 0 || params->mu_wall > 0;
-    Progress progress(fmt::format("silofill calibrate: mu = {}", mu));
-    const lattice::EnsembleProfiles e =
-        lattice::run_ensemble(*params, thread_count(options.threads), std::ref(progress));
-    theta_deg.push_back(degrees(e.theta_rep));
-    theta_err.push_back(degrees(e.theta_rep_err));
-    fmt::print(out, "mu = {:.4g}: theta = {:.2f} +- {:.2f} deg\n", mu, theta_deg.back(), theta_err.back());
-  }
-  table.add_column("mu", mus);
-  table.add_column("theta_deg", theta_deg);
-  table.add_column("theta_deg_err", theta_err);
-  compare::write_csv(dir / "calibration.csv", table);
-
-  compare::Figure f;
-  f.title = fmt::format("silofill calibrate: {} ({} members per mu)", scene->name, scene->lattice.members);
-  f.columns = 1;
-  f.width = 900;
-  f.height = 650;
-  compare::Panel panel{"angle of repose against friction",
-                       "mu",
-                       "theta_rep (degrees)",
-                       {{"lattice", mus, theta_deg, "linespoints lw 2 pt 7"},
-                        {"paper (Karolyi et al. 1998)", {0.152, 0.25}, {48.0, 57.0}, "points pt 5 ps 2"}}};
-  f.panels.push_back(panel);
-  compare::plot_png(dir / "calibration.png", f);
-  fmt::print(out, "wrote {}\nwrote {}\n", (dir / "calibration.csv").string(),
-             (dir / "calibration.png").string());
   return kExitOk;
 }
 

@@ -4,13 +4,20 @@
 #include <fmt/ostream.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 namespace silofill::app {
+
+int thread_count(const std::optional<int>& requested) {
+  if (requested) return *requested;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std::ostream& err) {
   bool ok = true;

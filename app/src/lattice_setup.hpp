@@ -20,6 +20,9 @@ std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std:
 // with different thread counts are byte-identical.
 std::string result_relevant_command_line(const std::string& command_line);
 
+// The --threads value, or one worker per hardware thread.
+int thread_count(const std::optional<int>& requested);
+
 // A progress line with an ETA on stderr when stderr is a terminal (silent otherwise). Thread-safe.
 class Progress {
  public:

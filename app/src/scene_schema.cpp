@@ -32,6 +32,11 @@ const continuum::MixtureParams& mix(const Scene& s) {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
+// The `erosion` key: "off" or the mover's variant.
+std::string_view erosion_name(const lattice::LatticeParams& p) {
+  return p.erosion_on ? lattice::to_string(p.erosion_mover) : std::string_view("off");
+}
+
 // A collision-matrix entry: NaN (the key's default) leaves it to the preset.
 void set_entry(std::optional<double>& entry, double x) {
   entry = std::isnan(x) ? std::nullopt : std::optional<double>(x);
@@ -184,6 +189,13 @@ std::vector<TableSpec> build_tables() {
                     "falling, for a rest particle). g = 0 switches gravity off.",
      .apply = [](Scene& s, const Value& v) { s.lattice.g = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.g); }},
+    {.table = "lattice", .name = "g_rest", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "g",
+     .description = "Probability per step that an unsupported rest particle starts falling (default: g).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.g_rest = num(v); },
+     .show = [](const Scene& s) {
+       return std::isnan(s.lattice.g_rest) ? std::string("g") : show_double(s.lattice.g_rest);
+     }},
     {.table = "lattice", .name = "gravity", .type = Type::choice, .default_value = Value{std::string("rotate")},
      .default_doc = "\"rotate\"", .choices = {"rotate", "reflect", "off"},
      .description = "Gravity rule: \"rotate\" turns a mover 60 deg toward down (NE->E->SE, NW->W->SW); "
@@ -210,11 +222,15 @@ std::vector<TableSpec> build_tables() {
      }},
     {.table = "lattice", .name = "reflection", .type = Type::choice,
      .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.reflection))},
-     .default_doc = "\"specular\" (calibrated)", .choices = {"bounce_back", "specular"},
+     .default_doc = "\"specular\" (calibrated)",
+     .choices = {"bounce_back", "specular", "slide"},
      .description = "A mover that does not stop at an obstacle: \"bounce_back\" reverses; \"specular\" flips "
-                    "the vertical component of a diagonal move (E/W bounce back).",
+                    "the vertical component of a diagonal move (E/W bounce back); \"slide\" turns 60 deg to a "
+                    "side drawn at random (along the obstacle's surface).",
      .apply = [](Scene& s, const Value& v) {
-       s.lattice.reflection = str(v) == "specular" ? lattice::Reflection::specular : lattice::Reflection::bounce_back;
+       s.lattice.reflection = str(v) == "specular" ? lattice::Reflection::specular
+                              : str(v) == "slide"  ? lattice::Reflection::slide
+                                                   : lattice::Reflection::bounce_back;
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.reflection)); }},
     {.table = "lattice", .name = "stop_site", .type = Type::choice, .default_value = Value{std::string("in_place")},
@@ -232,15 +248,29 @@ std::vector<TableSpec> build_tables() {
        s.lattice.support = str(v) == "both" ? lattice::Support::both : lattice::Support::one;
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.support)); }},
-    {.table = "lattice", .name = "wall_support", .type = Type::choice, .default_value = Value{std::string("floor")},
-     .default_doc = "\"floor\"", .choices = {"floor", "sides"},
+    {.table = "lattice", .name = "wall_support", .type = Type::choice, .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.wall_support))},
+     .default_doc = "\"floor\"", .choices = {"floor", "sides", "below"},
      .description = "\"sides\": a rest node next to a side wall is bulk and wall nodes support from below "
                     "(physics.md as written); \"floor\": only the floor supports (no one-grain towers along "
-                    "the walls).",
+                    "the walls); \"below\": side-wall nodes support from below like the floor, but being next "
+                    "to a wall is not enough.",
      .apply = [](Scene& s, const Value& v) {
-       s.lattice.wall_support = str(v) == "sides" ? lattice::WallSupport::sides : lattice::WallSupport::floor;
+       s.lattice.wall_support = str(v) == "sides"   ? lattice::WallSupport::sides
+                                : str(v) == "below" ? lattice::WallSupport::below
+                                                    : lattice::WallSupport::floor;
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.wall_support)); }},
+    {.table = "lattice", .name = "rest_fall", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.rest_fall))},
+     .default_doc = "\"random\"",
+     .choices = {"random", "free"},
+     .description = "Which way an unsupported rest particle starts falling: SW or SE at random, into an "
+                    "obstacle too (\"random\"), or only toward a lower neighbour that is not an obstacle "
+                    "(\"free\"; held where it is when both are).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.rest_fall = str(v) == "free" ? lattice::RestFall::free : lattice::RestFall::random;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.rest_fall)); }},
     {.table = "lattice", .name = "injection", .type = Type::choice, .default_value = Value{std::string("sw_mover")},
      .default_doc = "\"sw_mover\"", .choices = {"sw_mover", "rest"},
      .description = "What a fed particle is when it enters drop_height rows above the pile next to the pouring wall.",
@@ -256,6 +286,69 @@ std::vector<TableSpec> build_tables() {
        s.lattice.rest_rule = str(v) == "exchange" ? lattice::RestRule::exchange : lattice::RestRule::pass;
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.rest_rule)); }},
+    {.table = "lattice", .name = "erosion", .type = Type::choice,
+     .default_value = Value{std::string(erosion_name(lattice::LatticeParams{}))},
+     .default_doc = "\"off\"",
+     .choices = {"pass", "reflect", "off"},
+     .description = "The second half of the friction rule (paper Fig. 1b): a mover that does not stop at a "
+                    "bulk or wall-connected node loosens it (the node leaves the static phase and its grains feel "
+                    "gravity), then \"pass\" enters it keeping its direction or \"reflect\" is reflected as "
+                    "from any obstacle; \"off\": no erosion, the mover is reflected and the bulk is permanent.",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.erosion_on = str(v) != "off";
+       if (str(v) == "pass") s.lattice.erosion_mover = lattice::ErosionMover::pass;
+       if (str(v) == "reflect") s.lattice.erosion_mover = lattice::ErosionMover::reflect;
+     },
+     .show = [](const Scene& s) { return std::string(erosion_name(s.lattice)); }},
+    {.table = "lattice", .name = "loose_until", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.loose_until))},
+     .default_doc = "\"stop\"",
+     .choices = {"sweep", "steps", "stop"},
+     .description = "How long a loosened node stays out of the static phase: until the next support sweep, "
+                    "for loose_steps steps, or until one of its grains stops again by friction (or it empties).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.loose_until = str(v) == "sweep"   ? lattice::LooseUntil::sweep
+                               : str(v) == "steps" ? lattice::LooseUntil::steps
+                                                   : lattice::LooseUntil::stop;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.loose_until)); }},
+    {.table = "lattice", .name = "loose_steps", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{lattice::LatticeParams{}.loose_steps}},
+     .default_doc = "4", .unit = "steps", .min_int = 1,
+     .max_int = 1000000, .description = "Steps a loosened node stays loose (loose_until = \"steps\" only).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.loose_steps = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.loose_steps); }},
+    {.table = "lattice", .name = "erosion_spread", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.erosion_spread))},
+     .default_doc = "\"unsupported\"",
+     .choices = {"none", "unsupported"},
+     .description = "\"unsupported\": the bulk a loosened node alone held up leaves the bulk too (upward, as "
+                    "far as it goes); \"none\": it stays bulk.",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.erosion_spread =
+           str(v) == "none" ? lattice::ErosionSpread::none : lattice::ErosionSpread::unsupported;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.erosion_spread)); }},
+    {.table = "lattice", .name = "erosion_reach", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.erosion_reach))},
+     .default_doc = "\"any\"",
+     .choices = {"any", "exposed"},
+     .description = "Which static nodes a mover can loosen: \"any\" bulk or wall-connected node, or only an "
+                    "\"exposed\" one on which no static grain rests (its NW and NE neighbours are not static).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.erosion_reach = str(v) == "exposed" ? lattice::ErosionReach::exposed : lattice::ErosionReach::any;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.erosion_reach)); }},
+    {.table = "lattice", .name = "feed", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.feed))},
+     .default_doc = "\"drop\"",
+     .choices = {"drop", "surface"},
+     .description = "Where fed particles enter next to the pouring wall: \"drop\" drop_height rows above the "
+                    "pile top; \"surface\" on the node just above it (drop_height is not used).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.feed = str(v) == "surface" ? lattice::Feed::surface : lattice::Feed::drop;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.feed)); }},
     {.table = "lattice", .name = "drop_height", .type = Type::integer, .bound = Bound::int_range,
      .default_value = Value{std::int64_t{lattice::LatticeParams{}.drop_height}}, .default_doc = "6", .unit = "rows",
      .min_int = 1, .max_int = 1000, .description = "Rows above the local pile top where fed particles enter.",
@@ -325,10 +418,31 @@ std::vector<TableSpec> build_tables() {
      .show = [](const Scene& s) { return std::to_string(s.lattice.slope_window); }},
     {.table = "lattice", .name = "steady_after", .type = Type::integer, .bound = Bound::int_range,
      .default_value = Value{std::int64_t{2}}, .default_doc = "2", .unit = "t_reach", .min_int = 1, .max_int = 100,
-     .description = "The measuring window opens at this multiple of the step at which the pile first touches "
-                    "the far wall (the transient toe has left; 2 waits one more rise time).",
+     .description = "The measuring window opens at this multiple of t_reach, the step at which the pile has "
+                    "reached the far wall (steady_from; the transient toe has left; 2 waits one more rise time).",
      .apply = [](Scene& s, const Value& v) { s.lattice.steady_after = static_cast<int>(std::get<std::int64_t>(v)); },
      .show = [](const Scene& s) { return std::to_string(s.lattice.steady_after); }},
+    {.table = "lattice", .name = "steady_from", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.steady_from))},
+     .default_doc = "\"touch\"",
+     .choices = {"touch", "half"},
+     .description = "What t_reach is: the first step the pile touches the far wall (\"touch\"), or the first "
+                    "step the far wall's column is at least half as high as the pouring wall's (\"half\": the "
+                    "slope has been built across the whole width, also for a dense pile whose first grains reach "
+                    "the far wall as a thin sheet).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.steady_from = str(v) == "half" ? lattice::SteadyFrom::half : lattice::SteadyFrom::touch;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.steady_from)); }},
+    {.table = "lattice", .name = "flight_rows", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{lattice::LatticeParams{}.flight_rows}},
+     .default_doc = "0", .unit = "rows", .min_int = 0,
+     .max_int = 1000,
+     .description = "Free flight: a non-bulk particle more than this many rows above its column's top is "
+                    "counted in F (profiles.csv) instead of the rolling layer R; 0: every non-bulk particle "
+                    "counts in R.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.flight_rows = static_cast<int>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.lattice.flight_rows); }},
   }});
   t.push_back({"continuum", false,
                "Numerics of the time-dependent surface-flow integration (`silofill continuum`); the physics "

@@ -1,6 +1,7 @@
 // Injection (physics.md §1.4.1): with probability Q per step one particle enters next to the pouring wall
-// (column L-1), drop_height rows above that column's pile top, as a SW mover or as a rest particle. A full
-// entry slot is counted (Counters::injection_blocked), never silently dropped.
+// (column L-1), drop_height rows above that column's pile top (Feed::drop) or on the node just above it
+// (Feed::surface), as a SW mover or as a rest particle. A full entry slot is counted
+// (Counters::injection_blocked), never silently dropped.
 //
 // Two species: the same single draw u decides; u < threshold(Q) feeds a particle, and it is of species up
 // when u < threshold(Q_up), so up enters with probability Q_up and dn with Q - Q_up = Q_dn per step, and the
@@ -16,8 +17,8 @@ void Silo::inject() {
   if (!(u < rules_.feed)) return;
   const bool up = u < rules_.feed_up;  // feed_up is 0 for one species
   const int column = grid_.columns() - 1;
-  const NodeIndex entry =
-      grid_.index(column, top_[static_cast<std::size_t>(column)] + rules_.params.drop_height);
+  const int above = rules_.params.feed == Feed::drop ? rules_.params.drop_height : 1;
+  const NodeIndex entry = grid_.index(column, top_[static_cast<std::size_t>(column)] + above);
   const Node& node = grid_[entry];
   constexpr std::uint8_t kSW = 1u << 4;
   bool blocked;

@@ -7,11 +7,11 @@
 namespace silofill::lattice {
 namespace {
 
-constexpr std::string_view kMagic = "SILOFILL-MEMBERS 1\n";
+constexpr std::string_view kMagic = "SILOFILL-MEMBERS 2\n";
 // A new field of MemberProfiles or Counters must be written and read here (and the version raised): these
 // sizes are those of the fields handled below (x86-64, GCC and clang).
-static_assert(sizeof(MemberProfiles) == 392, "MemberProfiles changed: update encode_members/decode_members");
-static_assert(sizeof(Counters) == 13 * sizeof(std::int64_t), "Counters changed: update put/get_counters");
+static_assert(sizeof(MemberProfiles) == 464, "MemberProfiles changed: update encode_members/decode_members");
+static_assert(sizeof(Counters) == 15 * sizeof(std::int64_t), "Counters changed: update put/get_counters");
 // A member has at most a few vectors of `columns` entries and two snapshots of the silo: anything longer
 // is corruption (checked before allocating).
 constexpr std::uint64_t kMaxVector = std::uint64_t{1} << 32;
@@ -68,9 +68,9 @@ class Reader {
 };
 
 void put_counters(Writer& w, const Counters& c) {
-  for (std::int64_t v :
-       {c.injected, c.injection_blocked, c.lost, c.injected_up, c.injection_blocked_up, c.lost_up, c.elastic,
-        c.dissipative, c.friction_stops, c.reflections, c.forced_stops, c.full_marks, c.moves})
+  for (std::int64_t v : {c.injected, c.injection_blocked, c.lost, c.injected_up, c.injection_blocked_up,
+                         c.lost_up, c.elastic, c.dissipative, c.friction_stops, c.reflections, c.forced_stops,
+                         c.full_marks, c.moves, c.erosions, c.unsupported})
     w.put(v);
 }
 
@@ -78,7 +78,7 @@ Counters get_counters(Reader& r) {
   Counters c;
   for (std::int64_t* v : {&c.injected, &c.injection_blocked, &c.lost, &c.injected_up, &c.injection_blocked_up,
                           &c.lost_up, &c.elastic, &c.dissipative, &c.friction_stops, &c.reflections,
-                          &c.forced_stops, &c.full_marks, &c.moves})
+                          &c.forced_stops, &c.full_marks, &c.moves, &c.erosions, &c.unsupported})
     *v = r.get<std::int64_t>("counters");
   return c;
 }
@@ -100,6 +100,7 @@ std::string encode_members(const std::vector<std::optional<MemberProfiles>>& mem
     w.put_vector(m.h);
     w.put_vector(m.R);
     w.put_vector(m.J);
+    w.put_vector(m.F);
     w.put_vector(m.R_up);
     w.put_vector(m.J_up);
     w.put_vector(m.deposited);
@@ -108,6 +109,8 @@ std::string encode_members(const std::vector<std::optional<MemberProfiles>>& mem
     w.put(m.window_steps);
     w.put(m.rolling_mean);
     w.put(m.rolling_cv);
+    w.put(m.quiet_steps);
+    w.put_vector(m.quiet_runs);
     w.put(m.reach_step);
     w.put(m.steady_step);
     w.put(m.end_step);
@@ -148,6 +151,7 @@ std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes
     m.h = r.get_vector<double>("h");
     m.R = r.get_vector<double>("R");
     m.J = r.get_vector<double>("J");
+    m.F = r.get_vector<double>("F");
     m.R_up = r.get_vector<double>("R_up");
     m.J_up = r.get_vector<double>("J_up");
     m.deposited = r.get_vector<std::int64_t>("deposited");
@@ -158,6 +162,8 @@ std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes
     m.window_steps = r.get<std::int64_t>("window_steps");
     m.rolling_mean = r.get<double>("rolling_mean");
     m.rolling_cv = r.get<double>("rolling_cv");
+    m.quiet_steps = r.get<std::int64_t>("quiet_steps");
+    m.quiet_runs = r.get_vector<std::int64_t>("quiet_runs");
     m.reach_step = r.get<std::uint32_t>("reach_step");
     m.steady_step = r.get<std::uint32_t>("steady_step");
     m.end_step = r.get<std::uint32_t>("end_step");

@@ -4,6 +4,8 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "silofill/lattice/silo.hpp"
 
@@ -21,6 +23,14 @@ int leftward_halves(std::uint8_t movers) {
 }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kQuietBins = 32;
+
+void count_run(std::vector<std::int64_t>& bins, std::int64_t length) {
+  if (length <= 0) return;
+  const int bin =
+      std::min(kQuietBins - 1, static_cast<int>(std::bit_width(static_cast<std::uint64_t>(length))) - 1);
+  ++bins[static_cast<std::size_t>(bin)];
+}
 
 }  // namespace
 
@@ -29,6 +39,8 @@ ProfileRecorder::ProfileRecorder(const LatticeParams& params) : params_(params) 
   out_.h.assign(n, 0.0);
   out_.R.assign(n, 0.0);
   out_.J.assign(n, 0.0);
+  out_.F.assign(n, 0.0);
+  out_.quiet_runs.assign(kQuietBins, 0);
   if (params.two_species) {
     out_.R_up.assign(n, 0.0);
     out_.J_up.assign(n, 0.0);
@@ -38,14 +50,20 @@ ProfileRecorder::ProfileRecorder(const LatticeParams& params) : params_(params) 
 template <bool Mixture>
 double ProfileRecorder::accumulate(const Silo& silo) {
   const Grid& grid = silo.grid();
+  const std::vector<int>& top = silo.top();
+  const int flight = params_.flight_rows;
   double rolling_total = 0.0;
   for (NodeIndex n : silo.active()) {
     const Node& node = grid[n];
     const int rolling = node.mover_count() + (node.is(kBulk) ? 0 : node.rest);
     if (rolling == 0) continue;
     const auto b = static_cast<std::size_t>(grid.column(n));
-    out_.R[b] += rolling;
     rolling_total += rolling;
+    if (flight > 0 && grid.row(n) - top[b] > flight) {
+      out_.F[b] += rolling;
+      continue;
+    }
+    out_.R[b] += rolling;
     out_.J[b] += 0.5 * leftward_halves(node.movers);
     if constexpr (Mixture) {
       out_.R_up[b] +=
@@ -56,9 +74,15 @@ double ProfileRecorder::accumulate(const Silo& silo) {
   return rolling_total;
 }
 
+bool ProfileRecorder::reached(const Silo& silo) const {
+  const std::vector<int>& top = silo.top();
+  if (params_.steady_from == SteadyFrom::touch) return top.front() > 0;
+  return top.front() > 0 && 2 * top.front() >= top.back();
+}
+
 void ProfileRecorder::observe(const Silo& silo) {
   const std::uint32_t step = silo.steps();
-  if (out_.reach_step == 0 && silo.top()[0] > 0) out_.reach_step = step;
+  if (out_.reach_step == 0 && reached(silo)) out_.reach_step = step;
   if (out_.reach_step == 0 || step < static_cast<std::uint64_t>(params_.steady_after) * out_.reach_step)
     return;
   if (!out_.steady) {
@@ -74,6 +98,13 @@ void ProfileRecorder::observe(const Silo& silo) {
   const double rolling_total = params_.two_species ? accumulate<true>(silo) : accumulate<false>(silo);
   rolling_sum_ += rolling_total;
   rolling_sum2_ += rolling_total * rolling_total;
+  if (rolling_total == 0) {
+    ++out_.quiet_steps;
+    ++quiet_run_;
+  } else {
+    count_run(out_.quiet_runs, quiet_run_);
+    quiet_run_ = 0;
+  }
   if (silo.mean_top() >= next_sample_height_) {
     next_sample_height_ += params_.sample_rows;
     const double mean = silo.mean_top();
@@ -83,6 +114,8 @@ void ProfileRecorder::observe(const Silo& silo) {
 }
 
 MemberProfiles ProfileRecorder::finish(const Silo& silo) {
+  count_run(out_.quiet_runs, quiet_run_);  // a run still open at the end
+  quiet_run_ = 0;
   MemberProfiles out = out_;
   const double steps = static_cast<double>(out.window_steps);
   auto per_step = [&](std::vector<double>& v) {
@@ -91,6 +124,7 @@ MemberProfiles ProfileRecorder::finish(const Silo& silo) {
   for (double& x : out.h) x = out.samples > 0 ? x / out.samples : kNaN;
   per_step(out.R);
   per_step(out.J);
+  per_step(out.F);
   per_step(out.R_up);
   per_step(out.J_up);
   if (params_.two_species) {
@@ -119,9 +153,27 @@ MemberProfiles ProfileRecorder::finish(const Silo& silo) {
 MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, bool keep_snapshot) {
   Silo silo(params, member);
   ProfileRecorder recorder(params);
+  // A member that stops taking grains (the entry slot stays taken: a silo full to the top, or a pile that
+  // erosion keeps fluid) would never end; it is stopped with a message instead. The bound is far above the
+  // longest wait of a filling silo (1/Q steps on average).
+  const std::uint64_t stall_bound =
+      static_cast<std::uint64_t>(std::min(1e12, 200'000.0 + 1000.0 / std::max(params.Q, 1e-12)));
+  std::int64_t last_injected = 0;
+  std::uint64_t since_last = 0;
   while (silo.counters().injected < params.particles) {
     silo.step();
     recorder.observe(silo);
+    if (silo.counters().injected != last_injected) {
+      last_injected = silo.counters().injected;
+      since_last = 0;
+    } else if (++since_last > stall_bound) {
+      throw std::runtime_error(
+          "member " + std::to_string(member) + " makes no progress: no grain has entered for " +
+          std::to_string(stall_bound) + " steps (" + std::to_string(last_injected) + " of " +
+          std::to_string(params.particles) +
+          " fed; the entry slot stays taken — a silo full to the top, or a pile that does not "
+          "hold, e.g. erosion that keeps it fluid)");
+    }
   }
   silo.check_conservation();
   MemberProfiles out = recorder.finish(silo);

@@ -1,5 +1,7 @@
 #include "silofill/lattice/rules.hpp"
 
+#include <cmath>
+
 #include "silofill/lattice/geometry.hpp"
 #include "silofill/lattice/random.hpp"
 
@@ -13,6 +15,7 @@ constexpr std::uint8_t E = 0, NE = 1, NW = 2, W = 3, SW = 4, SE = 5;
 Rules::Rules(const LatticeParams& p)
     : params(p),
       g(threshold(p.g)),
+      g_rest(threshold(std::isnan(p.g_rest) ? p.g : p.g_rest)),
       epsilon(threshold(p.epsilon)),
       mu(threshold(p.mu)),
       mu_wall(threshold(p.mu_wall)),
@@ -35,16 +38,27 @@ Rules::Rules(const LatticeParams& p)
     gravity_map = {SE, SE, SW, SW, SW, SE};  // vertical reflection of the upward moves; E, W fall
   if (p.reflection == Reflection::bounce_back)
     reflect_map = {W, SW, SE, E, NE, NW};
-  else
+  else if (p.reflection == Reflection::specular)
     reflect_map = {W, SE, SW, E, NW, NE};  // diagonals flip their vertical component, E/W bounce back
   for (int k = 0; k < 6; ++k) {
-    const int r = reflect_map[k];
-    std::array<int, 6> order{r, (k + 3) % 6, (r + 1) % 6, (r + 5) % 6, (r + 2) % 6, (r + 4) % 6};
-    int filled = 0;
-    for (int c : order) {
-      bool seen = c == k;
-      for (int i = 0; i < filled; ++i) seen = seen || reflect_candidates[k][i] == c;
-      if (!seen && filled < 5) reflect_candidates[k][filled++] = static_cast<std::uint8_t>(c);
+    for (int sense = 0; sense < 2; ++sense) {
+      const int s = sense == 0 ? 1 : 5;  // +60 or -60 deg
+      if (p.reflection == Reflection::slide) {
+        reflect_map[k] = static_cast<std::uint8_t>((k + 1) % 6);  // one of the two; the lists decide
+        reflect_candidates[sense][k] = {
+            static_cast<std::uint8_t>((k + s) % 6), static_cast<std::uint8_t>((k + 6 - s) % 6),
+            static_cast<std::uint8_t>((k + 2 * s) % 6), static_cast<std::uint8_t>((k + 12 - 2 * s) % 6),
+            static_cast<std::uint8_t>((k + 3) % 6)};
+        continue;
+      }
+      const int r = reflect_map[k];
+      std::array<int, 6> order{r, (k + 3) % 6, (r + 1) % 6, (r + 5) % 6, (r + 2) % 6, (r + 4) % 6};
+      int filled = 0;
+      for (int c : order) {
+        bool seen = c == k;
+        for (int i = 0; i < filled; ++i) seen = seen || reflect_candidates[sense][k][i] == c;
+        if (!seen && filled < 5) reflect_candidates[sense][k][filled++] = static_cast<std::uint8_t>(c);
+      }
     }
   }
 }

@@ -10,7 +10,8 @@ namespace silofill::lattice {
 
 namespace detail {
 using StepFn = void (*)(Silo&);
-StepFn select_step(bool gravity, bool collisions, bool friction, bool mixture);  // silo_step.cpp
+StepFn select_step(bool gravity, bool collisions, bool friction, bool mixture,
+                   bool erosion);  // silo_step.cpp
 }  // namespace detail
 
 namespace {
@@ -42,9 +43,10 @@ Silo::Silo(const LatticeParams& params, std::uint32_t member)
       grid_(params.columns, params.drop_height + headroom(params.g)),
       top_(static_cast<std::size_t>(params.columns), 0) {
   if (params.columns < 2) throw std::invalid_argument("Silo: at least 2 columns");
+  if (params.loose_steps < 1) throw std::invalid_argument("Silo: loose_steps must be at least 1");
   check_species_params(params);
-  step_fn_ =
-      detail::select_step(params.gravity_on, params.collisions_on, params.friction_on, params.two_species);
+  step_fn_ = detail::select_step(params.gravity_on, params.collisions_on, params.friction_on,
+                                 params.two_species, params.erosion_on);
   if (params.two_species) deposits_.resize(params.columns);
   grow_if_needed();
 }

@@ -1,6 +1,9 @@
-// The step, compiled once per combination of switchable effects (gravity, collisions, friction) and number
-// of species: a scene that switches an effect off runs an instantiation in which that effect's code does not
-// exist, and a one-species scene one in which no species bit is ever read or written.
+// The step, compiled once per combination of switchable effects (gravity, collisions, friction, erosion) and
+// number of species: a scene that switches an effect off runs an instantiation in which that effect's code
+// does not exist, and a one-species scene one in which no species bit is ever read or written.
+#include <array>
+#include <utility>
+
 #include "silofill/lattice/effects/collisions.hpp"
 #include "silofill/lattice/effects/gravity.hpp"
 #include "silofill/lattice/effects/obstacles.hpp"
@@ -13,9 +16,10 @@ namespace {
 constexpr std::uint32_t kObstaclePurposeBit = 0x80000000u;  // a second stream per node and step
 }
 
-template <bool Gravity, bool Collisions, bool Friction, bool Mixture>
+template <bool Gravity, bool Collisions, bool Friction, bool Mixture, bool Erosion>
 void step_with(Silo& s) {
   s.inject();
+  if constexpr (Erosion) s.expire_loose();
   s.update_support();
   s.update_connectivity();
 
@@ -32,21 +36,27 @@ void step_with(Silo& s) {
     Node& node = s.grid_[n];
     if (node.movers == 0 && (node.rest == 0 || node.is(kBulk))) continue;
     RandomStream rng(p.seed, s.member_, s.step_, n, Purpose::node_update);
+    std::uint8_t open_below = 0x30;
+    if (p.rest_fall == RestFall::free && node.rest > 0 && !node.is(kBulk))
+      for (int k : {4, 5})
+        if (const NodeIndex t = s.grid_.neighbour(n, k); s.grid_.inside(t) && s.grid_[t].obstacle())
+          open_below = static_cast<std::uint8_t>(open_below & ~(1u << k));
     if constexpr (Mixture) {
       // Constructing a stream computes nothing; a block is drawn only when a species decision needs one.
       RandomStream species(p.seed, s.member_, s.step_, n, Purpose::species);
-      if constexpr (Gravity) effects::apply_gravity<true>(node, rng, &species, s.rules_);
+      if constexpr (Gravity) effects::apply_gravity<true>(node, rng, &species, s.rules_, open_below);
       if constexpr (Collisions) effects::apply_collisions<true>(node, rng, &species, s.rules_, s.counters_);
       effects::apply_rest_rule<true>(node, &species, s.rules_);
     } else {
-      if constexpr (Gravity) effects::apply_gravity<false>(node, rng, nullptr, s.rules_);
+      if constexpr (Gravity) effects::apply_gravity<false>(node, rng, nullptr, s.rules_, open_below);
       if constexpr (Collisions) effects::apply_collisions<false>(node, rng, nullptr, s.rules_, s.counters_);
     }
   }
   Deposits* deposits = Mixture ? &s.deposits_ : nullptr;
   auto resolve = [&](NodeIndex n) {
     RandomStream rng(p.seed, s.member_, s.step_, n ^ kObstaclePurposeBit, Purpose::node_update);
-    effects::resolve_obstacles<Friction, Mixture>(s.grid_, n, rng, s.rules_, s.counters_, deposits);
+    effects::resolve_obstacles<Friction, Mixture, Erosion>(s.grid_, n, rng, s.rules_, s.counters_, deposits,
+                                                           &s.loosened_);
   };
   for (NodeIndex n : s.active_) resolve(n);
 
@@ -82,24 +92,24 @@ void step_with(Silo& s) {
           }
   }
   if constexpr (Mixture) record_active_bulk(+1);
+  if constexpr (Erosion) s.finish_erosion();
   s.stream_with<Mixture>();
 }
 
 namespace detail {
 using StepFn = void (*)(Silo&);
 
-StepFn select_step(bool gravity, bool collisions, bool friction, bool mixture) {
-  static constexpr StepFn table[16] = {
-      &step_with<false, false, false, false>, &step_with<false, false, true, false>,
-      &step_with<false, true, false, false>,  &step_with<false, true, true, false>,
-      &step_with<true, false, false, false>,  &step_with<true, false, true, false>,
-      &step_with<true, true, false, false>,   &step_with<true, true, true, false>,
-      &step_with<false, false, false, true>,  &step_with<false, false, true, true>,
-      &step_with<false, true, false, true>,   &step_with<false, true, true, true>,
-      &step_with<true, false, false, true>,   &step_with<true, false, true, true>,
-      &step_with<true, true, false, true>,    &step_with<true, true, true, true>,
-  };
-  return table[(mixture ? 8 : 0) + (gravity ? 4 : 0) + (collisions ? 2 : 0) + (friction ? 1 : 0)];
+template <int... I>
+constexpr auto step_table(std::integer_sequence<int, I...>) {
+  // Bit 4 erosion, 3 two species, 2 gravity, 1 collisions, 0 friction.
+  return std::array<StepFn, sizeof...(I)>{
+      &step_with<(I & 4) != 0, (I & 2) != 0, (I & 1) != 0, (I & 8) != 0, (I & 16) != 0>...};
+}
+
+StepFn select_step(bool gravity, bool collisions, bool friction, bool mixture, bool erosion) {
+  static constexpr auto table = step_table(std::make_integer_sequence<int, 32>{});
+  return table[(erosion ? 16 : 0) + (mixture ? 8 : 0) + (gravity ? 4 : 0) + (collisions ? 2 : 0) +
+               (friction ? 1 : 0)];
 }
 }  // namespace detail
 

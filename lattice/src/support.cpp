@@ -1,8 +1,11 @@
 // Support (physics.md §1.4.2): a node with rest particles is bulk if it is next to a side wall (WallSupport::
 // sides only) or if its lower neighbours support it — one of SW, SE
-// (Support::one) or both (Support::both). Walls count as bulk. Bulk is permanent, so instead of a bottom-up
-// sweep over the whole silo each step the engine checks the non-bulk rest nodes of the active list and
-// propagates upward from every node that becomes bulk: the same set the full sweep would find.
+// (Support::one) or both (Support::both). Walls count as bulk. Without erosion bulk is permanent, so instead
+// of a bottom-up sweep over the whole silo each step the engine checks the non-bulk rest nodes of the active
+// list and propagates upward from every node that becomes bulk: the same set the full sweep would find. With
+// erosion a node leaves the bulk only through Silo::left_bulk (erosion.cpp), which takes the bulk it alone
+// held up with it (ErosionSpread::unsupported), so the set stays the full sweep's; a loosened node (kLoose)
+// is not bulk whatever holds it up.
 #include <algorithm>
 
 #include "silofill/lattice/silo.hpp"
@@ -14,12 +17,10 @@ namespace {
 bool supports(const Grid& grid, NodeIndex below, WallSupport walls) {
   const Node& node = grid[below];
   if (!node.is(kBulk)) return false;
-  return walls == WallSupport::sides || !node.is(kWall) || grid.row(below) == 0;
+  return walls != WallSupport::floor || !node.is(kWall) || grid.row(below) == 0;
 }
 
-bool supported(const Grid& grid, NodeIndex n, Support rule, WallSupport walls) {
-  const Node& node = grid[n];
-  if (node.rest == 0 || node.is(kBulk) || node.is(kWall)) return false;
+bool held_up_from_below(const Grid& grid, NodeIndex n, Support rule, WallSupport walls) {
   if (walls == WallSupport::sides &&
       (grid[grid.neighbour(n, Direction::W)].is(kWall) || grid[grid.neighbour(n, Direction::E)].is(kWall)))
     return true;
@@ -28,7 +29,18 @@ bool supported(const Grid& grid, NodeIndex n, Support rule, WallSupport walls) {
   return rule == Support::one ? (sw || se) : (sw && se);
 }
 
+// A rest node that is not static yet (and not loosened by erosion) becomes bulk when it is held up.
+bool supported(const Grid& grid, NodeIndex n, Support rule, WallSupport walls) {
+  const Node& node = grid[n];
+  if (node.rest == 0 || (node.flags & (kBulk | kWall | kLoose)) != 0) return false;
+  return held_up_from_below(grid, n, rule, walls);
+}
+
 }  // namespace
+
+bool Silo::held_up(NodeIndex n) const {
+  return held_up_from_below(grid_, n, rules_.params.support, rules_.params.wall_support);
+}
 
 void Silo::make_bulk(NodeIndex n) {
   Node& node = grid_[n];

@@ -18,11 +18,24 @@ FrictionMatrix friction_matrix(const LatticeParams& p) {
 std::string_view to_string(InjectionState v) { return v == InjectionState::sw_mover ? "sw_mover" : "rest"; }
 std::string_view to_string(GravityRule v) { return v == GravityRule::rotate ? "rotate" : "reflect"; }
 std::string_view to_string(CollisionSet v) { return v == CollisionSet::fhp1 ? "fhp1" : "all"; }
-std::string_view to_string(Reflection v) { return v == Reflection::bounce_back ? "bounce_back" : "specular"; }
+std::string_view to_string(Reflection v) {
+  return v == Reflection::bounce_back ? "bounce_back" : v == Reflection::specular ? "specular" : "slide";
+}
 std::string_view to_string(StopSite v) { return v == StopSite::in_place ? "in_place" : "on_obstacle"; }
 std::string_view to_string(Support v) { return v == Support::one ? "one" : "both"; }
 std::string_view to_string(RestRule v) { return v == RestRule::pass ? "pass" : "exchange"; }
 
-std::string_view to_string(WallSupport v) { return v == WallSupport::sides ? "sides" : "floor"; }
+std::string_view to_string(WallSupport v) {
+  return v == WallSupport::sides ? "sides" : v == WallSupport::floor ? "floor" : "below";
+}
+std::string_view to_string(RestFall v) { return v == RestFall::random ? "random" : "free"; }
+std::string_view to_string(ErosionMover v) { return v == ErosionMover::pass ? "pass" : "reflect"; }
+std::string_view to_string(LooseUntil v) {
+  return v == LooseUntil::sweep ? "sweep" : v == LooseUntil::steps ? "steps" : "stop";
+}
+std::string_view to_string(ErosionSpread v) { return v == ErosionSpread::none ? "none" : "unsupported"; }
+std::string_view to_string(ErosionReach v) { return v == ErosionReach::any ? "any" : "exposed"; }
+std::string_view to_string(Feed v) { return v == Feed::drop ? "drop" : "surface"; }
+std::string_view to_string(SteadyFrom v) { return v == SteadyFrom::touch ? "touch" : "half"; }
 
 }  // namespace silofill::lattice

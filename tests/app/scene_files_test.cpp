@@ -201,14 +201,22 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
                                          "lattice.mu",
                                          "lattice.mu_wall",
                                          "lattice.g",
+                                         "lattice.g_rest",
                                          "lattice.gravity",
                                          "lattice.collisions",
                                          "lattice.reflection",
                                          "lattice.stop_site",
                                          "lattice.support",
                                          "lattice.wall_support",
+                                         "lattice.rest_fall",
                                          "lattice.injection",
                                          "lattice.rest_rule",
+                                         "lattice.erosion",
+                                         "lattice.loose_until",
+                                         "lattice.loose_steps",
+                                         "lattice.erosion_spread",
+                                         "lattice.erosion_reach",
+                                         "lattice.feed",
                                          "lattice.drop_height",
                                          "lattice.rest_capacity",
                                          "lattice.mu_up",
@@ -220,7 +228,9 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
                                          "lattice.seed",
                                          "lattice.sample_rows",
                                          "lattice.slope_window",
-                                         "lattice.steady_after"};
+                                         "lattice.steady_after",
+                                         "lattice.steady_from",
+                                         "lattice.flight_rows"};
   // The tables before [continuum] exactly, in schema order; [continuum] (the PDE integration) comes last.
   const std::vector<std::string> keys = keys_of(params);
   ASSERT_GE(keys.size(), want.size());

@@ -1,4 +1,5 @@
 // `silofill lattice` and `silofill calibrate` as a user runs them.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -33,10 +34,9 @@ TEST(LatticeCli, WritesProfilesSummaryAndSnapshot) {
                           "lattice.gravity = rotate", "lattice.g = 0.14999999999999999"})
     EXPECT_NE(csv.find(key), std::string::npos) << key;
   const std::string json = read_file(dir / "summary.json");
-  for (const char* key :
-       {"\"seed\": 7", "\"members\": 2", "\"particles_injected\": 16000", "\"particles_present\": 16000",
-        "\"particles_lost\": 0", "\"theta_rep_deg\"", "\"theta_rep_deg_err\"", "\"steady_window\"",
-        "\"lattice.wall_support\""})
+  for (const char* key : {"\"seed\": 7", "\"members\": 2", "\"particles_injected\": 16000",
+                          "\"particles_present\": 16000", "\"particles_lost\": 0", "\"theta_rep_deg\"",
+                          "\"theta_rep_deg_err\"", "\"steady_window\"", "\"lattice.wall_support\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   // The wall time, the one thing that differs between identical runs, is kept out of summary.json.
   EXPECT_EQ(json.find("\"wall_seconds\""), std::string::npos);
@@ -82,10 +82,43 @@ TEST(LatticeCli, CalibrateWritesTheCurve) {
                               " --mu 0.1,0.3 --members 2 --set lattice.particles=4000 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(dir / "calibration.csv");
-  EXPECT_EQ(first_data_line(csv), "mu,theta_deg,theta_deg_err");
+  EXPECT_EQ(first_data_line(csv), "mu,theta_deg_L60,theta_deg_err_L60");
   EXPECT_NE(csv.find("\n0.10000000000000001,"), std::string::npos) << csv;
   EXPECT_TRUE(fs::exists(dir / "calibration.png"));
-  EXPECT_EQ(run_silofill("calibrate " + kSmall + " --mu 1.5 --out " + dir.string()).exit_code, 2);
+  for (const std::string bad : {"--mu 1.5", "--sizes 4", "--angle 95", "--psi 0.5", "--mu-up 0.3",
+                                "--mu 0.2 --angle 50", "--psi 3 --mu-up 0.2"})
+    EXPECT_EQ(run_silofill("calibrate " + kSmall + " " + bad + " --out " + dir.string()).exit_code, 2) << bad;
+  fs::remove_all(dir);
+}
+
+// Several sizes: one curve per L, their spread; --angle solved on the measured curve (between two points the
+// curve is the chord, so the root is the linear interpolation), or a clear line when the curve misses it.
+TEST(LatticeCli, CalibrateMeasuresSeveralSizesAndSolvesForAnAngle) {
+  const fs::path dir = scratch_dir("calibrate-sizes");
+  const std::string base = "calibrate " + kSmall + " --mu 0.1,0.3 --sizes 24,32 --members 2 " +
+                           "--set lattice.particles=12000 --out " + dir.string();
+  const auto r = run_silofill(base + " --angle 89");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("spread of theta over L = 24, 32"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("L = 24: no mu for theta = 89.00 deg"), std::string::npos) << r.out;
+  const std::string csv = read_file(dir / "calibration.csv");
+  EXPECT_EQ(first_data_line(csv),
+            "mu,theta_deg_L24,theta_deg_err_L24,theta_deg_L32,theta_deg_err_L32,theta_spread_deg");
+  // theta at L = 24 for both mu, from the CSV; then the mu for their mean is the midpoint 0.2.
+  std::vector<double> theta;
+  for (const std::string& row :
+       {std::string("\n0.10000000000000001,"), std::string("\n0.29999999999999999,")}) {
+    const std::size_t at = csv.find(row);
+    ASSERT_NE(at, std::string::npos) << csv;
+    theta.push_back(std::stod(csv.substr(at + row.size())));
+  }
+  ASSERT_NE(theta[0], theta[1]);
+  const double mean = 0.5 * (theta[0] + theta[1]);
+  const auto solved = run_silofill(base + fmt::format(" --angle {:.17g}", mean));
+  ASSERT_EQ(solved.exit_code, 0) << solved.err;
+  EXPECT_NE(solved.out.find(fmt::format("L = 24: theta = {:.2f} deg at mu = 0.2000 +- ", mean)),
+            std::string::npos)
+      << solved.out;
   fs::remove_all(dir);
 }
 

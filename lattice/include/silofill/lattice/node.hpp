@@ -16,6 +16,7 @@ enum NodeFlag : std::uint8_t {
   kConnected = 1u << 2,  // in a cluster of rest nodes touching the vessel (bulk implies connected)
   kActive = 1u << 3,     // in the engine's active list
   kFull = 1u << 4,       // this step: a free rest node that arrivals would overfill, treated as an obstacle
+  kLoose = 1u << 5,      // loosened by erosion: out of the static phase (no support, no connectivity) for now
 };
 
 struct Node {

@@ -6,7 +6,11 @@
 //     sample average;
 //   - R(x): non-bulk particles (movers and unsupported rest particles) in column x, averaged over every
 //     step of the window; J(x): their net leftward velocity sum (W = +1, NW/SW = +1/2, E = -1, NE/SE = -1/2),
-//     so that v(x) = J/R is the mean leftward rolling velocity.
+//     so that v(x) = J/R is the mean leftward rolling velocity. With flight_rows > 0 a particle more than
+//     flight_rows rows above its column's top is in free flight: counted in F(x), left out of R, J (and
+//     R_up, J_up), so that R is the rolling layer of the theory alone;
+//   - intermittency: the steps of the window in which the silo holds no non-static particle at all, and the
+//     lengths of the runs of such quiet steps (log2 bins).
 //   - two species: R_up(x) and J_up(x) the same for the up particles (dn = all - up), and the grains that
 //     became bulk in column x during the window, in all and up (Phi_up(x) = deposited_up / deposited).
 // Column b holds nodes (b, j) of both row parities and sits at x = b + 1/2 (x = 0: far wall, x = L: pouring).
@@ -27,6 +31,7 @@ struct MemberProfiles {
   std::vector<double> h;  // co-moving height, lattice constants, mean over columns subtracted
   std::vector<double> R;  // rolling particles per column
   std::vector<double> J;  // leftward velocity sum per column
+  std::vector<double> F;  // particles in free flight per column (zero unless flight_rows > 0)
   // Two species only (empty otherwise): the up part of R and J, and what became bulk during the window.
   std::vector<double> R_up, J_up;
   std::vector<std::int64_t> deposited, deposited_up;
@@ -35,6 +40,10 @@ struct MemberProfiles {
   // All non-bulk particles of the silo, per step of the window: mean and coefficient of variation. A large
   // variation is intermittent (avalanche) growth.
   double rolling_mean = 0.0, rolling_cv = 0.0;
+  // Quiet steps of the window (no non-static particle in the silo) and the quiet runs' lengths: entry k
+  // counts the runs of length in [2^k, 2^(k+1)).
+  std::int64_t quiet_steps = 0;
+  std::vector<std::int64_t> quiet_runs;
   std::uint32_t reach_step = 0;   // the pile first touched the far wall (0: never)
   std::uint32_t steady_step = 0;  // the window starts (0: never steady)
   std::uint32_t end_step = 0;
@@ -58,7 +67,10 @@ class ProfileRecorder {
 
   LatticeParams params_;
   MemberProfiles out_;
+  bool reached(const Silo& silo) const;  // the pile has reached the far wall (SteadyFrom)
+
   double next_sample_height_ = 0.0;
+  std::int64_t quiet_run_ = 0;
   double rolling_sum_ = 0.0, rolling_sum2_ = 0.0;
   std::vector<std::int64_t> deposited_at_start_, deposited_up_at_start_;
 };

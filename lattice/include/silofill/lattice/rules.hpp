@@ -15,12 +15,14 @@ struct Rules {
   explicit Rules(const LatticeParams& p);
 
   LatticeParams params;
-  std::uint64_t g, epsilon, mu, mu_wall;      // thresholds
-  std::array<std::uint8_t, 6> gravity_map{};  // direction a mover turns to under gravity (itself: none)
-  std::array<std::uint8_t, 6> reflect_map{};  // direction after a non-stopping obstacle contact
-  // Channels tried in turn for a mover reflected from direction k: the reflection, bounce-back, then the
-  // neighbours of the reflected direction (+-60 deg, +-120 deg).
-  std::array<std::array<std::uint8_t, 5>, 6> reflect_candidates{};
+  std::uint64_t g, g_rest, epsilon, mu, mu_wall;  // thresholds
+  std::array<std::uint8_t, 6> gravity_map{};      // direction a mover turns to under gravity (itself: none)
+  std::array<std::uint8_t, 6> reflect_map{};      // direction after a non-stopping obstacle contact
+  // Channels tried in turn for a mover reflected from direction k, [sense][k]: the reflection, bounce-back,
+  // then the neighbours of the reflected direction (+-60 deg, +-120 deg). Reflection::slide: k turned by
+  // 60 deg in the drawn sense (0: counter-clockwise first), then the other way, then by 120 deg each way,
+  // then bounce-back; the other reflections do not draw and have the same list for both senses.
+  std::array<std::array<std::array<std::uint8_t, 5>, 6>, 2> reflect_candidates{};
   CollisionTable collisions;
 
   // Two species. Feed: a draw u < feed enters a particle, of species up when u < feed_up.
@@ -43,8 +45,10 @@ struct Counters {
   std::int64_t injected_up = 0, injection_blocked_up = 0, lost_up = 0;
   std::int64_t elastic = 0, dissipative = 0;
   std::int64_t friction_stops = 0, reflections = 0, forced_stops = 0;
-  std::int64_t full_marks = 0;  // free rest nodes treated as obstacles because arrivals would overfill them
-  std::int64_t moves = 0;       // mover streaming moves
+  std::int64_t full_marks = 0;   // free rest nodes treated as obstacles because arrivals would overfill them
+  std::int64_t moves = 0;        // mover streaming moves
+  std::int64_t erosions = 0;     // static nodes loosened by a mover that did not stop (erosion)
+  std::int64_t unsupported = 0;  // bulk nodes that left the bulk because a loosened node supported them
 };
 
 }  // namespace silofill::lattice

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "silofill/lattice/deposits.hpp"
@@ -46,6 +47,8 @@ class Silo {
   void inject();               // injection.cpp
   void update_support();       // support.cpp
   void update_connectivity();  // connectivity.cpp
+  void expire_loose();         // erosion.cpp: ends the loosening LooseUntil says is over
+  void finish_erosion();       // erosion.cpp: the step's loosened nodes leave the bulk for good
   void stream();               // streaming.cpp (the instantiation for the run's number of species)
   // Puts particles on a node (tests, and the injection): the node joins the active list. `movers_up` (a
   // subset of `movers`) and `rest_up` (at most `rest`) are the up ones, for a two-species silo only.
@@ -53,13 +56,18 @@ class Silo {
                      std::uint8_t rest_up = 0);
 
  private:
-  template <bool Gravity, bool Collisions, bool Friction, bool Mixture>
+  template <bool Gravity, bool Collisions, bool Friction, bool Mixture, bool Erosion>
   friend void step_with(Silo&);
   template <bool Mixture>
   void stream_with();
 
   void activate(NodeIndex n);  // joins the active list now
   void make_bulk(NodeIndex n);
+  // Whether the vessel or the bulk below holds node n up (Support, WallSupport), whatever n's own state.
+  bool held_up(NodeIndex n) const;
+  // Node n has just left the bulk: its column's top, the active list, and (ErosionSpread::unsupported) the
+  // bulk above that it alone held up.
+  void left_bulk(NodeIndex n);
   void grow_if_needed();
 
   Rules rules_;
@@ -76,6 +84,12 @@ class Silo {
   std::vector<NodeIndex> touched_;
   std::vector<NodeIndex> work_;  // support / connectivity scratch
   std::vector<std::uint8_t> arrivals_;
+  struct LooseNode {
+    NodeIndex node;
+    std::uint32_t since;  // the step it was loosened
+  };
+  std::vector<NodeIndex> loosened_;  // this step's loosened nodes (erosion)
+  std::deque<LooseNode> loose_;      // nodes still loose, oldest first (LooseUntil::sweep, steps)
   Deposits deposits_;
   void (*step_fn_)(Silo&) = nullptr;
 };

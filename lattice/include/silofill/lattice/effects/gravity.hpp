@@ -1,6 +1,7 @@
 // Gravity (physics.md §1.4.4): each non-bulk particle feels it with probability g per step. A mover turns
 // toward down by the rule's map (rotate or reflect); a rest particle of a non-bulk node starts falling SW or
-// SE (at random). A particle whose new channel is taken stays as it is.
+// SE (at random; RestFall::free: only toward a lower neighbour that is not an obstacle). A particle whose new
+// channel is taken (or, for free, whose lower neighbours are both obstacles) stays as it is.
 //
 // Species (Mixture = true): a turning mover keeps its species; which rest particle starts falling is drawn
 // with the node's composition from the species stream (`species`, unused and null for one species).
@@ -20,8 +21,11 @@ void move_channel(Node& n, int from, int to) {
     if (n.movers_up & f) n.movers_up = static_cast<std::uint8_t>((n.movers_up & ~f) | t);
 }
 
+// `open_below`: the lower channels (bit 4 SW, bit 5 SE) whose target is not an obstacle; read only by
+// RestFall::free.
 template <bool Mixture>
-void apply_gravity(Node& n, RandomStream& rng, RandomStream* species, const Rules& rules) {
+void apply_gravity(Node& n, RandomStream& rng, RandomStream* species, const Rules& rules,
+                   std::uint8_t open_below = 0x30) {
   // Channels nearest to down first, so that a turning mover never blocks one that turns after it needlessly.
   constexpr int kOrder[4] = {0, 3, 1, 2};  // E, W, NE, NW (SW and SE are down already)
   for (int k : kOrder) {
@@ -32,10 +36,12 @@ void apply_gravity(Node& n, RandomStream& rng, RandomStream* species, const Rule
   }
   if (n.rest == 0 || n.is(kBulk)) return;
   for (int particle = n.rest; particle > 0; --particle) {
-    if (!rng.bernoulli(rules.g)) continue;
+    if (!rng.bernoulli(rules.g_rest)) continue;
     const int first = rng.below(2) ? 4 : 5;  // SW or SE
-    const int to = (n.movers & (1u << first)) ? 9 - first : first;
-    if (n.movers & (1u << to)) continue;
+    const auto allowed =
+        static_cast<std::uint8_t>((rules.params.rest_fall == RestFall::free ? open_below : 0x30) & ~n.movers);
+    const int to = (allowed & (1u << first)) ? first : 9 - first;
+    if (!(allowed & (1u << to))) continue;
     --n.rest;
     n.movers = static_cast<std::uint8_t>(n.movers | (1u << to));
     if constexpr (Mixture) {

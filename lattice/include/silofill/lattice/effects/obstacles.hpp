@@ -10,18 +10,26 @@
 // particle it meets, drawn with the obstacle's composition — in one draw, with the averaged threshold
 // Rules::friction (the same draw as for one species). The wall friction mu_wall is the same for both species.
 // A mover that stops on an inactive bulk node is recorded in `deposits` (two species only; null otherwise).
+//
+// Erosion (Erosion = true, erosion.hpp): a mover that does not stop at an erodible node loosens it (queued in
+// `loosened`) and then enters it keeping its direction (ErosionMover::pass) or is reflected (reflect). A
+// mover that drew a stop but had no room to rest is reflected and loosens nothing; the vessel is never
+// loosened.
 #pragma once
 
+#include <vector>
+
 #include "silofill/lattice/deposits.hpp"
+#include "silofill/lattice/effects/erosion.hpp"
 #include "silofill/lattice/grid.hpp"
 #include "silofill/lattice/random.hpp"
 #include "silofill/lattice/rules.hpp"
 
 namespace silofill::lattice::effects {
 
-template <bool Friction, bool Mixture>
+template <bool Friction, bool Mixture, bool Erosion = false>
 void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules& rules, Counters& counters,
-                       Deposits* deposits) {
+                       Deposits* deposits, std::vector<NodeIndex>* loosened = nullptr) {
   Node& n = grid[at];
   std::uint8_t pending = n.movers;
   if (pending == 0) return;
@@ -38,6 +46,8 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
     if constexpr (Mixture)
       if (up) ++n.rest_up;
   };
+  // A friction stop on a loosened node ends its loosening under LooseUntil::stop.
+  const bool stop_ends_loose = Erosion && rules.params.loose_until == LooseUntil::stop;
 
   for (int k = 0; k < 6; ++k) {
     const auto bit = static_cast<std::uint8_t>(1u << k);
@@ -50,11 +60,13 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
       continue;
     }
     Node& hit = grid[target];
+    [[maybe_unused]] bool stopping = false;
     if constexpr (Friction) {
       const bool wall = hit.is(kWall);
       std::uint64_t mu = rules.mu;
       if constexpr (Mixture) mu = rules.friction(up ? kUp : kDn, hit.rest, hit.rest_up);
-      if (rng.bernoulli(wall ? rules.mu_wall : mu)) {
+      stopping = rng.bernoulli(wall ? rules.mu_wall : mu);
+      if (stopping) {
         if (rules.params.stop_site == StopSite::on_obstacle && !wall && hit.is(kBulk) &&
             hit.particles() < kNodeCapacity && hit.rest < rules.params.rest_capacity) {
           ++hit.rest;
@@ -68,13 +80,24 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
         }
         if (n.rest < rules.params.rest_capacity) {
           rest_here(up);
+          if (stop_ends_loose) n.flags = static_cast<std::uint8_t>(n.flags & ~kLoose);
           ++counters.friction_stops;
           continue;
         }
       }
     }
+    if constexpr (Erosion) {
+      if (!stopping && erodible(grid, target, hit, rules.params.erosion_reach)) {
+        loosen(grid, target, hit, *loosened, deposits, counters);
+        if (rules.params.erosion_mover == ErosionMover::pass) {
+          place(k, up);
+          continue;
+        }
+      }
+    }
     bool reflected = false;
-    for (int candidate : rules.reflect_candidates[k]) {
+    const int sense = rules.params.reflection == Reflection::slide ? rng.below(2) : 0;
+    for (int candidate : rules.reflect_candidates[sense][k]) {
       const auto cbit = static_cast<std::uint8_t>(1u << candidate);
       if ((result | pending) & cbit) continue;
       const NodeIndex t = grid.neighbour(at, candidate);
