@@ -50,6 +50,26 @@ void fill(benchmark::State& state, const LatticeParams& p) {
 void BM_MonoMember(benchmark::State& s) { fill(s, mono(200)); }
 BENCHMARK(BM_MonoMember)->Unit(benchmark::kMillisecond);
 
+// One mono.toml member (1e5 particles) with erosion, in the variant family studied for issue 16
+// (docs/calibration.md): bounce-back, g = 1, surface feed, erosion = reflect, support both, rest_fall free,
+// wall_support below, loose for 2 steps, g_rest 0.05. Dense piles: more steps per grain than the old model.
+void BM_ErosionMember(benchmark::State& s) {
+  LatticeParams p = mono(200);
+  p.reflection = Reflection::bounce_back;
+  p.g = 1.0;
+  p.feed = Feed::surface;
+  p.erosion_on = true;
+  p.erosion_mover = ErosionMover::reflect;
+  p.support = Support::both;
+  p.rest_fall = RestFall::free;
+  p.wall_support = WallSupport::below;
+  p.loose_until = LooseUntil::steps;
+  p.loose_steps = 2;
+  p.g_rest = 0.05;
+  fill(s, p);
+}
+BENCHMARK(BM_ErosionMember)->Unit(benchmark::kMillisecond);
+
 void BM_MemberBySize(benchmark::State& s) { fill(s, mono(static_cast<int>(s.range(0)))); }
 BENCHMARK(BM_MemberBySize)
     ->Arg(100)

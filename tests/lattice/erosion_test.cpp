@@ -9,6 +9,7 @@
 #include <bit>
 #include <numeric>
 
+#include "bulk_record.hpp"
 #include "silofill/lattice/effects/gravity.hpp"
 #include "silofill/lattice/effects/obstacles.hpp"
 #include "silofill/lattice/ensemble.hpp"
@@ -277,21 +278,6 @@ void run(Silo& s, std::int64_t particles) {
   while (s.counters().injected < particles && s.steps() < 6 * particles) s.step();
 }
 
-// Every bulk particle of the silo, per species, against the record of deposits.
-void expect_deposits_are_the_bulk(const Silo& s, int v) {
-  std::int64_t bulk = 0, bulk_up = 0;
-  const Grid& g = s.grid();
-  for (int j = 1; j <= g.rows(); ++j)
-    for (int i = 0; i < g.columns(); ++i)
-      if (const Node& n = g[g.index(i, j)]; n.is(kBulk)) {
-        bulk += n.rest;
-        bulk_up += n.rest_up;
-      }
-  const Deposits& d = s.deposits();
-  EXPECT_EQ(std::accumulate(d.total.begin(), d.total.end(), std::int64_t{0}), bulk) << "variant " << v;
-  EXPECT_EQ(std::accumulate(d.up.begin(), d.up.end(), std::int64_t{0}), bulk_up) << "variant " << v;
-}
-
 // A sample of the erosion variant space (13 switches; every value of each appears many times).
 std::vector<int> silo_variants() {
   std::vector<int> vs;
@@ -307,7 +293,7 @@ TEST(ErosionSilo, ConservesEachSpeciesAndRecordsTheBulkForEveryVariant) {
       run(s, 600);
       ASSERT_NO_THROW(s.check_conservation()) << "variant " << v;
       EXPECT_EQ(s.counters().lost, 0) << "variant " << v;
-      if (mixture) expect_deposits_are_the_bulk(s, v);
+      if (mixture) testing::expect_deposits_are_the_bulk(s, "variant " + std::to_string(v));
       erosions += s.counters().erosions;
       unsupported += s.counters().unsupported;
     }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "bulk_record.hpp"
 #include "silofill/lattice/ensemble.hpp"
 #include "silofill/lattice/silo.hpp"
 
@@ -60,17 +61,7 @@ TEST(SiloSpecies, ConservesEachSpeciesForEveryVariant) {
     EXPECT_NO_THROW(s.check_conservation()) << "variant " << v;
     EXPECT_EQ(s.counters().lost, 0) << "variant " << v;
     // What became bulk is recorded: every bulk particle of the silo, per species.
-    std::int64_t bulk = 0, bulk_up = 0;
-    const Grid& g = s.grid();
-    for (int j = 1; j <= g.rows(); ++j)
-      for (int i = 0; i < g.columns(); ++i)
-        if (const Node& n = g[g.index(i, j)]; n.is(kBulk)) {
-          bulk += n.rest;
-          bulk_up += n.rest_up;
-        }
-    const Deposits& d = s.deposits();
-    EXPECT_EQ(std::accumulate(d.total.begin(), d.total.end(), std::int64_t{0}), bulk) << "variant " << v;
-    EXPECT_EQ(std::accumulate(d.up.begin(), d.up.end(), std::int64_t{0}), bulk_up) << "variant " << v;
+    testing::expect_deposits_are_the_bulk(s, "variant " + std::to_string(v));
   }
 }
 
