@@ -54,6 +54,7 @@ BENCHMARK(BM_MonoMember)->Unit(benchmark::kMillisecond);
 // (docs/calibration.md): bounce-back, g = 1, surface feed, erosion = reflect, support both, rest_fall free,
 // wall_support below, loose for 2 steps, g_rest 0.05. Dense piles: more steps per grain than the old model.
 void BM_ErosionMember(benchmark::State& s) {
+  using namespace silofill::lattice;
   LatticeParams p = mono(200);
   p.reflection = Reflection::bounce_back;
   p.g = 1.0;
