@@ -12,16 +12,27 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE
              "${PROJECT_SOURCE_DIR}/data/scenes/mixture-A.toml" "${PROJECT_SOURCE_DIR}/data/scenes/mixture-B.toml")
 configure_file(src/build_info.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp" @ONLY)
 
-add_library(silofill_app_core
+# The scene format and the checkpoint files: what the fuzz bodies need, without the commands (so that the
+# fuzz build compiles these alone).
+add_library(silofill_app_files STATIC
   "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp"
-  "${CMAKE_CURRENT_BINARY_DIR}/run_defaults.cpp"
   src/scene_schema.cpp
   src/scene_loader.cpp
   src/scene_overrides.cpp
   src/scene_reference.cpp
   src/diagnostic.cpp
   src/output_header.cpp
+  src/lattice_checkpoint.cpp
+  src/continuum_checkpoint.cpp
+)
+target_include_directories(silofill_app_files PUBLIC include PRIVATE src)
+target_link_libraries(silofill_app_files
+  PUBLIC silofill::compare
+  PRIVATE silofill_warnings tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+
+add_library(silofill_app_core
+  "${CMAKE_CURRENT_BINARY_DIR}/run_defaults.cpp"
   src/checkpointed_ensemble.cpp
   src/command_check.cpp
   src/command_theory.cpp
@@ -43,14 +54,12 @@ add_library(silofill_app_core
   src/command_lattice.cpp
   src/command_calibrate.cpp
   src/lattice_setup.cpp
-  src/lattice_checkpoint.cpp
-  src/continuum_checkpoint.cpp
   src/command_support.cpp
   src/cli.cpp
 )
 target_include_directories(silofill_app_core PUBLIC include PRIVATE src)
 target_link_libraries(silofill_app_core
-  PUBLIC silofill::compare
+  PUBLIC silofill_app_files silofill::compare
   PRIVATE silofill_warnings tomlplusplus::tomlplusplus fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # Processes (issue 9, app/include/silofill/app/processes.hpp): one file each for one process and for MPI

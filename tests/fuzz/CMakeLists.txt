@@ -3,7 +3,7 @@
 # (SILOFILL_FUZZ=ON); scripts/fuzz-ci builds and runs them.
 add_library(silofill_fuzz_bodies STATIC fuzz_bodies.cpp)
 target_include_directories(silofill_fuzz_bodies PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(silofill_fuzz_bodies PUBLIC silofill::app silofill::compare PRIVATE silofill_warnings)
+target_link_libraries(silofill_fuzz_bodies PUBLIC silofill_app_files silofill::compare PRIVATE silofill_warnings)
 
 if(SILOFILL_FUZZ)
   foreach(target scene_loader csv_reader resume_file member_checkpoint continuum_checkpoint)
