@@ -225,6 +225,13 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
           m.exponent.range.x_hi, m.exponent.logit_at_L.value, m.exponent.logit_at_L.error,
           std::log(scene.theory.mixture->Q_up / scene.theory.mixture->Q_dn));
       md += "- range criterion (automatic, docs/fits.md): " + m.exponent.range.reason + "\n";
+      if (m.fixed_window_ok)
+        md += fmt::format(
+            "- one r across the pile? Over the fixed window x ∈ [{:.1f}, {:.1f}]: r = {:.4g} ± {:.2g}, "
+            "χ²/dof = {:.3g} ({} columns; the issue's test is χ²/dof ≤ 3).\n",
+            m.fixed_window.range.x_lo, m.fixed_window.range.x_hi, m.fixed_window.r.value,
+            m.fixed_window.r.error, m.fixed_window.global.chi2_per_dof(),
+            m.fixed_window.range.last - m.fixed_window.range.first + 1);
       md += fmt::format(
           "- Φ_up predicted from r against the measured Φ_up on the range ({} points): Eq. 6 with the "
           "measured R_up/R per column χ² = {:.4g} (p = {:.3g}); the closed form of Eqs. 4–7 with the fitted "
@@ -482,6 +489,13 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   s["r_range"] = st.mix.ok ? ordered_json::array({st.mix.exponent.range.x_lo, st.mix.exponent.range.x_hi})
                            : ordered_json(nullptr);
   s["r_range_reason"] = st.mixture ? st.mix.exponent.range.reason : std::string("one species");
+  const bool fw = st.mixture && st.mix.fixed_window_ok;
+  const compare::MixtureExponentFit& fwf = st.mix.fixed_window;
+  s["r_fixed_window"] = finite_or_null(fw ? fwf.r.value : kNaN);
+  s["r_fixed_window_err"] = finite_or_null(fw ? fwf.r.error : kNaN);
+  s["r_fixed_window_chi2_per_dof"] = finite_or_null(fw ? fwf.global.chi2_per_dof() : kNaN);
+  s["r_fixed_window_range"] =
+      fw ? ordered_json::array({fwf.range.x_lo, fwf.range.x_hi}) : ordered_json(nullptr);
   if (st.mixture) s["r_constancy"] = constancy_json(st.mix);
   s["theta_rep_deg"] = finite_or_null(head("theta_rep_deg").fit.value);
   s["theta_rep_deg_err"] = finite_or_null(head("theta_rep_deg").best().error);

@@ -196,6 +196,14 @@ std::vector<TableSpec> build_tables() {
      .show = [](const Scene& s) {
        return std::isnan(s.lattice.g_rest) ? std::string("g") : show_double(s.lattice.g_rest);
      }},
+    {.table = "lattice", .name = "g_loose", .type = Type::floating, .bound = Bound::probability,
+     .default_doc = "g_rest",
+     .description = "Probability per step that a rest particle on a node loosened by erosion starts falling "
+                    "(default: g_rest).",
+     .apply = [](Scene& s, const Value& v) { s.lattice.g_loose = num(v); },
+     .show = [](const Scene& s) {
+       return std::isnan(s.lattice.g_loose) ? std::string("g_rest") : show_double(s.lattice.g_loose);
+     }},
     {.table = "lattice", .name = "gravity", .type = Type::choice, .default_value = Value{std::string("rotate")},
      .default_doc = "\"rotate\"", .choices = {"rotate", "reflect", "off"},
      .description = "Gravity rule: \"rotate\" turns a mover 60 deg toward down (NE->E->SE, NW->W->SW); "

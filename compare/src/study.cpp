@@ -57,6 +57,7 @@ struct Setup {
   const std::vector<double>* x;
   Errors err;
   double outer_lo, outer_hi, lo, hi, Q, L;
+  double r_window_lo, r_window_hi;  // the fixed r window, lattice units
   int slope_window;
   bool mixture;
   double Q_up, Q_dn;
@@ -151,6 +152,33 @@ MixtureProfile mixture_profile(const Setup& s, const Inputs& in, const lattice::
   return p;
 }
 
+// r over the fixed window: the first and last mixture columns inside it whose rolling layer holds both
+// species (the range criterion's resolution cut is not applied: the window is the test).
+void fixed_window_exponent(const Setup& s, MixtureStudy& m) {
+  int first = -1, last = -1;
+  for (std::size_t i = 0; i < m.profile.x.size(); ++i) {
+    const double x = m.profile.x[i];
+    if (x < s.r_window_lo || x > s.r_window_hi || !(m.profile.R_up[i] > 0.0 && m.profile.R_dn[i] > 0.0))
+      continue;
+    if (first < 0) first = static_cast<int>(i);
+    last = static_cast<int>(i);
+  }
+  if (first < 0 || last < first + 2) {
+    m.notes.push_back(fmt::format("fixed-window r: fewer than 3 columns with both species in [{:.1f}, {:.1f}]",
+                                  s.r_window_lo, s.r_window_hi));
+    return;
+  }
+  ExponentOptions eo;
+  eo.fixed_first = first;
+  eo.fixed_last = last;
+  try {
+    m.fixed_window = fit_mixture_exponent(m.profile, eo);
+    m.fixed_window_ok = m.fixed_window.range.found && std::isfinite(m.fixed_window.r.value);
+  } catch (const std::exception& ex) {
+    m.notes.push_back(fmt::format("fixed-window r: {}", ex.what()));
+  }
+}
+
 MixtureStudy mixture_part(const Setup& s, const Inputs& in, const lattice::EnsembleProfiles& e, bool full) {
   MixtureStudy m;
   try {
@@ -166,6 +194,7 @@ MixtureStudy mixture_part(const Setup& s, const Inputs& in, const lattice::Ensem
     m.notes.push_back(fmt::format("mixture exponent: {}", ex.what()));
     return m;
   }
+  if (full) fixed_window_exponent(s, m);
   LocalExponent first_pass;
   try {
     first_pass = logit_profile(m.profile, RangeCriterion{});
@@ -423,6 +452,8 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
   s.slope_window = options.slope_window;
   s.lo = options.profile_lo * theory.L;
   s.hi = options.profile_hi * theory.L;
+  s.r_window_lo = options.r_window_lo * theory.L;
+  s.r_window_hi = options.r_window_hi * theory.L;
   s.Q = theory.Q;
   s.L = theory.L;
   s.mixture = e.two_species;

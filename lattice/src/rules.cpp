@@ -16,6 +16,7 @@ Rules::Rules(const LatticeParams& p)
     : params(p),
       g(threshold(p.g)),
       g_rest(threshold(std::isnan(p.g_rest) ? p.g : p.g_rest)),
+      g_loose(std::isnan(p.g_loose) ? g_rest : threshold(p.g_loose)),
       epsilon(threshold(p.epsilon)),
       mu(threshold(p.mu)),
       mu_wall(threshold(p.mu_wall)),

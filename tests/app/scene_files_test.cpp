@@ -202,6 +202,7 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
                                          "lattice.mu_wall",
                                          "lattice.g",
                                          "lattice.g_rest",
+                                         "lattice.g_loose",
                                          "lattice.gravity",
                                          "lattice.collisions",
                                          "lattice.reflection",

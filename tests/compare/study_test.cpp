@@ -24,6 +24,7 @@ constexpr double kQ = 0.3, kR = 0.4;         // mixture: Q_up = Q_dn = Q/2, clos
 struct Truth {
   double kink_end = 0;  // theta(x) has an extra steep deficit below this x (0: none)
   bool mixture = false;
+  double r_change = 0;  // mixture: r(x) = kR + r_change (x/L - 1/2) instead of one r (0: one r)
 };
 
 double theta_true(double x, const Truth& t) {
@@ -56,7 +57,10 @@ lattice::EnsembleProfiles synthetic(const Truth& t, std::uint64_t seed) {
         continue;
       }
       const continuum::MixtureFractions f = continuum::mixture_fractions(x, kL, kQ / 2, kQ / 2, kR);
-      const double up = R * f.f_up * (1 + 0.02 * gauss(rng)), dn = R * f.f_dn * (1 + 0.02 * gauss(rng));
+      // logit f = r(x) ln(x/L) (Q_up = Q_dn); with one r this is the closed form's f_up.
+      const double logit = (kR + t.r_change * (x / kL - 0.5)) * std::log(x / kL);
+      const double f_up = 1.0 / (1.0 + std::exp(-logit));
+      const double up = R * f_up * (1 + 0.02 * gauss(rng)), dn = R * (1 - f_up) * (1 + 0.02 * gauss(rng));
       p.R.push_back(up + dn);
       p.R_up.push_back(up);
       p.J.push_back(v * (up + dn));
@@ -151,9 +155,28 @@ TEST(Study, RecoversTheMixtureExponent) {
   EXPECT_GT(se, 0.5 * m.exponent.r.error);
   EXPECT_LT(se, 2.0 * m.exponent.r.error);
   EXPECT_TRUE(m.flux_ok);
+  // The fixed window [0.15 L, 0.8 L]: one r describes it.
+  ASSERT_TRUE(m.fixed_window_ok) << (m.notes.empty() ? "" : m.notes.back());
+  EXPECT_NEAR(m.fixed_window.range.x_lo, 0.15 * kL, 1.0);
+  EXPECT_NEAR(m.fixed_window.range.x_hi, 0.8 * kL, 1.0);
+  EXPECT_LT(std::abs(pull(m.fixed_window.r, kR)), 4.0);
+  EXPECT_LT(m.fixed_window.global.chi2_per_dof(), 3.0);
+  std::cout << "[measured] fixed window r = " << m.fixed_window.r.value << " +- " << m.fixed_window.r.error
+            << ", chi2/dof " << m.fixed_window.global.chi2_per_dof() << "\n";
   std::cout << "[measured] r = " << m.exponent.r.value << " +- " << m.exponent.r.error << " (bootstrap " << se
             << ") on [" << m.exponent.range.x_lo << ", " << m.exponent.range.x_hi << "]; Phi chi2 "
             << m.phi.chi2 << " / " << m.phi.points << " (closed form " << m.phi.chi2_closed << ")\n";
+}
+
+// An exponent that changes across the pile (r from 0.15 to 0.65 between the far wall and the pouring wall)
+// fails the fixed-window test: chi2/dof far above 3, where one r holds it is about 1 (test above).
+TEST(Study, FixedWindowRejectsAnExponentThatChangesAcrossThePile) {
+  const lattice::EnsembleProfiles e = synthetic({0.0, true, 0.5}, 3);
+  const Study st = analyse(e, theory(true), {}, options(0));
+  ASSERT_TRUE(st.mix.fixed_window_ok) << (st.mix.notes.empty() ? "" : st.mix.notes.back());
+  EXPECT_GT(st.mix.fixed_window.global.chi2_per_dof(), 3.0);
+  std::cout << "[measured] changing r: fixed window chi2/dof " << st.mix.fixed_window.global.chi2_per_dof()
+            << "\n";
 }
 
 // The continuum overlay runs with the fitted parameters and says which it used.

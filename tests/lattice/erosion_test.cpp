@@ -230,6 +230,33 @@ TEST(Erosion, FreeRestFallNeverAimsAtAnObstacle) {
     }
 }
 
+// g_loose: the rest particles of a loosened node restart with g_loose, every other unsupported rest particle
+// with g_rest; unset, g_loose is g_rest.
+TEST(Erosion, ALoosenedNodeRestartsWithGLoose) {
+  LatticeParams p;
+  p.g = 1.0;
+  p.g_rest = 0.0;
+  p.g_loose = 1.0;
+  const Rules rules(p);
+  const Rules unset([] {
+    LatticeParams q;
+    q.g_rest = 0.0;
+    return q;
+  }());
+  for (std::uint32_t s = 0; s < 20; ++s)
+    for (bool loose : {false, true}) {
+      Node n, m;
+      n.rest = m.rest = 2;
+      if (loose) n.flags = m.flags = kLoose;
+      RandomStream rng(4, s, 0, 0, Purpose::node_update), rng2(4, s, 0, 0, Purpose::node_update);
+      effects::apply_gravity<false>(n, rng, nullptr, rules, 0x30);
+      effects::apply_gravity<false>(m, rng2, nullptr, unset, 0x30);
+      EXPECT_EQ(n.mover_count(), loose ? 2 : 0) << "seed " << s;
+      EXPECT_EQ(n.rest + n.mover_count(), 2);
+      EXPECT_EQ(m.mover_count(), 0) << "g_loose unset follows g_rest = 0";
+    }
+}
+
 // Reflection::slide turns a mover by 60 degrees to either side: a SW mover into bulk below leaves W or SE
 // (both occur), never straight back.
 TEST(Erosion, SlideTurnsBySixtyDegreesEitherWay) {
@@ -270,6 +297,7 @@ LatticeParams small_silo(int v, bool mixture) {
   p.rest_fall = v & 1024 ? RestFall::free : RestFall::random;
   p.feed = v & 2048 ? Feed::surface : Feed::drop;
   p.g_rest = v & 4096 ? 0.05 : p.g;
+  if (v % 7 == 3) p.g_loose = 0.3;
   return p;
 }
 
@@ -278,7 +306,7 @@ void run(Silo& s, std::int64_t particles) {
   while (s.counters().injected < particles && s.steps() < 6 * particles) s.step();
 }
 
-// A sample of the erosion variant space (13 switches; every value of each appears many times).
+// A sample of the erosion variant space (13 switches and g_loose; every value of each appears many times).
 std::vector<int> silo_variants() {
   std::vector<int> vs;
   for (int v = 0; v < 8192; v += 97) vs.push_back(v);

@@ -38,6 +38,9 @@ struct StudyOptions {
   int slope_window = 5;     // lattice.slope_window: theta(x) of one member's h(x)
   double profile_lo = 0.1;  // profile window, fractions of L
   double profile_hi = 0.9;
+  // The fixed window of the mixture exponent, fractions of L: r fitted over it whatever the range criterion
+  // chooses, with its chi2/dof, so that "one r across the pile" is tested on the same window at every size.
+  double r_window_lo = 0.15, r_window_hi = 0.8;
   int bootstrap_resamples = 200;  // 0: no bootstrap
   std::uint64_t bootstrap_seed = 1;
   bool run_continuum = true;
@@ -65,6 +68,10 @@ struct MixtureStudy {
   MixtureProfile profile;    // the columns used (see above)
   std::vector<int> columns;  // their indices into the ensemble profiles
   MixtureExponentFit exponent;
+  // Closure A over the fixed window [r_window_lo L, r_window_hi L] (StudyOptions); fixed_window_ok when it
+  // holds at least 3 columns with both species present and the fit ran.
+  MixtureExponentFit fixed_window;
+  bool fixed_window_ok = false;
   PhiComparison phi;  // over the r range
   ExponentRange closure_range;
   ClosureFits closures;

@@ -88,6 +88,9 @@ struct LatticeParams {
   // The same for an unsupported rest particle starting to fall (a mover turning and a resting grain starting
   // to move are different events of the lattice); NaN: g.
   double g_rest = std::numeric_limits<double>::quiet_NaN();
+  // The same for a rest particle on a node loosened by erosion (kLoose), a grain a rolling grain has just
+  // knocked out of the static phase; NaN: g_rest. Only erosion makes loosened nodes.
+  double g_loose = std::numeric_limits<double>::quiet_NaN();
   int drop_height = 6;    // rows above the local pile top where fed particles enter
   int rest_capacity = 6;  // rest particles per node (3..6); a node never holds more than 6 in all
 

@@ -15,7 +15,7 @@ struct Rules {
   explicit Rules(const LatticeParams& p);
 
   LatticeParams params;
-  std::uint64_t g, g_rest, epsilon, mu, mu_wall;  // thresholds
+  std::uint64_t g, g_rest, g_loose, epsilon, mu, mu_wall;  // thresholds
   std::array<std::uint8_t, 6> gravity_map{};      // direction a mover turns to under gravity (itself: none)
   std::array<std::uint8_t, 6> reflect_map{};      // direction after a non-stopping obstacle contact
   // Channels tried in turn for a mover reflected from direction k, [sense][k]: the reflection, bounce-back,

@@ -35,8 +35,9 @@ void apply_gravity(Node& n, RandomStream& rng, RandomStream* species, const Rule
     if (!(n.movers & (1u << to))) move_channel<Mixture>(n, k, to);
   }
   if (n.rest == 0 || n.is(kBulk)) return;
+  const std::uint64_t restart = n.is(kLoose) ? rules.g_loose : rules.g_rest;
   for (int particle = n.rest; particle > 0; --particle) {
-    if (!rng.bernoulli(rules.g_rest)) continue;
+    if (!rng.bernoulli(restart)) continue;
     const int first = rng.below(2) ? 4 : 5;  // SW or SE
     const auto allowed =
         static_cast<std::uint8_t>((rules.params.rest_fall == RestFall::free ? open_below : 0x30) & ~n.movers);
