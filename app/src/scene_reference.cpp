@@ -28,6 +28,8 @@ constexpr ShippedScene kShipped[] = {
      "Monodisperse silo, thin flow, constant v: the PDE from an empty silo to the steady state"},
     {"default.toml",
      "Monodisperse silo, mu = 0.25 (theta_rep = 57 deg), velocity correction lambda = 0.1 (paper Fig. 3)"},
+    {"erosion-study.toml",
+     "Rule study (not calibrated): family B with erosion, L = 100, mu = 0.25, 250000 particles x 4 members"},
     {"mixture-A.toml",
      "Lattice mixture A: mu_up = 0.25, mu_dn = 0.152 (psi = 0.156 rad), Q_up = Q_dn = 0.15, 1e5 particles x "
      "20 "
