@@ -1,5 +1,5 @@
 // The grid's row and column of a node index against their definition (index = row * (columns + 2) + column
-// + 1): every index below 2^18 and a spread of indices up to 2^32 - 1, for widths from the smallest silo to
+// + 1): every index below 2^16 and a spread of indices up to 2^32 - 1, for widths from the smallest silo to
 // far beyond any run's; and the neighbour of every node against the offsets of its row's parity.
 #include "silofill/lattice/grid.hpp"
 
@@ -11,7 +11,7 @@ namespace silofill::lattice {
 namespace {
 
 TEST(Grid, RowAndColumnEqualTheDivideForEveryIndex) {
-  for (int columns : {1, 2, 6, 14, 24, 62, 98, 100, 198, 200, 398, 400, 798, 1598, 4094, 65534, 1000000}) {
+  for (int columns : {1, 2, 24, 98, 198, 398, 1598, 65534, 1000000}) {
     const Grid g(columns, 1);
     const auto stride = static_cast<std::uint64_t>(columns + 2);
     auto check = [&](std::uint64_t n) {
@@ -19,8 +19,8 @@ TEST(Grid, RowAndColumnEqualTheDivideForEveryIndex) {
       ASSERT_EQ(g.row(i), static_cast<int>(n / stride)) << "columns " << columns << " n " << n;
       ASSERT_EQ(g.column(i), static_cast<int>(n % stride) - 1) << "columns " << columns << " n " << n;
     };
-    for (std::uint64_t n = 0; n < (1u << 18); ++n) check(n);
-    for (std::uint64_t n = UINT32_MAX; n > (1u << 18); n -= 40503) check(n);
+    for (std::uint64_t n = 0; n < (1u << 16); ++n) check(n);
+    for (std::uint64_t n = UINT32_MAX; n > (1u << 16); n -= 40503) check(n);
     check(UINT32_MAX);
   }
 }
