@@ -48,6 +48,8 @@ constexpr ShippedScene kShipped[] = {
      "Mixture A: theta_up = 57 deg, psi = 0.15 rad, r = 0.19 as measured in the paper"},
     {"paper-mixture-B.toml",
      "Mixture B: theta_up = 57 deg, psi = 0.5 rad, r = 0.51 as measured in the paper"},
+    {"runners.toml",
+     "Rule study (not calibrated): erosion with runners, L = 100, mu = 0.25, 250000 particles x 4 members"},
     {"thick-flow.toml",
      "Monodisperse silo in the thick-flow model, theta_n = theta_rep = 57 deg, lambda = 0"},
 };

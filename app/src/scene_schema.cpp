@@ -347,6 +347,33 @@ std::vector<TableSpec> build_tables() {
        s.lattice.erosion_reach = str(v) == "exposed" ? lattice::ErosionReach::exposed : lattice::ErosionReach::any;
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.erosion_reach)); }},
+    {.table = "lattice", .name = "erosion_release", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.erosion_release))},
+     .default_doc = "\"fall\"",
+     .choices = {"fall", "run"},
+     .description = "How the grains of a loosened node leave it: \"fall\" like any unsupported rest grain, or "
+                    "\"run\": into an open channel (down first, else sideways) as runners, which stop at the "
+                    "first obstacle they meet until they mature (run_mature).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.erosion_release = str(v) == "run" ? lattice::ErosionRelease::run : lattice::ErosionRelease::fall;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.erosion_release)); }},
+    {.table = "lattice", .name = "run_mature", .type = Type::floating, .bound = Bound::probability,
+     .default_value = Value{lattice::LatticeParams{}.run_mature}, .default_doc = "0.1",
+     .description = "Probability per step that a runner (erosion_release = \"run\") matures into an ordinary "
+                    "mover; a collision matures it too.",
+     .apply = [](Scene& s, const Value& v) { s.lattice.run_mature = num(v); },
+     .show = [](const Scene& s) { return show_double(s.lattice.run_mature); }},
+    {.table = "lattice", .name = "loose_node", .type = Type::choice,
+     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.loose_node))},
+     .default_doc = "\"open\"",
+     .choices = {"open", "obstacle"},
+     .description = "What a loosened node is to the other movers while it is loose: \"open\" (they enter it) "
+                    "or an \"obstacle\" (they meet it as a static node but cannot loosen it again).",
+     .apply = [](Scene& s, const Value& v) {
+       s.lattice.loose_node = str(v) == "obstacle" ? lattice::LooseNode::obstacle : lattice::LooseNode::open;
+     },
+     .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.loose_node)); }},
     {.table = "lattice", .name = "feed", .type = Type::choice,
      .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.feed))},
      .default_doc = "\"drop\"",

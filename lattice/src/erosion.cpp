@@ -49,19 +49,27 @@ void Silo::finish_erosion() {
   loosened_.clear();
 }
 
+std::uint8_t Silo::open_channels(NodeIndex n) const {
+  std::uint8_t open = 0;
+  for (int k : {0, 3, 4, 5})
+    if (const NodeIndex t = grid_.neighbour(n, k); grid_.inside(t) && !grid_[t].obstacle())
+      open = static_cast<std::uint8_t>(open | (1u << k));
+  return open;
+}
+
 void Silo::expire_loose() {
   const LooseUntil until = rules_.params.loose_until;
   if (until == LooseUntil::stop) {
     // Loose until a friction stop (obstacles.hpp) or until it empties: an empty node has nothing to loosen.
     for (NodeIndex n : active_)
       if (Node& node = grid_[n]; node.is(kLoose) && node.rest == 0)
-        node.flags = static_cast<std::uint8_t>(node.flags & ~kLoose);
+        node.flags = static_cast<std::uint8_t>(node.flags & ~(kLoose | kHeld));
     return;
   }
   const auto lasts = until == LooseUntil::sweep ? 1u : static_cast<std::uint32_t>(rules_.params.loose_steps);
   while (!loose_.empty() && step_ - loose_.front().since >= lasts) {
     Node& node = grid_[loose_.front().node];
-    node.flags = static_cast<std::uint8_t>(node.flags & ~kLoose);
+    node.flags = static_cast<std::uint8_t>(node.flags & ~(kLoose | kHeld));
     loose_.pop_front();
   }
 }

@@ -7,11 +7,11 @@
 namespace silofill::lattice {
 namespace {
 
-constexpr std::string_view kMagic = "SILOFILL-MEMBERS 2\n";
+constexpr std::string_view kMagic = "SILOFILL-MEMBERS 3\n";
 // A new field of MemberProfiles or Counters must be written and read here (and the version raised): these
 // sizes are those of the fields handled below (x86-64, GCC and clang).
-static_assert(sizeof(MemberProfiles) == 464, "MemberProfiles changed: update encode_members/decode_members");
-static_assert(sizeof(Counters) == 15 * sizeof(std::int64_t), "Counters changed: update put/get_counters");
+static_assert(sizeof(MemberProfiles) == 472, "MemberProfiles changed: update encode_members/decode_members");
+static_assert(sizeof(Counters) == 16 * sizeof(std::int64_t), "Counters changed: update put/get_counters");
 // A member has at most a few vectors of `columns` entries and two snapshots of the silo: anything longer
 // is corruption (checked before allocating).
 constexpr std::uint64_t kMaxVector = std::uint64_t{1} << 32;
@@ -70,7 +70,7 @@ class Reader {
 void put_counters(Writer& w, const Counters& c) {
   for (std::int64_t v : {c.injected, c.injection_blocked, c.lost, c.injected_up, c.injection_blocked_up,
                          c.lost_up, c.elastic, c.dissipative, c.friction_stops, c.reflections, c.forced_stops,
-                         c.full_marks, c.moves, c.erosions, c.unsupported})
+                         c.full_marks, c.moves, c.erosions, c.unsupported, c.runner_stops})
     w.put(v);
 }
 
@@ -78,7 +78,7 @@ Counters get_counters(Reader& r) {
   Counters c;
   for (std::int64_t* v : {&c.injected, &c.injection_blocked, &c.lost, &c.injected_up, &c.injection_blocked_up,
                           &c.lost_up, &c.elastic, &c.dissipative, &c.friction_stops, &c.reflections,
-                          &c.forced_stops, &c.full_marks, &c.moves, &c.erosions, &c.unsupported})
+                          &c.forced_stops, &c.full_marks, &c.moves, &c.erosions, &c.unsupported, &c.runner_stops})
     *v = r.get<std::int64_t>("counters");
   return c;
 }

@@ -23,6 +23,8 @@ Rules::Rules(const LatticeParams& p)
       collisions(p.collision_set),
       feed(threshold(p.Q)),
       feed_up(p.two_species ? threshold(p.Q_up) : 0) {
+  runners = p.erosion_on && p.erosion_release == ErosionRelease::run;
+  run_mature = threshold(p.run_mature);
   const FrictionMatrix m = friction_matrix(p);
   for (int a : {kDn, kUp}) {
     const std::uint64_t with_dn = threshold(m[a][kDn]), with_up = threshold(m[a][kUp]);

@@ -91,6 +91,7 @@ void Silo::grow_if_needed() {
   if (incoming_.size() != size) {
     incoming_.resize(size, 0);
     if (two_species()) incoming_up_.resize(size, 0);
+    if (rules_.runners) incoming_runners_.resize(size, 0);
     arrivals_.resize(size, 0);
   }
 }

@@ -41,6 +41,10 @@ void step_with(Silo& s) {
       for (int k : {4, 5})
         if (const NodeIndex t = s.grid_.neighbour(n, k); s.grid_.inside(t) && s.grid_[t].obstacle())
           open_below = static_cast<std::uint8_t>(open_below & ~(1u << k));
+    if constexpr (Erosion) {
+      if (s.rules_.runners && node.is(kLoose) && node.rest > 0) open_below = s.open_channels(n);
+      if (node.runners) effects::mature_runners(node, rng, s.rules_);
+    }
     if constexpr (Mixture) {
       // Constructing a stream computes nothing; a block is drawn only when a species decision needs one.
       RandomStream species(p.seed, s.member_, s.step_, n, Purpose::species);
@@ -61,7 +65,9 @@ void step_with(Silo& s) {
   for (NodeIndex n : s.active_) resolve(n);
 
   // A free (non-connected) rest node can receive up to six movers: where that would put more than six
-  // particles on it, it becomes an obstacle for this step and the movers aimed at it are resolved again.
+  // particles on it, it becomes an obstacle for this step and the movers aimed at it are resolved again. A
+  // held loosened node (LooseNode::obstacle) is an obstacle, but the mover that loosened it may pass into it
+  // (ErosionMover::pass): it is checked too.
   for (bool again = true; again;) {
     again = false;
     s.touched_.clear();
@@ -76,7 +82,8 @@ void step_with(Silo& s) {
     }
     for (NodeIndex t : s.touched_) {
       Node& target = s.grid_[t];
-      if (target.rest + s.arrivals_[t] > kNodeCapacity && !target.obstacle()) {
+      if (target.rest + s.arrivals_[t] > kNodeCapacity && !target.is(kFull) &&
+          (!target.obstacle() || target.is(kHeld))) {
         target.flags = static_cast<std::uint8_t>(target.flags | kFull);
         ++s.counters_.full_marks;
         again = true;

@@ -1,7 +1,8 @@
 // Streaming (physics.md §1.4.6): every mover moves one bond, all in parallel (double-buffered through the
 // incoming masks). A mover leaving the allocated rows through the open top is lost (counted). Afterwards the
 // active list is rebuilt from the nodes that still hold movers or non-bulk rest particles. Two species: the
-// species bits travel along (a second incoming mask); one species never touches them.
+// species bits travel along (a second incoming mask); one species never touches them. Runners
+// (ErosionRelease::run) travel along in a third mask, allocated only when the scene has them.
 #include <bit>
 
 #include "silofill/lattice/silo.hpp"
@@ -34,11 +35,13 @@ void Silo::stream_with() {
       }
       if (incoming_[t] == 0) touched_.push_back(t);
       incoming_[t] = static_cast<std::uint8_t>(incoming_[t] | (1u << k));
+      if (node.runners & (1u << k)) incoming_runners_[t] = static_cast<std::uint8_t>(incoming_runners_[t] | (1u << k));
       if constexpr (Mixture)
         if (node.movers_up & (1u << k))
           incoming_up_[t] = static_cast<std::uint8_t>(incoming_up_[t] | (1u << k));
     }
     node.movers = 0;
+    node.runners = 0;
     if constexpr (Mixture) node.movers_up = 0;
   }
 
@@ -54,6 +57,10 @@ void Silo::stream_with() {
     Node& node = grid_[t];
     node.movers = incoming_[t];
     incoming_[t] = 0;
+    if (rules_.runners) {
+      node.runners = incoming_runners_[t];
+      incoming_runners_[t] = 0;
+    }
     if constexpr (Mixture) {
       node.movers_up = incoming_up_[t];
       incoming_up_[t] = 0;

@@ -35,6 +35,8 @@ std::string_view to_string(LooseUntil v) {
 }
 std::string_view to_string(ErosionSpread v) { return v == ErosionSpread::none ? "none" : "unsupported"; }
 std::string_view to_string(ErosionReach v) { return v == ErosionReach::any ? "any" : "exposed"; }
+std::string_view to_string(ErosionRelease v) { return v == ErosionRelease::fall ? "fall" : "run"; }
+std::string_view to_string(LooseNode v) { return v == LooseNode::open ? "open" : "obstacle"; }
 std::string_view to_string(Feed v) { return v == Feed::drop ? "drop" : "surface"; }
 std::string_view to_string(SteadyFrom v) { return v == SteadyFrom::touch ? "touch" : "half"; }
 

@@ -298,6 +298,8 @@ LatticeParams small_silo(int v, bool mixture) {
   p.feed = v & 2048 ? Feed::surface : Feed::drop;
   p.g_rest = v & 4096 ? 0.05 : p.g;
   if (v % 7 == 3) p.g_loose = 0.3;
+  if (v % 5 == 2) p.erosion_release = ErosionRelease::run;
+  if (v % 3 == 1) p.loose_node = LooseNode::obstacle;
   return p;
 }
 
@@ -306,7 +308,8 @@ void run(Silo& s, std::int64_t particles) {
   while (s.counters().injected < particles && s.steps() < 6 * particles) s.step();
 }
 
-// A sample of the erosion variant space (13 switches and g_loose; every value of each appears many times).
+// A sample of the erosion variant space (13 switches, g_loose, the release and the loosened node; every value
+// of each appears many times).
 std::vector<int> silo_variants() {
   std::vector<int> vs;
   for (int v = 0; v < 8192; v += 97) vs.push_back(v);

@@ -62,6 +62,18 @@ enum class ErosionSpread { none, unsupported };
 // on which no static grain rests (`exposed`: neither its NW nor its NE neighbour is static), so that erosion
 // takes the pile apart from its surface and never from inside.
 enum class ErosionReach { any, exposed };
+// How the grains of a loosened node leave it: like any unsupported rest grain (`fall`: g_loose, RestFall), or
+// as runners (`run`): each restarts with g_loose into an open channel (one whose neighbour is not an
+// obstacle), down first (SW, SE in random order), else sideways (W, E in random order), and it is a grain
+// that has not got up to speed yet — it stops at the first obstacle it meets, until it matures (probability
+// run_mature per step; a collision matures it too). A grain knocked loose is caught at the next step of a
+// staircase when the steps are close, and gets away when they are far apart: the chance that erosion sets a
+// grain rolling grows with the slope (docs/calibration.md, "A released grain must run before it rolls").
+enum class ErosionRelease { fall, run };
+// What a loosened node is to the other movers while it is out of the static phase: no obstacle (`open`: they
+// enter it as any free node), or an obstacle (`obstacle`: they meet it as a static node, but cannot loosen
+// it again), so that a dense rolling layer does not pass over nodes that cannot stop it.
+enum class LooseNode { open, obstacle };
 // Where fed particles enter (physics.md §1.4.1): `drop` — drop_height rows above the pouring-wall column's
 // pile top (the feed of the first calibration); `surface` — on the node just above that column's pile top, so
 // that the grain starts on the surface instead of falling onto it.
@@ -109,6 +121,9 @@ struct LatticeParams {
   int loose_steps = 4;  // LooseUntil::steps only
   ErosionSpread erosion_spread = ErosionSpread::unsupported;
   ErosionReach erosion_reach = ErosionReach::any;
+  ErosionRelease erosion_release = ErosionRelease::fall;
+  double run_mature = 0.1;  // ErosionRelease::run only: probability per step that a runner matures
+  LooseNode loose_node = LooseNode::open;
 
   // Two species (physics.md §1.1, §1.3). The feed is one particle per step with probability Q = Q_up + Q_dn
   // (one entry slot), of species up with probability Q_up / Q. Friction is the matrix mu_ab: the probability
@@ -161,6 +176,8 @@ std::string_view to_string(ErosionMover);
 std::string_view to_string(LooseUntil);
 std::string_view to_string(ErosionSpread);
 std::string_view to_string(ErosionReach);
+std::string_view to_string(ErosionRelease);
+std::string_view to_string(LooseNode);
 std::string_view to_string(Feed);
 std::string_view to_string(SteadyFrom);
 

@@ -17,6 +17,7 @@ enum NodeFlag : std::uint8_t {
   kActive = 1u << 3,     // in the engine's active list
   kFull = 1u << 4,       // this step: a free rest node that arrivals would overfill, treated as an obstacle
   kLoose = 1u << 5,      // loosened by erosion: out of the static phase (no support, no connectivity) for now
+  kHeld = 1u << 6,       // a loosened node that stays an obstacle to other movers (LooseNode::obstacle)
 };
 
 struct Node {
@@ -25,11 +26,12 @@ struct Node {
   std::uint8_t rest = 0;       // rest particles
   std::uint8_t rest_up = 0;    // rest particles of species up
   std::uint8_t flags = 0;
+  std::uint8_t runners = 0;  // bit k: the mover in channel k is a runner (ErosionRelease::run), not yet matured
 
   int mover_count() const { return std::popcount(movers); }
   int particles() const { return mover_count() + rest; }
   bool is(NodeFlag f) const { return (flags & f) != 0; }
-  bool obstacle() const { return (flags & (kWall | kBulk | kConnected | kFull)) != 0; }
+  bool obstacle() const { return (flags & (kWall | kBulk | kConnected | kFull | kHeld)) != 0; }
 };
 
 }  // namespace silofill::lattice

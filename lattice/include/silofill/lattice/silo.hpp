@@ -68,6 +68,8 @@ class Silo {
   // Node n has just left the bulk: its column's top, the active list, and (ErosionSpread::unsupported) the
   // bulk above that it alone held up.
   void left_bulk(NodeIndex n);
+  // The channels E, W, SW, SE of node n whose neighbour is not an obstacle (where runners may start).
+  std::uint8_t open_channels(NodeIndex n) const;
   void grow_if_needed();
 
   Rules rules_;
@@ -80,7 +82,7 @@ class Silo {
   std::vector<int> top_;
   std::int64_t top_sum_ = 0;
   int highest_top_ = 0;
-  std::vector<std::uint8_t> incoming_, incoming_up_;  // streaming scratch, indexed like the grid
+  std::vector<std::uint8_t> incoming_, incoming_up_, incoming_runners_;  // streaming scratch, indexed like the grid
   std::vector<NodeIndex> touched_;
   std::vector<NodeIndex> work_;  // support / connectivity scratch
   std::vector<std::uint8_t> arrivals_;

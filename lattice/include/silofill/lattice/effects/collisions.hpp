@@ -50,6 +50,7 @@ void apply_collisions(Node& n, RandomStream& rng, RandomStream* species, const R
   const std::uint8_t mask = n.movers;
   const CollisionOutcomes& o = rules.collisions[mask];
   if (o.elastic_count == 0) return;
+  n.runners = 0;  // a collision matures every runner of the node (ErosionRelease::run)
   bool elastic = rng.bernoulli(rules.epsilon);
   std::uint8_t keep = 0;
   if (!elastic) {

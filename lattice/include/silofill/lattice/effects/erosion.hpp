@@ -6,12 +6,15 @@
 // grains then feel gravity like any non-static grain. What the mover does (ErosionMover) is decided by the
 // obstacle rule (obstacles.hpp); the step's bookkeeping — the column tops, the bulk the node alone supported,
 // the active list — is done once per step by Silo::finish_erosion (erosion.cpp).
+// With LooseNode::obstacle the node is also marked kHeld: an obstacle to other movers while it is loose.
+// Runners (ErosionRelease::run, gravity.hpp and obstacles.hpp) mature here.
 #pragma once
 
 #include <vector>
 
 #include "silofill/lattice/deposits.hpp"
 #include "silofill/lattice/grid.hpp"
+#include "silofill/lattice/random.hpp"
 #include "silofill/lattice/rules.hpp"
 
 namespace silofill::lattice::effects {
@@ -35,12 +38,20 @@ inline bool erodible(const Grid& grid, NodeIndex at, const Node& n, ErosionReach
 // what is bulk (two species, `deposits`) here when the node is inactive; an active one is accounted for by
 // the step's record of its active bulk nodes, which sees it bulk before the rules and not after.
 inline void loosen(const Grid& grid, NodeIndex at, Node& hit, std::vector<NodeIndex>& loosened,
-                   Deposits* deposits, Counters& counters) {
+                   Deposits* deposits, Counters& counters, bool held) {
   if (deposits != nullptr && hit.is(kBulk) && !hit.is(kActive))
     deposits->add(grid.column(at), -hit.rest, -hit.rest_up);
-  hit.flags = static_cast<std::uint8_t>((hit.flags & ~(kBulk | kConnected)) | kLoose);
+  const auto mark = static_cast<std::uint8_t>(held ? (kLoose | kHeld) : kLoose);
+  hit.flags = static_cast<std::uint8_t>((hit.flags & ~(kBulk | kConnected)) | mark);
   loosened.push_back(at);
   ++counters.erosions;
+}
+
+// Each runner of the node matures (becomes an ordinary mover) with probability run_mature.
+inline void mature_runners(Node& n, RandomStream& rng, const Rules& rules) {
+  for (int k = 0; k < 6 && n.runners != 0; ++k)
+    if ((n.runners & (1u << k)) && rng.bernoulli(rules.run_mature))
+      n.runners = static_cast<std::uint8_t>(n.runners & ~(1u << k));
 }
 
 }  // namespace silofill::lattice::effects

@@ -14,7 +14,11 @@
 // Erosion (Erosion = true, erosion.hpp): a mover that does not stop at an erodible node loosens it (queued in
 // `loosened`) and then enters it keeping its direction (ErosionMover::pass) or is reflected (reflect). A
 // mover that drew a stop but had no room to rest is reflected and loosens nothing; the vessel is never
-// loosened.
+// loosened. With LooseNode::obstacle a loosened node is an obstacle (kHeld) that cannot be loosened again.
+//
+// Runners (Erosion only, ErosionRelease::run): a runner that meets an obstacle other than the vessel stops on
+// its own node whatever mu is, when there is room (else it is handled as any mover); after any contact it is
+// a runner no more. A runner that meets nothing keeps its channel and stays a runner.
 #pragma once
 
 #include <vector>
@@ -34,7 +38,7 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
   std::uint8_t pending = n.movers;
   if (pending == 0) return;
   const std::uint8_t up_bits = Mixture ? n.movers_up : 0;
-  std::uint8_t result = 0, result_up = 0;
+  std::uint8_t result = 0, result_up = 0, result_runners = 0;
   auto place = [&](int channel, bool up) {
     result = static_cast<std::uint8_t>(result | (1u << channel));
     if constexpr (Mixture)
@@ -57,9 +61,18 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
     const NodeIndex target = grid.neighbour(at, k);
     if (!blocked(target)) {  // free, or out through the open top
       place(k, up);
+      if constexpr (Erosion)
+        if (n.runners & bit) result_runners = static_cast<std::uint8_t>(result_runners | bit);
       continue;
     }
     Node& hit = grid[target];
+    if constexpr (Erosion) {
+      if ((n.runners & bit) && !hit.is(kWall) && n.rest < rules.params.rest_capacity) {
+        rest_here(up);
+        ++counters.runner_stops;
+        continue;
+      }
+    }
     [[maybe_unused]] bool stopping = false;
     if constexpr (Friction) {
       const bool wall = hit.is(kWall);
@@ -80,7 +93,7 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
         }
         if (n.rest < rules.params.rest_capacity) {
           rest_here(up);
-          if (stop_ends_loose) n.flags = static_cast<std::uint8_t>(n.flags & ~kLoose);
+          if (stop_ends_loose) n.flags = static_cast<std::uint8_t>(n.flags & ~(kLoose | kHeld));
           ++counters.friction_stops;
           continue;
         }
@@ -88,7 +101,7 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
     }
     if constexpr (Erosion) {
       if (!stopping && erodible(grid, target, hit, rules.params.erosion_reach)) {
-        loosen(grid, target, hit, *loosened, deposits, counters);
+        loosen(grid, target, hit, *loosened, deposits, counters, rules.params.loose_node == LooseNode::obstacle);
         if (rules.params.erosion_mover == ErosionMover::pass) {
           place(k, up);
           continue;
@@ -114,6 +127,7 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
     }
   }
   n.movers = result;
+  if constexpr (Erosion) n.runners = result_runners;
   if constexpr (Mixture) n.movers_up = result_up;
 }
 
