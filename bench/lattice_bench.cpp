@@ -71,6 +71,27 @@ void BM_ErosionMember(benchmark::State& s) {
 }
 BENCHMARK(BM_ErosionMember)->Unit(benchmark::kMillisecond);
 
+// One member of the runners candidate (data/scenes/runners.toml) at L = 200 and 1e5 particles: the surface
+// feed, bounce-back, g = 1, erosion = reflect, loose for 2 steps and held, runners maturing at 0.1 per step.
+void BM_RunnersMember(benchmark::State& s) {
+  using namespace silofill::lattice;
+  LatticeParams p = mono(200);
+  p.reflection = Reflection::bounce_back;
+  p.g = 1.0;
+  p.g_loose = 1.0;
+  p.feed = Feed::surface;
+  p.erosion_on = true;
+  p.erosion_mover = ErosionMover::reflect;
+  p.loose_until = LooseUntil::steps;
+  p.loose_steps = 2;
+  p.loose_node = LooseNode::obstacle;
+  p.erosion_release = ErosionRelease::run;
+  p.run_mature = 0.1;
+  p.rest_fall = RestFall::free;
+  fill(s, p);
+}
+BENCHMARK(BM_RunnersMember)->Unit(benchmark::kMillisecond);
+
 void BM_MemberBySize(benchmark::State& s) { fill(s, mono(static_cast<int>(s.range(0)))); }
 BENCHMARK(BM_MemberBySize)
     ->Arg(100)

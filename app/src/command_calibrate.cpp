@@ -81,6 +81,21 @@ std::vector<double> spread(const std::vector<SizeCurve>& curves, std::size_t n) 
   return s;
 }
 
+// How many mu values have two sizes whose angles differ by more than three combined standard errors (the
+// spread is then a property of the rules, not noise).
+std::size_t size_dependent(const std::vector<SizeCurve>& curves, std::size_t n) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool differs = false;
+    for (const SizeCurve& a : curves)
+      for (const SizeCurve& b : curves)
+        differs = differs || std::abs(a.theta[i] - b.theta[i]) >
+                                 3.0 * std::sqrt(a.err[i] * a.err[i] + b.err[i] * b.err[i]);
+    count += differs ? 1 : 0;
+  }
+  return count;
+}
+
 // The --angle and --psi solutions at every size, as lines for stdout and the CSV header.
 std::vector<std::string> solve(const CalibrateOptions& o, const std::vector<double>& mus,
                                const std::vector<SizeCurve>& curves) {
@@ -179,10 +194,13 @@ int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::o
     const std::vector<double> s = spread(curves, mus.size());
     table.add_column("theta_spread_deg", s);
     const auto worst = std::max_element(s.begin(), s.end());
-    fmt::print(out,
-               "spread of theta over L = {}: largest {:.2f} deg (at mu = {:.4g}); a material angle agrees "
-               "within its errors at every size\n",
-               fmt::join(sizes, ", "), *worst, mus[static_cast<std::size_t>(worst - s.begin())]);
+    const std::size_t dependent = size_dependent(curves, mus.size());
+    fmt::print(out, "spread of theta over L = {}: largest {:.2f} deg (at mu = {:.4g}); {}\n", fmt::join(sizes, ", "),
+               *worst, mus[static_cast<std::size_t>(worst - s.begin())],
+               dependent == 0 ? std::string("every mu agrees across the sizes within 3 standard errors")
+                              : fmt::format("{} of {} mu values differ between sizes by more than 3 standard "
+                                            "errors: not a material angle at this precision",
+                                            dependent, mus.size()));
   }
   for (const std::string& line : solve(options, mus, curves)) {
     fmt::print(out, "{}\n", line);

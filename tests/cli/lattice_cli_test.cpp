@@ -2,7 +2,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "run_silofill.hpp"
@@ -104,6 +106,19 @@ TEST(LatticeCli, CalibrateMeasuresSeveralSizesAndSolvesForAnAngle) {
   const std::string csv = read_file(dir / "calibration.csv");
   EXPECT_EQ(first_data_line(csv),
             "mu,theta_deg_L24,theta_deg_err_L24,theta_deg_L32,theta_deg_err_L32,theta_spread_deg");
+  // The verdict on the spread follows the CSV: a mu whose two angles differ by more than 3 combined errors.
+  int dependent = 0;
+  for (const char* row : {"\n0.10000000000000001,", "\n0.29999999999999999,"}) {
+    std::istringstream in(csv.substr(csv.find(row) + std::string(row).size()));
+    double t24 = 0, e24 = 0, t32 = 0, e32 = 0;
+    char comma = 0;
+    in >> t24 >> comma >> e24 >> comma >> t32 >> comma >> e32;
+    dependent += std::abs(t24 - t32) > 3.0 * std::sqrt(e24 * e24 + e32 * e32) ? 1 : 0;
+  }
+  EXPECT_NE(r.out.find(dependent == 0 ? std::string("every mu agrees across the sizes within 3 standard errors")
+                                      : fmt::format("{} of 2 mu values differ between sizes", dependent)),
+            std::string::npos)
+      << r.out;
   // theta at L = 24 for both mu, from the CSV; then the mu for their mean is the midpoint 0.2.
   std::vector<double> theta;
   for (const std::string& row :
