@@ -195,8 +195,8 @@ int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::o
     table.add_column("theta_spread_deg", s);
     const auto worst = std::max_element(s.begin(), s.end());
     const std::size_t dependent = size_dependent(curves, mus.size());
-    fmt::print(out, "spread of theta over L = {}: largest {:.2f} deg (at mu = {:.4g}); {}\n", fmt::join(sizes, ", "),
-               *worst, mus[static_cast<std::size_t>(worst - s.begin())],
+    fmt::print(out, "spread of theta over L = {}: largest {:.2f} deg (at mu = {:.4g}); {}\n",
+               fmt::join(sizes, ", "), *worst, mus[static_cast<std::size_t>(worst - s.begin())],
                dependent == 0 ? std::string("every mu agrees across the sizes within 3 standard errors")
                               : fmt::format("{} of {} mu values differ between sizes by more than 3 standard "
                                             "errors: not a material angle at this precision",

@@ -76,9 +76,10 @@ void put_counters(Writer& w, const Counters& c) {
 
 Counters get_counters(Reader& r) {
   Counters c;
-  for (std::int64_t* v : {&c.injected, &c.injection_blocked, &c.lost, &c.injected_up, &c.injection_blocked_up,
-                          &c.lost_up, &c.elastic, &c.dissipative, &c.friction_stops, &c.reflections,
-                          &c.forced_stops, &c.full_marks, &c.moves, &c.erosions, &c.unsupported, &c.runner_stops})
+  for (std::int64_t* v :
+       {&c.injected, &c.injection_blocked, &c.lost, &c.injected_up, &c.injection_blocked_up, &c.lost_up,
+        &c.elastic, &c.dissipative, &c.friction_stops, &c.reflections, &c.forced_stops, &c.full_marks,
+        &c.moves, &c.erosions, &c.unsupported, &c.runner_stops})
     *v = r.get<std::int64_t>("counters");
   return c;
 }

@@ -35,7 +35,8 @@ void Silo::stream_with() {
       }
       if (incoming_[t] == 0) touched_.push_back(t);
       incoming_[t] = static_cast<std::uint8_t>(incoming_[t] | (1u << k));
-      if (node.runners & (1u << k)) incoming_runners_[t] = static_cast<std::uint8_t>(incoming_runners_[t] | (1u << k));
+      if (node.runners & (1u << k))
+        incoming_runners_[t] = static_cast<std::uint8_t>(incoming_runners_[t] | (1u << k));
       if constexpr (Mixture)
         if (node.movers_up & (1u << k))
           incoming_up_[t] = static_cast<std::uint8_t>(incoming_up_[t] | (1u << k));

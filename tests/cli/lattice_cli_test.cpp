@@ -115,9 +115,10 @@ TEST(LatticeCli, CalibrateMeasuresSeveralSizesAndSolvesForAnAngle) {
     in >> t24 >> comma >> e24 >> comma >> t32 >> comma >> e32;
     dependent += std::abs(t24 - t32) > 3.0 * std::sqrt(e24 * e24 + e32 * e32) ? 1 : 0;
   }
-  EXPECT_NE(r.out.find(dependent == 0 ? std::string("every mu agrees across the sizes within 3 standard errors")
-                                      : fmt::format("{} of 2 mu values differ between sizes", dependent)),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find(dependent == 0 ? std::string("every mu agrees across the sizes within 3 standard errors")
+                                : fmt::format("{} of 2 mu values differ between sizes", dependent)),
+      std::string::npos)
       << r.out;
   // theta at L = 24 for both mu, from the CSV; then the mu for their mean is the midpoint 0.2.
   std::vector<double> theta;

@@ -39,7 +39,8 @@ LatticeParams runner_params(int v, bool mixture) {
 
 // The centre node (2, 2) of a 5 x 5 grid; static neighbours (one rest particle, up where `obstacles_up` has
 // the bit) where `obstacles` has a bit, vessel nodes where `walls` has one.
-NodeIndex setup(Grid& g, int movers, int up, int runners, int rest, int obstacles, int obstacles_up, int walls) {
+NodeIndex setup(Grid& g, int movers, int up, int runners, int rest, int obstacles, int obstacles_up,
+                int walls) {
   const NodeIndex c = g.index(2, 2);
   for (int j = 0; j < 5; ++j)
     for (int i = 0; i < 5; ++i) g[g.index(i, j)] = Node{};
@@ -72,7 +73,8 @@ int count_particles(const Grid& g, NodeIndex c, bool up_only) {
 
 // What must hold after the obstacle rule; empty if all does. `free_before`: the channels whose target was
 // no obstacle before the rule (a target changes only when the mover aimed at it loosens it).
-std::string check(const Grid& g, NodeIndex c, int runners, int free_before, int particles, int up, bool held) {
+std::string check(const Grid& g, NodeIndex c, int runners, int free_before, int particles, int up,
+                  bool held) {
   const Node& n = g[c];
   if (count_particles(g, c, false) != particles) return "particles not conserved";
   if (count_particles(g, c, true) != up) return "species not conserved";
@@ -111,14 +113,15 @@ void every_state_with_runners() {
             Deposits deposits;
             deposits.resize(g.columns());
             std::vector<NodeIndex> loosened;
-            RandomStream rng(11, static_cast<std::uint32_t>(v), static_cast<std::uint32_t>(movers * 64 + runners),
+            RandomStream rng(11, static_cast<std::uint32_t>(v),
+                             static_cast<std::uint32_t>(movers * 64 + runners),
                              static_cast<std::uint32_t>(obstacles * 8 + rest), Purpose::node_update);
             effects::resolve_obstacles<true, Mixture, true>(g, c, rng, rules, counters,
                                                             Mixture ? &deposits : nullptr, &loosened);
             const std::string f =
                 check(g, c, runners, free_before, particles, ups, p.loose_node == LooseNode::obstacle);
-            ASSERT_EQ(f, "") << "v=" << v << " movers=" << movers << " runners=" << runners << " rest=" << rest
-                             << " obstacles=" << obstacles << " walls=" << walls;
+            ASSERT_EQ(f, "") << "v=" << v << " movers=" << movers << " runners=" << runners
+                             << " rest=" << rest << " obstacles=" << obstacles << " walls=" << walls;
             EXPECT_LE(counters.runner_stops, std::popcount(static_cast<unsigned>(runners & ~free_before)));
             stops += counters.runner_stops;
             ++states;

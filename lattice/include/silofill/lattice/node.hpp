@@ -26,7 +26,8 @@ struct Node {
   std::uint8_t rest = 0;       // rest particles
   std::uint8_t rest_up = 0;    // rest particles of species up
   std::uint8_t flags = 0;
-  std::uint8_t runners = 0;  // bit k: the mover in channel k is a runner (ErosionRelease::run), not yet matured
+  // Bit k: the mover in channel k is a runner (ErosionRelease::run) that has not matured yet.
+  std::uint8_t runners = 0;
 
   int mover_count() const { return std::popcount(movers); }
   int particles() const { return mover_count() + rest; }

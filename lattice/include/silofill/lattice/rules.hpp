@@ -16,8 +16,8 @@ struct Rules {
 
   LatticeParams params;
   std::uint64_t g, g_rest, g_loose, epsilon, mu, mu_wall;  // thresholds
-  bool runners = false;          // erosion on with ErosionRelease::run
-  std::uint64_t run_mature = 0;  // threshold
+  bool runners = false;                                    // erosion on with ErosionRelease::run
+  std::uint64_t run_mature = 0;                            // threshold
   std::array<std::uint8_t, 6> gravity_map{};      // direction a mover turns to under gravity (itself: none)
   std::array<std::uint8_t, 6> reflect_map{};      // direction after a non-stopping obstacle contact
   // Channels tried in turn for a mover reflected from direction k, [sense][k]: the reflection, bounce-back,
@@ -51,7 +51,7 @@ struct Counters {
   std::int64_t moves = 0;        // mover streaming moves
   std::int64_t erosions = 0;     // static nodes loosened by a mover that did not stop (erosion)
   std::int64_t unsupported = 0;  // bulk nodes that left the bulk because a loosened node supported them
-  std::int64_t runner_stops = 0; // runners (ErosionRelease::run) stopped at the first obstacle they met
+  std::int64_t runner_stops = 0;  // runners (ErosionRelease::run) stopped at the first obstacle they met
 };
 
 }  // namespace silofill::lattice

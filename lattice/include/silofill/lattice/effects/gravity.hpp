@@ -38,7 +38,8 @@ inline int starting_channel(const Node& n, RandomStream& rng, const Rules& rules
     return -1;
   }
   const int first = rng.below(2) ? 4 : 5;  // SW or SE
-  const auto allowed = static_cast<std::uint8_t>((rules.params.rest_fall == RestFall::free ? open : 0x30) & vacant);
+  const auto allowed =
+      static_cast<std::uint8_t>((rules.params.rest_fall == RestFall::free ? open : 0x30) & vacant);
   const int to = (allowed & (1u << first)) ? first : 9 - first;
   return (allowed & (1u << to)) ? to : -1;
 }

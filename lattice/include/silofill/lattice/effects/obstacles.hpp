@@ -101,7 +101,8 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
     }
     if constexpr (Erosion) {
       if (!stopping && erodible(grid, target, hit, rules.params.erosion_reach)) {
-        loosen(grid, target, hit, *loosened, deposits, counters, rules.params.loose_node == LooseNode::obstacle);
+        loosen(grid, target, hit, *loosened, deposits, counters,
+               rules.params.loose_node == LooseNode::obstacle);
         if (rules.params.erosion_mover == ErosionMover::pass) {
           place(k, up);
           continue;
