@@ -6,6 +6,7 @@
 
 #include <bit>
 
+#include "centre_node.hpp"
 #include "silofill/lattice/effects/collisions.hpp"
 #include "silofill/lattice/effects/erosion.hpp"
 #include "silofill/lattice/effects/gravity.hpp"
@@ -15,8 +16,6 @@
 
 namespace silofill::lattice {
 namespace {
-
-constexpr std::uint8_t kStatic = kBulk | kConnected;
 
 LatticeParams runner_params(int v, bool mixture) {
   LatticeParams p;
@@ -37,28 +36,10 @@ LatticeParams runner_params(int v, bool mixture) {
   return p;
 }
 
-// The centre node (2, 2) of a 5 x 5 grid; static neighbours (one rest particle, up where `obstacles_up` has
-// the bit) where `obstacles` has a bit, vessel nodes where `walls` has one.
-NodeIndex setup(Grid& g, int movers, int up, int runners, int rest, int obstacles, int obstacles_up,
-                int walls) {
-  const NodeIndex c = g.index(2, 2);
-  for (int j = 0; j < 5; ++j)
-    for (int i = 0; i < 5; ++i) g[g.index(i, j)] = Node{};
-  for (int k = 0; k < 6; ++k) {
-    Node& nb = g[g.neighbour(c, k)];
-    if (walls & (1 << k)) {
-      nb.flags = kWall | kBulk | kConnected;
-    } else if (obstacles & (1 << k)) {
-      nb.rest = 1;
-      nb.rest_up = static_cast<std::uint8_t>((obstacles_up >> k) & 1);
-      nb.flags = kStatic;
-    }
-  }
-  Node& n = g[c];
-  n.movers = static_cast<std::uint8_t>(movers);
-  n.movers_up = static_cast<std::uint8_t>(up);
-  n.runners = static_cast<std::uint8_t>(runners);
-  n.rest = static_cast<std::uint8_t>(rest);
+// The centre node of centre_node.hpp, with `runners` (a subset of `movers`) marked.
+NodeIndex setup(Grid& g, int movers, int up, int runners, int rest, int obstacles, int obstacles_up, int walls) {
+  const NodeIndex c = testing::centre_node(g, movers, up, rest, obstacles, obstacles_up, walls);
+  g[c].runners = static_cast<std::uint8_t>(runners);
   return c;
 }
 
