@@ -128,6 +128,14 @@ std::string encode_members(const std::vector<std::optional<MemberProfiles>>& mem
 }
 
 std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes, int members, int columns) {
+  constexpr std::string_view kFamily = "SILOFILL-MEMBERS ";
+  if (bytes.substr(0, kFamily.size()) == kFamily && bytes.substr(0, kMagic.size()) != kMagic) {
+    const std::string_view rest = bytes.substr(kFamily.size());
+    throw CheckpointError("member checkpoint of format version " + std::string(rest.substr(0, rest.find('\n'))) +
+                          "; this silofill reads version " +
+                          std::string(kMagic.substr(kFamily.size(), kMagic.size() - kFamily.size() - 1)) +
+                          ": run the ensemble again");
+  }
   if (bytes.size() < kMagic.size() + sizeof(std::uint64_t) || bytes.substr(0, kMagic.size()) != kMagic)
     throw CheckpointError("not a silofill member checkpoint (bad magic)");
   const std::string_view body = bytes.substr(0, bytes.size() - sizeof(std::uint64_t));

@@ -121,6 +121,15 @@ TEST(MemberIo, DamageIsReportedNotTrusted) {
   run_members(p, 1, all);
   const std::string bytes = encode_members(all.finished, p.columns);
   EXPECT_THROW(decode_members("garbage", p.members, p.columns), CheckpointError);
+  std::string older = bytes;  // a file of an earlier format version names both versions
+  older[std::string("SILOFILL-MEMBERS ").size()] = '2';
+  try {
+    decode_members(older, p.members, p.columns);
+    ADD_FAILURE() << "an older format version was read";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("format version 2; this silofill reads version 3"), std::string::npos)
+        << e.what();
+  }
   EXPECT_THROW(decode_members(bytes.substr(0, bytes.size() / 2), p.members, p.columns), CheckpointError);
   std::string flipped = bytes;
   flipped[bytes.size() / 3] ^= 0x10;
