@@ -54,6 +54,7 @@ add_library(silofill_app_core
   src/command_lattice.cpp
   src/command_calibrate.cpp
   src/lattice_setup.cpp
+  src/pile_exchange_law.cpp
   src/command_support.cpp
   src/cli.cpp
 )

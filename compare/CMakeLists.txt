@@ -26,6 +26,7 @@ target_sources(silofill_compare PRIVATE
   src/model_selection.cpp
   src/continuum_cost.cpp
   src/error_time.cpp
+  src/exchange_law_fit.cpp
   src/study.cpp
   src/figure_files.cpp
   src/curve_root.cpp

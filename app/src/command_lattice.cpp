@@ -16,6 +16,7 @@
 #include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "pile_exchange_law.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
@@ -248,6 +249,8 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   summary["theta_rep_deg"] = degrees(e.theta_rep);
   summary["theta_rep_deg_err"] = degrees(e.theta_rep_err);
   summary["outer_region_columns"] = {e.outer_first, e.outer_last};
+  const PileExchangeLaw law = pile_exchange_law(e, *params);
+  summary["exchange_law"] = exchange_law_json(law);
   summary["steady_window"] = {{"members_steady", steady_members},
                               {"latest_start_step", window_start},
                               {"latest_end_step", window_end},
@@ -298,6 +301,15 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
              scene->source, scene->lattice.members, params->particles, scene->lattice.seed);
   fmt::print(out, "  theta_rep = {:.2f} +- {:.2f} deg (outer region), {} of {} members steady, {} lost\n",
              degrees(e.theta_rep), degrees(e.theta_rep_err), steady_members, e.members.size(), lost);
+  if (law.fit)
+    fmt::print(
+        out,
+        "  exchange law theta = theta_rep - K/R over [{:.4g}, {:.4g}]: theta_rep = {:.2f} +- {:.2f} deg, "
+        "gamma = {:.3g} +- {:.2g}, chi2/dof {:.2f}\n",
+        law.fit->x_lo, law.fit->x_hi, degrees(law.fit->theta_rep.value), degrees(law.fit->theta_rep.error),
+        law.fit->gamma.value, law.fit->gamma.error, law.fit->chi2_per_dof());
+  else
+    fmt::print(out, "  no exchange-law angle: {}\n", law.why_not);
   if (e.two_species)
     fmt::print(
         out, "  Phi_dn = {:.3f} +- {:.3f} next to the far wall, {:.3f} +- {:.3f} next to the pouring wall\n",

@@ -1,6 +1,6 @@
 silofill_add_test(cli_test cli_test.cpp LIBS)
 add_dependencies(cli_test silofill)
-silofill_add_test(lattice_cli_test lattice_cli_test.cpp LIBS fmt::fmt)
+silofill_add_test(lattice_cli_test lattice_cli_test.cpp LIBS fmt::fmt nlohmann_json::nlohmann_json)
 add_dependencies(lattice_cli_test silofill)
 silofill_add_test(lattice_mixture_cli_test lattice_mixture_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(lattice_mixture_cli_test silofill)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -64,6 +65,30 @@ TEST(LatticeCli, ThreadCountGivesByteIdenticalOutputs) {
   fs::remove_all(two);
 }
 
+// The exchange law theta = theta_rep - K/R beside the window slope (docs/calibration.md, "Is the lattice
+// local?"). On a pile that obeys it the slope falls short of theta_rep everywhere (K/R > 0), so the window
+// slope is below the law's angle; the fit uses every 5th column of [0.1 L, 0.9 L] = [4, 36].
+TEST(LatticeCli, ReportsTheExchangeLawBesideTheWindowSlope) {
+  const fs::path dir = scratch_dir("lattice-law");
+  const auto r = run_silofill("lattice " + kSource +
+                              "/data/scenes/runners.toml --no-plot --members 2 "
+                              "--set silo.L=40 --set lattice.particles=40000 --out " +
+                              dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("exchange law theta = theta_rep - K/R over [4, 36]: theta_rep = "), std::string::npos)
+      << r.out;
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "summary.json"));
+  const nlohmann::json& law = j.at("exchange_law");
+  ASSERT_TRUE(law.at("fitted").get<bool>()) << law.dump();
+  EXPECT_EQ(law.at("points").get<int>(), 7);
+  EXPECT_GT(law.at("theta_rep_deg").get<double>(),
+            j.at("theta_rep_deg").get<double>() + 3.0 * law.at("theta_rep_deg_err").get<double>());
+  EXPECT_LT(law.at("theta_rep_deg").get<double>(), 90.0);
+  EXPECT_GT(law.at("gamma").get<double>(), 0.0);
+  EXPECT_NEAR(law.at("gamma").get<double>(), 0.3 / 40 / law.at("K").get<double>(), 1e-12);
+  fs::remove_all(dir);
+}
+
 TEST(LatticeCli, RejectsWhatTheLatticeCannotRun) {
   const fs::path dir = scratch_dir("lattice-bad");
   for (const std::string& bad :
@@ -84,7 +109,8 @@ TEST(LatticeCli, CalibrateWritesTheCurve) {
                               " --mu 0.1,0.3 --members 2 --set lattice.particles=4000 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(dir / "calibration.csv");
-  EXPECT_EQ(first_data_line(csv), "mu,theta_deg_L60,theta_deg_err_L60");
+  EXPECT_EQ(first_data_line(csv),
+            "mu,theta_deg_L60,theta_deg_err_L60,theta_law_deg_L60,theta_law_deg_err_L60");
   EXPECT_NE(csv.find("\n0.10000000000000001,"), std::string::npos) << csv;
   EXPECT_TRUE(fs::exists(dir / "calibration.png"));
   for (const std::string bad : {"--mu 1.5", "--sizes 4", "--angle 95", "--psi 0.5", "--mu-up 0.3",
@@ -104,8 +130,14 @@ TEST(LatticeCli, CalibrateMeasuresSeveralSizesAndSolvesForAnAngle) {
   EXPECT_NE(r.out.find("spread of theta over L = 24, 32"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("L = 24: no mu for theta = 89.00 deg"), std::string::npos) << r.out;
   const std::string csv = read_file(dir / "calibration.csv");
-  EXPECT_EQ(first_data_line(csv),
-            "mu,theta_deg_L24,theta_deg_err_L24,theta_deg_L32,theta_deg_err_L32,theta_spread_deg");
+  EXPECT_EQ(
+      first_data_line(csv),
+      "mu,theta_deg_L24,theta_deg_err_L24,theta_deg_L32,theta_deg_err_L32,theta_spread_deg,"
+      "theta_law_deg_L24,theta_law_deg_err_L24,theta_law_deg_L32,theta_law_deg_err_L32,theta_law_spread_deg");
+  // The old model's small pile does not obey the exchange law: it says so instead of solving on it.
+  EXPECT_NE(r.out.find("no exchange-law angle (the law does not describe this pile"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("L = 24: not solved (exchange law)"), std::string::npos) << r.out;
   // The verdict on the spread follows the CSV: a mu whose two angles differ by more than 3 combined errors.
   int dependent = 0;
   for (const char* row : {"\n0.10000000000000001,", "\n0.29999999999999999,"}) {

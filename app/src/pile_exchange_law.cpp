@@ -1,0 +1,55 @@
+#include "pile_exchange_law.hpp"
+
+#include <fmt/format.h>
+
+#include <numbers>
+#include <stdexcept>
+
+#include "command_support.hpp"
+
+namespace silofill::app {
+
+PileExchangeLaw pile_exchange_law(const lattice::EnsembleProfiles& e, const lattice::LatticeParams& params) {
+  const double L = params.columns, u = params.Q / L;
+  compare::ExchangeLawFit f;
+  try {
+    f = compare::fit_exchange_law(e.x, e.theta, e.theta_err, e.R, e.R_err, u, 0.1 * L, 0.9 * L,
+                                  params.slope_window);
+  } catch (const std::invalid_argument& ex) {
+    return {std::nullopt, ex.what()};
+  }
+  // A law with no deficit, or with an angle that is no slope, does not describe this pile: say so rather
+  // than report its numbers as an angle of repose.
+  if (!(f.K.value > 0.0))
+    return {std::nullopt,
+            fmt::format("the law does not describe this pile: K = {:.3g} <= 0 over [{:.4g}, {:.4g}] "
+                        "(the slope does not fall where R is small)",
+                        f.K.value, f.x_lo, f.x_hi)};
+  if (!(f.theta_rep.value > 0.0 && f.theta_rep.value < std::numbers::pi / 2))
+    return {std::nullopt,
+            fmt::format("the law does not describe this pile: theta_rep = {:.4g} deg is not a slope angle",
+                        degrees(f.theta_rep.value))};
+  return {f, {}};
+}
+
+nlohmann::ordered_json exchange_law_json(const PileExchangeLaw& law) {
+  if (!law.fit) return {{"fitted", false}, {"why_not", law.why_not}};
+  const compare::ExchangeLawFit& f = *law.fit;
+  return {{"fitted", true},
+          {"theta_rep_deg", degrees(f.theta_rep.value)},
+          {"theta_rep_deg_err", degrees(f.theta_rep.error)},
+          {"K", f.K.value},
+          {"K_err", f.K.error},
+          {"gamma", f.gamma.value},
+          {"gamma_err", f.gamma.error},
+          {"chi2_per_dof", f.chi2_per_dof()},
+          {"points", f.fit.points},
+          {"window", {f.x_lo, f.x_hi}},
+          {"meaning",
+           "theta(x) = theta_rep - K/R(x) fitted over the window (every slope_window-th column): the local "
+           "exchange law gamma R (theta_rep - theta) = Q/L of a uniformly rising pile, K = (Q/L)/gamma; "
+           "theta_rep is the angle where the exchange vanishes, gamma the grains exchanged per rolling "
+           "grain, step and radian"}};
+}
+
+}  // namespace silofill::app
