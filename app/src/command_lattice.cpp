@@ -305,9 +305,11 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
     fmt::print(
         out,
         "  exchange law theta = theta_rep - K/R over [{:.4g}, {:.4g}]: theta_rep = {:.2f} +- {:.2f} deg, "
-        "gamma = {:.3g} +- {:.2g}, chi2/dof {:.2f}\n",
+        "gamma = {:.3g} +- {:.2g}, {}\n",
         law.fit->x_lo, law.fit->x_hi, degrees(law.fit->theta_rep.value), degrees(law.fit->theta_rep.error),
-        law.fit->gamma.value, law.fit->gamma.error, law.fit->chi2_per_dof());
+        law.fit->gamma.value, law.fit->gamma.error,
+        law.errors_from_scatter ? std::string("errors from the scatter (one member)")
+                                : fmt::format("chi2/dof {:.2f}", law.fit->chi2_per_dof()));
   else
     fmt::print(out, "  no exchange-law angle: {}\n", law.why_not);
   if (e.two_species)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 
@@ -11,25 +12,33 @@ namespace silofill::app {
 
 PileExchangeLaw pile_exchange_law(const lattice::EnsembleProfiles& e, const lattice::LatticeParams& params) {
   const double L = params.columns, u = params.Q / L;
+  // One member has no standard errors: fit with unit weights and take the errors from the scatter.
+  const bool one = e.members.size() < 2;
+  const std::vector<double> unit(e.x.size(), 1.0), none(e.x.size(), 0.0);
   compare::ExchangeLawFit f;
   try {
-    f = compare::fit_exchange_law(e.x, e.theta, e.theta_err, e.R, e.R_err, u, 0.1 * L, 0.9 * L,
-                                  params.slope_window);
+    f = compare::fit_exchange_law(e.x, e.theta, one ? unit : e.theta_err, e.R, one ? none : e.R_err, u,
+                                  0.1 * L, 0.9 * L, params.slope_window);
   } catch (const std::invalid_argument& ex) {
-    return {std::nullopt, ex.what()};
+    return {std::nullopt, false, ex.what()};
+  }
+  if (one) {
+    f.theta_rep.error = f.fit.error_scaled(0);
+    f.K.error = f.fit.error_scaled(1);
+    f.gamma.error = f.gamma.value * f.K.error / f.K.value;
   }
   // A law with no deficit, or with an angle that is no slope, does not describe this pile: say so rather
   // than report its numbers as an angle of repose.
   if (!(f.K.value > 0.0))
-    return {std::nullopt,
+    return {std::nullopt, false,
             fmt::format("the law does not describe this pile: K = {:.3g} <= 0 over [{:.4g}, {:.4g}] "
                         "(the slope does not fall where R is small)",
                         f.K.value, f.x_lo, f.x_hi)};
   if (!(f.theta_rep.value > 0.0 && f.theta_rep.value < std::numbers::pi / 2))
-    return {std::nullopt,
+    return {std::nullopt, false,
             fmt::format("the law does not describe this pile: theta_rep = {:.4g} deg is not a slope angle",
                         degrees(f.theta_rep.value))};
-  return {f, {}};
+  return {f, one, {}};
 }
 
 nlohmann::ordered_json exchange_law_json(const PileExchangeLaw& law) {
@@ -42,7 +51,9 @@ nlohmann::ordered_json exchange_law_json(const PileExchangeLaw& law) {
           {"K_err", f.K.error},
           {"gamma", f.gamma.value},
           {"gamma_err", f.gamma.error},
-          {"chi2_per_dof", f.chi2_per_dof()},
+          {"chi2_per_dof", law.errors_from_scatter ? std::nan("") : f.chi2_per_dof()},
+          {"errors", law.errors_from_scatter ? "from the scatter about the law (one member: unit weights)"
+                                             : "standard errors over the members"},
           {"points", f.fit.points},
           {"window", {f.x_lo, f.x_hi}},
           {"meaning",

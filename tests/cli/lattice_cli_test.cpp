@@ -86,7 +86,20 @@ TEST(LatticeCli, ReportsTheExchangeLawBesideTheWindowSlope) {
   EXPECT_LT(law.at("theta_rep_deg").get<double>(), 90.0);
   EXPECT_GT(law.at("gamma").get<double>(), 0.0);
   EXPECT_NEAR(law.at("gamma").get<double>(), 0.3 / 40 / law.at("K").get<double>(), 1e-12);
+  // One member has no standard errors: the law still gets an angle, its errors from the scatter.
+  const auto one = run_silofill("lattice " + kSource +
+                                "/data/scenes/runners.toml --no-plot --members 1 "
+                                "--set silo.L=40 --set lattice.particles=40000 --out " +
+                                dir.string() + "-one");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.out.find("errors from the scatter (one member)"), std::string::npos) << one.out;
+  const nlohmann::json law1 =
+      nlohmann::json::parse(read_file(dir.string() + "-one/summary.json")).at("exchange_law");
+  ASSERT_TRUE(law1.at("fitted").get<bool>()) << law1.dump();
+  EXPECT_GT(law1.at("theta_rep_deg_err").get<double>(), 0.0);
+  EXPECT_TRUE(law1.at("chi2_per_dof").is_null());
   fs::remove_all(dir);
+  fs::remove_all(dir.string() + "-one");
 }
 
 TEST(LatticeCli, RejectsWhatTheLatticeCannotRun) {
