@@ -308,7 +308,7 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
         "gamma = {:.3g} +- {:.2g}, {}\n",
         law.fit->x_lo, law.fit->x_hi, degrees(law.fit->theta_rep.value), degrees(law.fit->theta_rep.error),
         law.fit->gamma.value, law.fit->gamma.error,
-        law.errors_from_scatter ? std::string("errors from the scatter (one member)")
+        law.errors_from_scatter ? std::string("errors from the scatter about the law")
                                 : fmt::format("chi2/dof {:.2f}", law.fit->chi2_per_dof()));
   else
     fmt::print(out, "  no exchange-law angle: {}\n", law.why_not);

@@ -12,8 +12,12 @@ namespace silofill::app {
 
 PileExchangeLaw pile_exchange_law(const lattice::EnsembleProfiles& e, const lattice::LatticeParams& params) {
   const double L = params.columns, u = params.Q / L;
-  // One member has no standard errors: fit with unit weights and take the errors from the scatter.
-  const bool one = e.members.size() < 2;
+  // One member has no standard errors, and a few members can give a column a zero one (identical windowed
+  // slopes): then fit with unit weights and take the errors from the scatter.
+  bool one = e.members.size() < 2;
+  for (std::size_t i = 0; i < e.x.size() && !one; ++i)
+    if (e.x[i] >= 0.1 * L && e.x[i] <= 0.9 * L && !(e.theta_err[i] > 0.0 && std::isfinite(e.theta_err[i])))
+      one = true;
   const std::vector<double> unit(e.x.size(), 1.0), none(e.x.size(), 0.0);
   compare::ExchangeLawFit f;
   try {
@@ -52,7 +56,8 @@ nlohmann::ordered_json exchange_law_json(const PileExchangeLaw& law) {
           {"gamma", f.gamma.value},
           {"gamma_err", f.gamma.error},
           {"chi2_per_dof", law.errors_from_scatter ? std::nan("") : f.chi2_per_dof()},
-          {"errors", law.errors_from_scatter ? "from the scatter about the law (one member: unit weights)"
+          {"errors", law.errors_from_scatter ? "from the scatter about the law (unit weights: one member, or "
+                                               "a column without a positive standard error)"
                                              : "standard errors over the members"},
           {"points", f.fit.points},
           {"window", {f.x_lo, f.x_hi}},

@@ -14,11 +14,12 @@
 
 namespace silofill::app {
 
-// With one member the errors come from the scatter about the law (unit weights, covariance scaled by
-// chi2/dof), as no standard error over the members exists.
+// With one member, or where a column of the window has no positive standard error over the members (a few
+// members with identical windowed slopes), the errors come from the scatter about the law (unit weights,
+// covariance scaled by chi2/dof).
 struct PileExchangeLaw {
   std::optional<compare::ExchangeLawFit> fit;
-  bool errors_from_scatter = false;  // one member: no chi2 against standard errors either
+  bool errors_from_scatter = false;  // then there is no chi2 against standard errors either
   // When there is no fit: why (a column without rolling grains in the window; a law with no deficit, K <= 0,
   // or an angle outside (0, 90) deg, which does not describe the pile).
   std::string why_not;

@@ -7,3 +7,5 @@ silofill_add_test(target_ensemble_test target_ensemble_test.cpp LIBS silofill::a
 target_include_directories(target_ensemble_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)  # the internal header under test
 silofill_add_test(sweep_files_test sweep_files_test.cpp LIBS silofill::app)
 target_include_directories(sweep_files_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)  # sweep_spec.hpp
+silofill_add_test(pile_exchange_law_test pile_exchange_law_test.cpp LIBS silofill::app)
+target_include_directories(pile_exchange_law_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)  # the internal header under test

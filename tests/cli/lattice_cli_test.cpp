@@ -92,7 +92,7 @@ TEST(LatticeCli, ReportsTheExchangeLawBesideTheWindowSlope) {
                                 "--set silo.L=40 --set lattice.particles=40000 --out " +
                                 dir.string() + "-one");
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  EXPECT_NE(one.out.find("errors from the scatter (one member)"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("errors from the scatter about the law"), std::string::npos) << one.out;
   const nlohmann::json law1 =
       nlohmann::json::parse(read_file(dir.string() + "-one/summary.json")).at("exchange_law");
   ASSERT_TRUE(law1.at("fitted").get<bool>()) << law1.dump();
