@@ -17,6 +17,7 @@
 #include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "pile_exchange_law.hpp"
 #include "run_constancy.hpp"
 #include "run_events.hpp"
 #include "run_figures.hpp"
@@ -502,6 +503,8 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   // The lattice's own angle of the outer region (the slope of h there), beside the extrapolated theta_rep.
   s["theta_outer_slope_deg"] = finite_or_null(degrees(e.theta_rep));
   s["theta_outer_slope_deg_err"] = finite_or_null(degrees(e.theta_rep_err));
+  // The exchange law's theta_rep, the angle at which the exchange vanishes (docs/calibration.md).
+  s["exchange_law"] = exchange_law_json(pile_exchange_law(e, *params));
   s["outer_region"] = {{"x", ordered_json::array({st.one.outer_lo, st.one.outer_hi})},
                        {"found", st.one.region.found},
                        {"p_value", finite_or_null(st.one.region.p_value)},

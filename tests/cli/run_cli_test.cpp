@@ -25,8 +25,9 @@ TEST(RunCli, MixtureSceneWritesSummaryReportAndFigures) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json s = nlohmann::json::parse(read_file(dir / "summary.json"));
   for (const char* key : {"r", "r_err", "r_range", "theta_rep_deg", "gamma", "lambda", "v0", "a",
-                          "model_selection", "seed", "parameters"})
+                          "model_selection", "seed", "parameters", "exchange_law"})
     EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_TRUE(s["exchange_law"].contains("fitted")) << s["exchange_law"].dump();
   EXPECT_EQ(s["seed"], 1);
   EXPECT_EQ(s["members"], 4);
   for (const char* form : {"paper", "minus", "conservative"}) EXPECT_TRUE(s["lambda"].contains(form)) << form;
