@@ -13,23 +13,18 @@ namespace silofill::app {
 PileExchangeLaw pile_exchange_law(const lattice::EnsembleProfiles& e, const lattice::LatticeParams& params) {
   const double L = params.columns, u = params.Q / L;
   // One member has no standard errors, and a few members can give a column a zero one (identical windowed
-  // slopes): then fit with unit weights and take the errors from the scatter.
-  bool one = e.members.size() < 2;
-  for (std::size_t i = 0; i < e.x.size() && !one; ++i)
+  // slopes): then the fit takes its errors from the scatter.
+  bool scatter = e.members.size() < 2;
+  for (std::size_t i = 0; i < e.x.size() && !scatter; ++i)
     if (e.x[i] >= 0.1 * L && e.x[i] <= 0.9 * L && !(e.theta_err[i] > 0.0 && std::isfinite(e.theta_err[i])))
-      one = true;
-  const std::vector<double> unit(e.x.size(), 1.0), none(e.x.size(), 0.0);
+      scatter = true;
+  const std::vector<double> none;
   compare::ExchangeLawFit f;
   try {
-    f = compare::fit_exchange_law(e.x, e.theta, one ? unit : e.theta_err, e.R, one ? none : e.R_err, u,
-                                  0.1 * L, 0.9 * L, params.slope_window);
+    f = compare::fit_exchange_law(e.x, e.theta, scatter ? none : e.theta_err, e.R, scatter ? none : e.R_err,
+                                  u, 0.1 * L, 0.9 * L, params.slope_window);
   } catch (const std::invalid_argument& ex) {
     return {std::nullopt, false, ex.what()};
-  }
-  if (one) {
-    f.theta_rep.error = f.fit.error_scaled(0);
-    f.K.error = f.fit.error_scaled(1);
-    f.gamma.error = f.gamma.value * f.K.error / f.K.value;
   }
   // A law with no deficit, or with an angle that is no slope, does not describe this pile: say so rather
   // than report its numbers as an angle of repose.
@@ -42,7 +37,7 @@ PileExchangeLaw pile_exchange_law(const lattice::EnsembleProfiles& e, const latt
     return {std::nullopt, false,
             fmt::format("the law does not describe this pile: theta_rep = {:.4g} deg is not a slope angle",
                         degrees(f.theta_rep.value))};
-  return {f, one, {}};
+  return {f, f.errors_from_scatter, {}};
 }
 
 nlohmann::ordered_json exchange_law_json(const PileExchangeLaw& law) {

@@ -64,12 +64,17 @@ ExchangeLawFit fit_exchange_law(const std::vector<double>& x, const std::vector<
   if (!(u > 0.0) || !std::isfinite(u))
     throw std::invalid_argument(fmt::format("{}: the uptake u = {} is not positive", kWho, u));
   if (stride < 1) throw std::invalid_argument(fmt::format("{}: stride {} < 1", kWho, stride));
-  const std::vector<std::size_t> idx = thinned_window(x, theta, sigma_theta, R, sigma_R, x_lo, x_hi, stride);
-  const FitResult first = fit_once(idx, theta, sigma_theta, R, sigma_R, 0.0);
+  // No errors given: unit weights, R taken as exact, errors from the scatter (as fit_linear does).
+  const bool scatter = sigma_theta.empty() && sigma_R.empty();
+  const std::vector<double> unit(scatter ? x.size() : 0, 1.0), exact(scatter ? x.size() : 0, 0.0);
+  const std::vector<double>&st = scatter ? unit : sigma_theta, &sR = scatter ? exact : sigma_R;
+  const std::vector<std::size_t> idx = thinned_window(x, theta, st, R, sR, x_lo, x_hi, stride);
+  const FitResult first = fit_once(idx, theta, st, R, sR, 0.0);
   ExchangeLawFit out;
-  out.fit = fit_once(idx, theta, sigma_theta, R, sigma_R, std::abs(first.parameters(1)));
-  out.theta_rep = out.fit.measurement(0);
-  out.K = out.fit.measurement(1);
+  out.fit = fit_once(idx, theta, st, R, sR, std::abs(first.parameters(1)));
+  out.errors_from_scatter = scatter;
+  out.theta_rep = {out.fit.parameters(0), scatter ? out.fit.error_scaled(0) : out.fit.error(0)};
+  out.K = {out.fit.parameters(1), scatter ? out.fit.error_scaled(1) : out.fit.error(1)};
   const double K = out.K.value;
   out.gamma = K > 0.0 ? Measurement{u / K, u * out.K.error / (K * K)}
                       : Measurement{std::nan(""), std::nan("")};  // no deficit: no finite rate

@@ -26,12 +26,14 @@ struct ExchangeLawFit {
   Measurement K;
   Measurement gamma;  // u / K: grains exchanged per rolling grain, step and radian of deficit
   double x_lo = 0.0, x_hi = 0.0;
+  bool errors_from_scatter = false;  // no errors were given (then chi2 is against unit weights)
   double chi2_per_dof() const { return fit.chi2_per_dof(); }
 };
 
-// u: the uptake per column and step (Q/L). Throws std::invalid_argument (naming the column) for mismatched
-// lengths, non-finite data, sigma_theta <= 0, R <= 0 or sigma_R < 0 in the window, u <= 0, stride < 1, or
-// fewer than 3 thinned points.
+// u: the uptake per column and step (Q/L). sigma_theta and sigma_R both empty: unit weights, R exact, and
+// the errors from the scatter about the law (covariance scaled by chi2/dof). Throws std::invalid_argument
+// (naming the column) for mismatched lengths, non-finite data, sigma_theta <= 0, R <= 0 or sigma_R < 0 in the
+// window, u <= 0, stride < 1, or fewer than 3 thinned points.
 ExchangeLawFit fit_exchange_law(const std::vector<double>& x, const std::vector<double>& theta,
                                 const std::vector<double>& sigma_theta, const std::vector<double>& R,
                                 const std::vector<double>& sigma_R, double u, double x_lo, double x_hi,
