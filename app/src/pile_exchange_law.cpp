@@ -12,6 +12,13 @@ namespace silofill::app {
 
 PileExchangeLaw pile_exchange_law(const lattice::EnsembleProfiles& e, const lattice::LatticeParams& params) {
   const double L = params.columns, u = params.Q / L;
+  // No steady member leaves the profile without an angle: say that, not which array entry is NaN.
+  for (std::size_t i = 0; i < e.x.size(); ++i)
+    if (e.x[i] >= 0.1 * L && e.x[i] <= 0.9 * L && !(std::isfinite(e.theta[i]) && std::isfinite(e.R[i])))
+      return {std::nullopt, false,
+              fmt::format("no steady profile at x = {:.4g} (no member reached the steady state there: "
+                          "feed more particles, lattice.particles)",
+                          e.x[i])};
   // One member has no standard errors, and a few members can give a column a zero one (identical windowed
   // slopes): then the fit takes its errors from the scatter.
   bool scatter = e.members.size() < 2;

@@ -59,6 +59,7 @@ class Loader {
   void check_values();
   void check_required();
   Scene build(std::string source, std::string stem) const;
+  std::string rules_value() const;
   void check_cross(const Scene& scene);
   Pos table_pos(std::string_view table) const {
     auto it = table_pos_.find(std::string(table));
@@ -199,12 +200,20 @@ void Loader::check_required() {
   }
 }
 
+// lattice.rules as given (checked), or empty: the rule set whose defaults the keys not given take.
+std::string Loader::rules_value() const {
+  for (const auto& [spec, value] : values_)
+    if (spec->dotted() == "lattice.rules") return std::get<std::string>(value);
+  return {};
+}
+
 Scene Loader::build(std::string source, std::string stem) const {
   Scene s;
   s.name = std::move(stem);
   s.source = std::move(source);
   const bool mixture = table_pos_.count("mixture") > 0;
   if (mixture) s.theory.mixture.emplace();
+  const bool old_model = rules_value() == "old-model";
   const KeySpec* q_spec = nullptr;
   for (const auto& t : schema::tables()) {
     if (t.optional_table && !mixture) continue;
@@ -213,6 +222,8 @@ Scene Loader::build(std::string source, std::string stem) const {
       // A failed key falls back to its default, so that later checks see a plausible value.
       if (auto it = values_.find(&spec); it != values_.end())
         spec.apply(s, it->second);
+      else if (old_model && spec.old_model)
+        spec.apply(s, *spec.old_model);
       else if (spec.default_value)
         spec.apply(s, *spec.default_value);
     }

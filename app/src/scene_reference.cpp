@@ -31,19 +31,18 @@ constexpr ShippedScene kShipped[] = {
     {"erosion-study.toml",
      "Rule study (not calibrated): family B with erosion, L = 100, mu = 0.25, 250000 particles x 4 members"},
     {"mixture-A.toml",
-     "Lattice mixture A: mu_up = 0.25, mu_dn = 0.152 (psi = 0.156 rad), Q_up = Q_dn = 0.15, 1e5 particles x "
-     "20 "
-     "members"},
+     "Lattice mixture A: mu_up = 0.25, mu_dn = 0.152 (psi = 0.144 rad), Q_up = Q_dn = 0.15, 240000 particles "
+     "x 20 members"},
     {"mixture-B.toml",
-     "Lattice mixture B: mu_up = 0.25, mu_dn = 0.073 (psi = 0.502 rad), Q_up = Q_dn = 0.15, 1e5 particles x "
-     "20 "
-     "members"},
+     "Lattice mixture B: mu_up = 0.25, mu_dn = 0.0661 (psi = 0.500 rad), Q_up = Q_dn = 0.15, 240000 "
+     "particles "
+     "x 20 members"},
     {"mixture-small.toml",
-     "Lattice mixture, small: L = 60, mu_up = 0.25, mu_dn = 0.073, Q_up = Q_dn = 0.15, 8000 particles x 8 "
+     "Lattice mixture, small: L = 60, mu_up = 0.25, mu_dn = 0.0685, Q_up = Q_dn = 0.15, 24000 particles x 8 "
      "members"},
-    {"mono-small.toml", "One species, small: L = 60, Q = 0.3, mu = 0.25, 8000 particles x 4 members"},
+    {"mono-small.toml", "One species, small: L = 60, Q = 0.3, mu = 0.25, 24000 particles x 4 members"},
     {"mono.toml",
-     "One species at the paper's scale: L = 200, Q = 0.3, mu = 0.25, 1e5 particles x 20 members"},
+     "One species at the paper's scale: L = 200, Q = 0.3, mu = 0.25, 240000 particles x 20 members"},
     {"paper-mixture-A.toml",
      "Mixture A: theta_up = 57 deg, psi = 0.15 rad, r = 0.19 as measured in the paper"},
     {"paper-mixture-B.toml",
@@ -120,8 +119,16 @@ std::string_view required_cell(const KeySpec& k) {
   return "";
 }
 
+std::string value_text(const schema::Value& v) {
+  if (const auto* d = std::get_if<double>(&v)) return schema::format_double(*d);
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
+  return fmt::format("\"{}\"", std::get<std::string>(v));
+}
+
 std::string default_cell(const KeySpec& k) {
-  return k.default_doc.empty() ? "-" : std::string(k.default_doc);
+  std::string out = k.default_doc.empty() ? "-" : std::string(k.default_doc);
+  if (k.old_model) out += fmt::format(" (old-model: {})", value_text(*k.old_model));
+  return out;
 }
 
 void append_tables(std::string& md) {

@@ -165,7 +165,17 @@ std::vector<TableSpec> build_tables() {
                "columns and silo.Q the probability per step that a particle is fed. With a [mixture] the fed "
                "particle is up with probability mixture.Q_up and dn with mixture.Q_dn per step (one entry slot), "
                "and friction is the matrix mu_up, mu_dn, mu_up_dn, mu_dn_up. Every [CHOICE] of the model "
-               "is a named variant; the defaults are the calibrated ones (docs/calibration.md).", {
+               "is a named variant; the defaults are those of the rule set `rules` (docs/calibration.md, "
+               "\"The defaults\"): a key given in the scene or by --set always wins.", {
+    {.table = "lattice", .name = "rules", .type = Type::choice, .default_value = Value{std::string("runners")},
+     .default_doc = "\"runners\"", .choices = {"runners", "old-model"},
+     .description = "The rule set whose defaults the other [lattice] keys take: \"runners\" (erosion with "
+                    "runners, the surface feed, bounce-back, g = 1: a uniform slope without a kink) or "
+                    "\"old-model\" (the first calibration: no erosion, the drop feed, specular reflection, "
+                    "g = 0.15), kept so that earlier results can be reproduced. The default column gives the "
+                    "runners value and, where it differs, the old model's.",
+     .apply = [](Scene& s, const Value& v) { s.lattice_rules = str(v); },
+     .show = [](const Scene& s) { return s.lattice_rules; }},
     {.table = "lattice", .name = "epsilon", .type = Type::floating, .bound = Bound::probability,
      .default_value = Value{0.25}, .default_doc = "0.25",
      .description = "Restitution: probability that a collision conserves energy.",
@@ -184,7 +194,7 @@ std::vector<TableSpec> build_tables() {
      .apply = [](Scene& s, const Value& v) { s.lattice.mu_wall = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.mu_wall); }},
     {.table = "lattice", .name = "g", .type = Type::floating, .bound = Bound::probability,
-     .default_value = Value{lattice::LatticeParams{}.g}, .default_doc = "0.15 (calibrated)",
+     .default_value = Value{1.0}, .old_model = Value{lattice::LatticeParams{}.g}, .default_doc = "1",
      .description = "Gravity: probability per step that a non-bulk particle turns toward down (or starts "
                     "falling, for a rest particle). g = 0 switches gravity off.",
      .apply = [](Scene& s, const Value& v) { s.lattice.g = num(v); },
@@ -229,8 +239,9 @@ std::vector<TableSpec> build_tables() {
        return s.lattice.collisions_on ? std::string(lattice::to_string(s.lattice.collision_set)) : std::string("off");
      }},
     {.table = "lattice", .name = "reflection", .type = Type::choice,
-     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.reflection))},
-     .default_doc = "\"specular\" (calibrated)",
+     .default_value = Value{std::string("bounce_back")},
+     .old_model = Value{std::string(lattice::to_string(lattice::LatticeParams{}.reflection))},
+     .default_doc = "\"bounce_back\"",
      .choices = {"bounce_back", "specular", "slide"},
      .description = "A mover that does not stop at an obstacle: \"bounce_back\" reverses; \"specular\" flips "
                     "the vertical component of a diagonal move (E/W bounce back); \"slide\" turns 60 deg to a "
@@ -269,8 +280,9 @@ std::vector<TableSpec> build_tables() {
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.wall_support)); }},
     {.table = "lattice", .name = "rest_fall", .type = Type::choice,
-     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.rest_fall))},
-     .default_doc = "\"random\"",
+     .default_value = Value{std::string("free")},
+     .old_model = Value{std::string(lattice::to_string(lattice::LatticeParams{}.rest_fall))},
+     .default_doc = "\"free\"",
      .choices = {"random", "free"},
      .description = "Which way an unsupported rest particle starts falling: SW or SE at random, into an "
                     "obstacle too (\"random\"), or only toward a lower neighbour that is not an obstacle "
@@ -295,8 +307,9 @@ std::vector<TableSpec> build_tables() {
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.rest_rule)); }},
     {.table = "lattice", .name = "erosion", .type = Type::choice,
-     .default_value = Value{std::string(erosion_name(lattice::LatticeParams{}))},
-     .default_doc = "\"off\"",
+     .default_value = Value{std::string("reflect")},
+     .old_model = Value{std::string(erosion_name(lattice::LatticeParams{}))},
+     .default_doc = "\"reflect\"",
      .choices = {"pass", "reflect", "off"},
      .description = "The second half of the friction rule (paper Fig. 1b): a mover that does not stop at a "
                     "bulk or wall-connected node loosens it (the node leaves the static phase and its grains feel "
@@ -309,8 +322,9 @@ std::vector<TableSpec> build_tables() {
      },
      .show = [](const Scene& s) { return std::string(erosion_name(s.lattice)); }},
     {.table = "lattice", .name = "loose_until", .type = Type::choice,
-     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.loose_until))},
-     .default_doc = "\"stop\"",
+     .default_value = Value{std::string("steps")},
+     .old_model = Value{std::string(lattice::to_string(lattice::LatticeParams{}.loose_until))},
+     .default_doc = "\"steps\"",
      .choices = {"sweep", "steps", "stop"},
      .description = "How long a loosened node stays out of the static phase: until the next support sweep, "
                     "for loose_steps steps, or until one of its grains stops again by friction (or it empties).",
@@ -321,8 +335,9 @@ std::vector<TableSpec> build_tables() {
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.loose_until)); }},
     {.table = "lattice", .name = "loose_steps", .type = Type::integer, .bound = Bound::int_range,
-     .default_value = Value{std::int64_t{lattice::LatticeParams{}.loose_steps}},
-     .default_doc = "4", .unit = "steps", .min_int = 1,
+     .default_value = Value{std::int64_t{2}},
+     .old_model = Value{std::int64_t{lattice::LatticeParams{}.loose_steps}},
+     .default_doc = "2", .unit = "steps", .min_int = 1,
      .max_int = 1000000, .description = "Steps a loosened node stays loose (loose_until = \"steps\" only).",
      .apply = [](Scene& s, const Value& v) { s.lattice.loose_steps = static_cast<int>(std::get<std::int64_t>(v)); },
      .show = [](const Scene& s) { return std::to_string(s.lattice.loose_steps); }},
@@ -348,8 +363,9 @@ std::vector<TableSpec> build_tables() {
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.erosion_reach)); }},
     {.table = "lattice", .name = "erosion_release", .type = Type::choice,
-     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.erosion_release))},
-     .default_doc = "\"fall\"",
+     .default_value = Value{std::string("run")},
+     .old_model = Value{std::string(lattice::to_string(lattice::LatticeParams{}.erosion_release))},
+     .default_doc = "\"run\"",
      .choices = {"fall", "run"},
      .description = "How the grains of a loosened node leave it: \"fall\" like any unsupported rest grain, or "
                     "\"run\": into an open channel (down first, else sideways) as runners, which stop at the "
@@ -365,8 +381,9 @@ std::vector<TableSpec> build_tables() {
      .apply = [](Scene& s, const Value& v) { s.lattice.run_mature = num(v); },
      .show = [](const Scene& s) { return show_double(s.lattice.run_mature); }},
     {.table = "lattice", .name = "loose_node", .type = Type::choice,
-     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.loose_node))},
-     .default_doc = "\"open\"",
+     .default_value = Value{std::string("obstacle")},
+     .old_model = Value{std::string(lattice::to_string(lattice::LatticeParams{}.loose_node))},
+     .default_doc = "\"obstacle\"",
      .choices = {"open", "obstacle"},
      .description = "What a loosened node is to the other movers while it is loose: \"open\" (they enter it) "
                     "or an \"obstacle\" (they meet it as a static node but cannot loosen it again).",
@@ -375,8 +392,9 @@ std::vector<TableSpec> build_tables() {
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.loose_node)); }},
     {.table = "lattice", .name = "feed", .type = Type::choice,
-     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.feed))},
-     .default_doc = "\"drop\"",
+     .default_value = Value{std::string("surface")},
+     .old_model = Value{std::string(lattice::to_string(lattice::LatticeParams{}.feed))},
+     .default_doc = "\"surface\"",
      .choices = {"drop", "surface"},
      .description = "Where fed particles enter next to the pouring wall: \"drop\" drop_height rows above the "
                     "pile top; \"surface\" on the node just above it (drop_height is not used).",
@@ -458,8 +476,9 @@ std::vector<TableSpec> build_tables() {
      .apply = [](Scene& s, const Value& v) { s.lattice.steady_after = static_cast<int>(std::get<std::int64_t>(v)); },
      .show = [](const Scene& s) { return std::to_string(s.lattice.steady_after); }},
     {.table = "lattice", .name = "steady_from", .type = Type::choice,
-     .default_value = Value{std::string(lattice::to_string(lattice::LatticeParams{}.steady_from))},
-     .default_doc = "\"touch\"",
+     .default_value = Value{std::string("half")},
+     .old_model = Value{std::string(lattice::to_string(lattice::LatticeParams{}.steady_from))},
+     .default_doc = "\"half\"",
      .choices = {"touch", "half"},
      .description = "What t_reach is: the first step the pile touches the far wall (\"touch\"), or the first "
                     "step the far wall's column is at least half as high as the pouring wall's (\"half\": the "
@@ -470,8 +489,9 @@ std::vector<TableSpec> build_tables() {
      },
      .show = [](const Scene& s) { return std::string(lattice::to_string(s.lattice.steady_from)); }},
     {.table = "lattice", .name = "flight_rows", .type = Type::integer, .bound = Bound::int_range,
-     .default_value = Value{std::int64_t{lattice::LatticeParams{}.flight_rows}},
-     .default_doc = "0", .unit = "rows", .min_int = 0,
+     .default_value = Value{std::int64_t{3}},
+     .old_model = Value{std::int64_t{lattice::LatticeParams{}.flight_rows}},
+     .default_doc = "3", .unit = "rows", .min_int = 0,
      .max_int = 1000,
      .description = "Free flight: a non-bulk particle more than this many rows above its column's top is "
                     "counted in F (profiles.csv) instead of the rolling layer R; 0: every non-bulk particle "

@@ -51,6 +51,9 @@ struct KeySpec {
   Bound bound = Bound::any;
   Need need = Need::optional;
   std::optional<Value> default_value{};  // empty: required, or derived (scene.name, silo.Q, mixture.r)
+  // The default under lattice.rules = "old-model" (the first calibration), where it differs from
+  // default_value, the default of the runners rules (docs/calibration.md, "The defaults").
+  std::optional<Value> old_model{};
   std::string_view default_doc{};
   std::string_view unit{};
   std::vector<std::string_view> choices{};  // Type::choice only

@@ -1,5 +1,5 @@
 # tests of app: the scene system (loading, validation, overrides, shipped scenes, generated docs)
-silofill_add_test(scene_loader_test scene_loader_test.cpp LIBS silofill::app)
+silofill_add_test(scene_loader_test scene_loader_test.cpp scene_rules_preset_test.cpp LIBS silofill::app)
 silofill_add_test(scene_rules_test scene_rules_test.cpp LIBS silofill::app)
 silofill_add_test(scene_overrides_test scene_overrides_test.cpp LIBS silofill::app)
 silofill_add_test(scene_files_test scene_files_test.cpp LIBS silofill::app)

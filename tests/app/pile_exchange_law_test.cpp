@@ -62,5 +62,14 @@ TEST(PileExchangeLaw, GivesNoAngleForAPileTheLawDoesNotDescribe) {
   EXPECT_FALSE(exchange_law_json(law).at("fitted").get<bool>());
 }
 
+// No member steady: the profile is NaN; the reason is that, not the fit's complaint about an array entry.
+TEST(PileExchangeLaw, SaysSoWhenNoMemberReachedTheSteadyState) {
+  lattice::EnsembleProfiles e = profiles(2, kK);
+  e.theta[30] = std::nan("");
+  const PileExchangeLaw law = pile_exchange_law(e, params());
+  EXPECT_FALSE(law.fit);
+  EXPECT_NE(law.why_not.find("no steady profile at x = 30.5"), std::string::npos) << law.why_not;
+}
+
 }  // namespace
 }  // namespace silofill::app

@@ -114,9 +114,9 @@ TEST(scene_files, LatticeMixtureScenes) {
   }
   const Scene a = load_shipped("mixture-A.toml"), b = load_shipped("mixture-B.toml");
   EXPECT_EQ(a.lattice.mu_dn, 0.152);
-  EXPECT_EQ(b.lattice.mu_dn, 0.073);
+  EXPECT_EQ(b.lattice.mu_dn, 0.0661);
   for (const Scene* s : {&a, &b}) {
-    EXPECT_EQ(s->lattice.particles, 100000);
+    EXPECT_EQ(s->lattice.particles, 240000);  // 6 L^2: the runners rules' dense piles
     EXPECT_GE(s->lattice.members, 20);
   }
   // A one-species scene has no species frictions.
@@ -197,6 +197,7 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
                                          "theory.slope",
                                          "theory.x_min",
                                          "theory.points",
+                                         "lattice.rules",
                                          "lattice.epsilon",
                                          "lattice.mu",
                                          "lattice.mu_wall",

@@ -118,7 +118,7 @@ TEST(scene_loader, UnknownKeyFarFromEveryKeyGetsNoSuggestion) {
   auto d = problem_for(load(std::string(kSilo) + "[lattice]\n  temperature = 3\n"), "lattice.temperature");
   EXPECT_EQ(d.line, 5);
   EXPECT_EQ(d.column, 3);
-  EXPECT_EQ(d.expected.rfind("one of: epsilon, mu, mu_wall, g, g_rest, g_loose, gravity,", 0), 0u) << d.expected;
+  EXPECT_EQ(d.expected.rfind("one of: rules, epsilon, mu, mu_wall, g, g_rest, g_loose, gravity,", 0), 0u) << d.expected;
   EXPECT_EQ(d.expected.find("did you mean"), std::string::npos) << d.expected;
 }
 

@@ -17,8 +17,10 @@ using silofill::testing::scratch_dir;
 
 namespace {
 
-// The run default (mixture-small) at two thirds of its width and 3/8 of its particles: seconds.
-const std::string kSmall = " --set silo.L=40 --set lattice.particles=3000 --bootstrap 20 --threads 2";
+// The run default (mixture-small) at two thirds of its width, with the old model's rules, whose piles are
+// steady from 2 L^2 particles on (the runners rules need 6 L^2): seconds.
+const std::string kSmall =
+    " --set silo.L=40 --set lattice.rules=old-model --set lattice.particles=3000 --bootstrap 20 --threads 2";
 
 }  // namespace
 

@@ -32,13 +32,15 @@ TEST(LatticeCli, WritesProfilesSummaryAndSnapshot) {
   const auto r = run_silofill("lattice " + kSmall + " --out " + dir.string() + " --members 2 --seed 7");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(dir / "profiles.csv");
-  EXPECT_EQ(first_data_line(csv), "x,h,h_err,theta,theta_err,R,R_err,J,J_err,v,v_err");
-  for (const char* key : {"lattice.seed = 7", "lattice.members = 2", "lattice.reflection = specular",
-                          "lattice.gravity = rotate", "lattice.g = 0.14999999999999999"})
+  // The default rules (runners) count the grains in free flight apart: the F columns.
+  EXPECT_EQ(first_data_line(csv), "x,h,h_err,theta,theta_err,R,R_err,J,J_err,v,v_err,F,F_err");
+  for (const char* key : {"lattice.seed = 7", "lattice.members = 2", "lattice.rules = runners",
+                          "lattice.reflection = bounce_back", "lattice.gravity = rotate", "lattice.g = 1",
+                          "lattice.erosion = reflect", "lattice.feed = surface"})
     EXPECT_NE(csv.find(key), std::string::npos) << key;
   const std::string json = read_file(dir / "summary.json");
-  for (const char* key : {"\"seed\": 7", "\"members\": 2", "\"particles_injected\": 16000",
-                          "\"particles_present\": 16000", "\"particles_lost\": 0", "\"theta_rep_deg\"",
+  for (const char* key : {"\"seed\": 7", "\"members\": 2", "\"particles_injected\": 48000",
+                          "\"particles_present\": 48000", "\"particles_lost\": 0", "\"theta_rep_deg\"",
                           "\"theta_rep_deg_err\"", "\"steady_window\"", "\"lattice.wall_support\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   // The wall time, the one thing that differs between identical runs, is kept out of summary.json.
@@ -136,8 +138,10 @@ TEST(LatticeCli, CalibrateWritesTheCurve) {
 // curve is the chord, so the root is the linear interpolation), or a clear line when the curve misses it.
 TEST(LatticeCli, CalibrateMeasuresSeveralSizesAndSolvesForAnAngle) {
   const fs::path dir = scratch_dir("calibrate-sizes");
+  // The old model, whose small piles at mu = 0.3 do not obey the exchange law: the path that says so.
   const std::string base = "calibrate " + kSmall + " --mu 0.1,0.3 --sizes 24,32 --members 2 " +
-                           "--set lattice.particles=12000 --out " + dir.string();
+                           "--set lattice.rules=old-model --set lattice.particles=12000 --out " +
+                           dir.string();
   const auto r = run_silofill(base + " --angle 89");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("spread of theta over L = 24, 32"), std::string::npos) << r.out;

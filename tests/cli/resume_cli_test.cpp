@@ -63,9 +63,9 @@ int start_and_stop(const std::vector<std::string>& args, const fs::path& marker,
   return wait_for(pid);
 }
 
-// 40 members of mixture-small (~0.15 s each on one thread): long enough to be stopped part-way.
+// 14 members of mixture-small (~0.4 s each on one thread): long enough to be stopped part-way.
 std::vector<std::string> lattice_args(const fs::path& out) {
-  return {"lattice", kSmall,  "--members", "40", "--threads", "1", "--checkpoint-every",
+  return {"lattice", kSmall,  "--members", "14", "--threads", "1", "--checkpoint-every",
           "1",       "--out", out.string()};
 }
 
@@ -160,7 +160,7 @@ TEST(ResumeCli, RunPipelineInterruptedAndResumedEqualsUninterrupted) {
   const fs::path base = scratch_dir("resume-run");
   const fs::path dir = base / "run", reference = base / "reference";
   const std::vector<std::string> args{
-      "run",         kSmall, "--members",          "40", "--threads", "1",
+      "run",         kSmall, "--members",          "14", "--threads", "1",
       "--bootstrap", "20",   "--checkpoint-every", "1",  "--out",     dir.string()};
   ASSERT_EQ(wait_for(start(args)), 0);
   EXPECT_FALSE(fs::exists(dir / "checkpoint"));

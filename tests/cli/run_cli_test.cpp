@@ -158,7 +158,12 @@ TEST(RunCli, ReproduceRunsAHundredMembersPerSceneByDefault) {
 // last round's, the members grew, the rounds are recorded, and the run is the same on 1 and 2 threads.
 TEST(RunCli, TargetGrowsTheEnsembleUntilTheErrorIsReached) {
   const fs::path dir = scratch_dir("run-target");
-  const std::string args = "run --target r_err=0.012 --bootstrap 50 --no-plot --out " + dir.string();
+  // The run default as the old model had it (its r_err of 8 members is about 0.02; the runners rules' is
+  // 0.004 already): the rounds are what is tested.
+  const std::string args =
+      "run --target r_err=0.012 --bootstrap 50 --no-plot --set lattice.rules=old-model --set "
+      "lattice.particles=8000 --set lattice.mu_dn=0.073 --out " +
+      dir.string();
   const auto one = run_silofill(args + " --threads 1");
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const std::string first = read_file(dir / "summary.json");

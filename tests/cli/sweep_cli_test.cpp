@@ -176,7 +176,8 @@ TEST(SweepCli, AnAxisOfStringsIsPlottedAgainstItsValueIndex) {
   const fs::path dir = scratch_dir("sweep-strings");
   write(dir / "s.toml",
         "[sweep]\nscene = \"" + std::string(SILOFILL_SOURCE_DIR) +
-            "/data/scenes/mixture-small.toml\"\nset = [\"silo.L=30\", \"lattice.particles=1500\", "
+            "/data/scenes/mixture-small.toml\"\nset = [\"silo.L=30\", \"lattice.rules=old-model\", "
+            "\"lattice.particles=1500\", "
             "\"lattice.members=3\"]\nbootstrap = 0\n[[axis]]\nkey = \"lattice.collisions\"\nvalues = "
             "[\"fhp1\", "
             "\"all\", \"off\"]\n");

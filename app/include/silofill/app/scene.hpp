@@ -24,6 +24,9 @@ struct Scene {
   continuum::TheoryParams theory;
   lattice::LatticeParams lattice;
   continuum::pde::PdeParams pde;  // [continuum]: the time-dependent integration
+  // lattice.rules: the rule set whose defaults the [lattice] keys not given take ("runners" or
+  // "old-model", docs/calibration.md "The defaults").
+  std::string lattice_rules = "runners";
 
   bool is_mixture() const { return theory.mixture.has_value(); }
 };

@@ -1,7 +1,9 @@
 // Parameters of the granular-media lattice gas (GMLG, physics.md §1). Every [CHOICE] of the model is a named
 // variant here; the names are what scenes say and what outputs record (variants.cpp holds the name tables).
-// The defaults of g, drop_height and reflection are calibrated (docs/calibration.md): with epsilon = 0.25
-// they give theta_rep(mu = 0.25) = 57.0 deg and theta_rep(0.152) = 47.9 deg at L = 200 (paper: 57 and 48).
+// The member initializers are the first calibration, the *old model* (no erosion, the drop feed, specular
+// reflection, g = 0.15: 57.0 and 47.9 deg at mu = 0.25 and 0.152, but only at L = 200). Scenes default to
+// the runners rules instead (lattice.rules, app/src/scene_schema.cpp; docs/calibration.md "The defaults"),
+// so these initializers are what library code and the lattice's own tests get, not what a user runs.
 #pragma once
 
 #include <array>
