@@ -63,10 +63,15 @@ int start_and_stop(const std::vector<std::string>& args, const fs::path& marker,
   return wait_for(pid);
 }
 
-// 14 members of mixture-small (~0.4 s each on one thread): long enough to be stopped part-way.
+// mixture-small at L = 40 (its 6.7 L^2 particles: steady piles), 12 members of about 0.1 s each on one
+// thread: long enough to be stopped part-way, short enough for the sanitizer build.
+const std::vector<std::string> kSmallSilo{"--set", "silo.L=40", "--set", "lattice.particles=10700"};
+
 std::vector<std::string> lattice_args(const fs::path& out) {
-  return {"lattice", kSmall,  "--members", "14", "--threads", "1", "--checkpoint-every",
-          "1",       "--out", out.string()};
+  std::vector<std::string> args{"lattice", kSmall,       "--members",          "12", "--threads", "1",
+                                "--out",   out.string(), "--checkpoint-every", "1"};
+  args.insert(args.end(), kSmallSilo.begin(), kSmallSilo.end());
+  return args;
 }
 
 TEST(ResumeCli, InterruptedAndResumedEqualsUninterrupted) {
@@ -159,9 +164,9 @@ TEST(ResumeCli, MatrixClosureInterruptedAndResumedEqualsUninterrupted) {
 TEST(ResumeCli, RunPipelineInterruptedAndResumedEqualsUninterrupted) {
   const fs::path base = scratch_dir("resume-run");
   const fs::path dir = base / "run", reference = base / "reference";
-  const std::vector<std::string> args{
-      "run",         kSmall, "--members",          "14", "--threads", "1",
-      "--bootstrap", "20",   "--checkpoint-every", "1",  "--out",     dir.string()};
+  std::vector<std::string> args{"run",         kSmall, "--members",          "12", "--threads", "1",
+                                "--bootstrap", "20",   "--checkpoint-every", "1",  "--out",     dir.string()};
+  args.insert(args.end(), kSmallSilo.begin(), kSmallSilo.end());
   ASSERT_EQ(wait_for(start(args)), 0);
   EXPECT_FALSE(fs::exists(dir / "checkpoint"));
   fs::rename(dir, reference);
@@ -187,16 +192,18 @@ TEST(ResumeCli, RunPipelineInterruptedAndResumedEqualsUninterrupted) {
 
 // `silofill reproduce` stopped in its second scene (mixture-A) and resumed with `silofill resume DIR`: the
 // finished scene runs again, the stopped one continues from its checkpoint, and every summary and the
-// combined report equal the uninterrupted run's (small scenes: 6 members x 1.5e4 particles, ~1 s per
-// run; about 0.15 s per member leaves the signal time to arrive while mixture-A runs).
+// combined report equal the uninterrupted run's (the paper scenes at L = 40 with 10700 particles, steady
+// piles: 5 members of about 0.1 s each leave the signal time to arrive while mixture-A runs).
 TEST(ResumeCli, ReproduceInterruptedAndResumedEqualsUninterrupted) {
   const fs::path base = scratch_dir("resume-reproduce");
   const fs::path dir = base / "run", reference = base / "reference";
   const std::vector<std::string> args{"reproduce",
                                       "--set",
-                                      "lattice.particles=15000",
+                                      "silo.L=40",
                                       "--set",
-                                      "lattice.members=6",
+                                      "lattice.particles=10700",
+                                      "--set",
+                                      "lattice.members=5",
                                       "--threads",
                                       "1",
                                       "--bootstrap",
