@@ -27,6 +27,7 @@ target_sources(silofill_compare PRIVATE
   src/continuum_cost.cpp
   src/error_time.cpp
   src/exchange_law_fit.cpp
+  src/pile_exchange_law.cpp
   src/study.cpp
   src/figure_files.cpp
   src/curve_root.cpp

@@ -164,8 +164,9 @@ void fixed_window_exponent(const Setup& s, MixtureStudy& m) {
     last = static_cast<int>(i);
   }
   if (first < 0 || last < first + 2) {
-    m.notes.push_back(fmt::format("fixed-window r: fewer than 3 columns with both species in [{:.1f}, {:.1f}]",
-                                  s.r_window_lo, s.r_window_hi));
+    m.notes.push_back(
+        fmt::format("fixed-window r: fewer than 3 columns with both species in [{:.1f}, {:.1f}]",
+                    s.r_window_lo, s.r_window_hi));
     return;
   }
   ExponentOptions eo;
@@ -316,7 +317,18 @@ ContinuumOverlay overlay(const Study& st, const continuum::TheoryParams& theory,
     ov.theory.v0 = o.velocity.v0.value;
     used.push_back(fmt::format("v0 = {:.4g}", ov.theory.v0));
   }
-  if (!st.mixture) {
+  if (!st.mixture && o.law.fit) {
+    // The thin-flow steady state obeys the exchange law exactly (gamma R (theta_rep - theta) = Q/L), so the
+    // law fitted with the measured R gives the theory the lattice's own theta_rep and gamma.
+    const ExchangeLawFit& f = *o.law.fit;
+    ov.theory.theta_rep = f.theta_rep.value;
+    ov.theory.gamma = f.gamma.value;
+    used.push_back(
+        fmt::format("theta_rep = {:.4g} rad and gamma = {:.4g} from the exchange law over [{:.4g}, "
+                    "{:.4g}]",
+                    f.theta_rep.value, f.gamma.value, f.x_lo, f.x_hi));
+  } else if (!st.mixture) {
+    if (!o.law.why_not.empty()) skipped.push_back("the exchange law: " + o.law.why_not);
     // gamma only where the thin-flow angle deficit v0/(gamma x) stays below theta_rep on the window.
     if (o.gamma.value > 0 && ov.theory.v0 / (o.gamma.value * st.one.x_lo) < ov.theory.theta_rep) {
       ov.theory.gamma = o.gamma.value;
@@ -332,11 +344,15 @@ ContinuumOverlay overlay(const Study& st, const continuum::TheoryParams& theory,
       skipped.push_back(fmt::format("the fitted theta_rep = {:.4g} rad is not a slope angle in (0, 1.5)",
                                     o.outer.theta_rep.value));
     }
+  }
+  if (!st.mixture) {
     const ModelTable& t = o.velocity_forms;
     if (t.best >= 0) {
       const RtFormFit& best = o.rt[static_cast<std::size_t>(t.best)];
       ov.theory.rt_form = best.form;
-      ov.theory.lambda = best.status == RtFitStatus::ok ? best.lambda.value : 0.0;
+      // R fixes ell = lambda/gamma; lambda goes with the gamma the theory is given (the law's, or the outer
+      // region's that the fit's lambda was computed with).
+      ov.theory.lambda = best.status == RtFitStatus::ok ? best.ell.value * ov.theory.gamma : 0.0;
       used.push_back(fmt::format("lambda = {:.4g} ({} form, the AIC best)", ov.theory.lambda,
                                  continuum::to_string(best.form)));
     }
@@ -485,6 +501,7 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
 
   Inputs full{e.theta, e.R, e.v, sp.R_up, sp.R_dn, e.J};
   st.one = one_species(s, full);
+  st.one.law = pile_exchange_law(e, theory.L, theory.Q, options.slope_window);
   if (e.two_species) st.mix = mixture_part(s, full, e, true);
 
   if (options.bootstrap_resamples >= 2 && e.members.size() >= 2) {

@@ -189,8 +189,17 @@ TEST(Study, OverlayUsesTheFittedParameters) {
   const Study st = analyse(e, theory(false), pde, o);
   ASSERT_TRUE(st.overlay.ok) << st.overlay.note;
   EXPECT_DOUBLE_EQ(st.overlay.theory.v0, st.one.velocity.v0.value);
-  EXPECT_DOUBLE_EQ(st.overlay.theory.theta_rep, st.one.outer.theta_rep.value);
+  // theta_rep and gamma from the exchange law, which the thin-flow steady state obeys exactly; lambda is the
+  // R_t fit's ell = lambda/gamma times that gamma.
+  ASSERT_TRUE(st.one.law.fit) << st.one.law.why_not;
+  EXPECT_DOUBLE_EQ(st.overlay.theory.theta_rep, st.one.law.fit->theta_rep.value);
+  EXPECT_DOUBLE_EQ(st.overlay.theory.gamma, st.one.law.fit->gamma.value);
+  const RtFormFit& best = st.one.rt[static_cast<std::size_t>(st.one.velocity_forms.best)];
+  if (best.status == RtFitStatus::ok) {
+    EXPECT_DOUBLE_EQ(st.overlay.theory.lambda, best.ell.value * st.overlay.theory.gamma);
+  }
   EXPECT_NE(st.overlay.note.find("v0 = "), std::string::npos) << st.overlay.note;
+  EXPECT_NE(st.overlay.note.find("from the exchange law"), std::string::npos) << st.overlay.note;
   EXPECT_FALSE(st.overlay.profiles.x.empty());
 }
 

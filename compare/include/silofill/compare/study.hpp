@@ -25,6 +25,7 @@
 #include "silofill/compare/mixture_exponent.hpp"
 #include "silofill/compare/model_selection.hpp"
 #include "silofill/compare/outer_angle_fit.hpp"
+#include "silofill/compare/pile_exchange_law.hpp"
 #include "silofill/compare/rt_transform_fit.hpp"
 #include "silofill/compare/velocity_fit.hpp"
 #include "silofill/continuum/pde/pde_params.hpp"
@@ -57,6 +58,9 @@ struct OneSpeciesStudy {
   Measurement gamma;
   LinearityFit linearity;       // R(x) on the profile window
   VelocityFit velocity;         // v(x) = v0 - a/x
+  // theta = theta_rep - (Q/L)/(gamma R) over [0.1 L, 0.9 L] with the measured R (pile_exchange_law.hpp): the
+  // continuum overlay's theta_rep and gamma where it fits, since the thin-flow steady state obeys it exactly.
+  PileExchangeLaw law;
   Measurement lambda_velocity;  // a gamma/v0
   std::vector<RtFormFit> rt;    // paper, minus, conservative
   ModelTable velocity_forms;
