@@ -190,7 +190,11 @@ TEST(RunCli, TargetGrowsTheEnsembleUntilTheErrorIsReached) {
 // next plan. Without --target plan is a usage error.
 TEST(RunCli, PlanPredictsTheTargetedRunAndReportsHowFarItWasOff) {
   const fs::path dir = scratch_dir("plan");
-  const std::string target = " --target r_err=0.012 --bootstrap 50 --threads 2 --out " + dir.string();
+  // The run default as the old model had it, as in the test above: cheap members, a pilot error above 0.012.
+  const std::string target =
+      " --target r_err=0.012 --bootstrap 50 --threads 2 --set lattice.rules=old-model --set "
+      "lattice.particles=8000 --set lattice.mu_dn=0.073 --out " +
+      dir.string();
   const auto plan = run_silofill("plan" + target);
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
   const nlohmann::json p = nlohmann::json::parse(read_file(dir / "plan.json"));

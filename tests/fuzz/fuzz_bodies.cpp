@@ -65,8 +65,10 @@ std::string csv_reader(std::string_view data) {
 std::string resume_file(std::string_view data) {
   try {
     const app::ResumeCommand c = app::parse_resume_file(data);
-    if (c.args.empty() || (c.args.front() != "lattice" && c.args.front() != "continuum"))
-      return "accepted a command that is neither `lattice` nor `continuum`";
+    // The commands `silofill resume` continues (README): lattice, continuum, run and reproduce.
+    const std::string_view first = c.args.empty() ? std::string_view() : std::string_view(c.args.front());
+    if (first != "lattice" && first != "continuum" && first != "run" && first != "reproduce")
+      return "accepted a command that `silofill resume` cannot continue";
   } catch (const std::exception&) {
     // nlohmann's parse and type errors and our own are all std::exception: a clear message, no crash.
   }
