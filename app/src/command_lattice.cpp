@@ -17,6 +17,7 @@
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
 #include "pile_exchange_law.hpp"
+#include "run_events.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
@@ -271,6 +272,7 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
                 "R counts every non-bulk particle of the column (no free-flight class: lattice.flight_rows = "
                 "0)");
   summary["intermittency"] = intermittency_json(quiet_steps, window_steps, quiet_runs);
+  summary["events"] = event_counts_json(e);
   summary["scene"] = {
       {"name", scene->name}, {"source", scene->source}, {"parameters", resolved_parameters_json(*scene)}};
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");

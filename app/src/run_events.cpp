@@ -2,48 +2,79 @@
 
 #include <cstdint>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace silofill::app {
+namespace {
 
-nlohmann::ordered_json event_counts_json(const lattice::EnsembleProfiles& e) {
+using Json = nlohmann::ordered_json;
+
+lattice::Counters sum(const lattice::EnsembleProfiles& e, bool window) {
   lattice::Counters t;
   for (const lattice::MemberProfiles& m : e.members) {
-    const lattice::Counters& c = m.counters;
-    t.injected += c.injected;
-    t.elastic += c.elastic;
-    t.dissipative += c.dissipative;
-    t.friction_stops += c.friction_stops;
-    t.reflections += c.reflections;
-    t.forced_stops += c.forced_stops;
-    t.moves += c.moves;
+    const lattice::Counters& c = window ? m.window_counters : m.counters;
+    for (auto field : lattice::Counters::kFields) t.*field += c.*field;
   }
+  return t;
+}
+
+std::vector<std::pair<const char*, std::int64_t>> events(const lattice::Counters& t) {
+  return {{"elastic", t.elastic},
+          {"dissipative", t.dissipative},
+          {"friction_stops", t.friction_stops},
+          {"reflections", t.reflections},
+          {"forced_stops", t.forced_stops},
+          {"contacts", t.friction_stops + t.reflections + t.forced_stops},
+          {"erosions", t.erosions},
+          {"unsupported", t.unsupported},
+          {"runner_stops", t.runner_stops},
+          {"moves", t.moves}};
+}
+
+// The events' totals and their rates per `n` (null when n is not positive).
+std::pair<Json, Json> totals_and_rates(const lattice::Counters& t, double n) {
+  Json totals, rates;
+  auto rate = [&](std::int64_t v) { return n > 0 ? Json(static_cast<double>(v) / n) : Json(nullptr); };
+  rates["collisions"] = rate(t.elastic + t.dissipative);
+  for (const auto& [name, v] : events(t)) {
+    totals[name] = v;
+    rates[name] = rate(v);
+  }
+  return {totals, rates};
+}
+
+Json window_json(const lattice::EnsembleProfiles& e) {
+  double grain_steps = 0;
+  for (const lattice::MemberProfiles& m : e.members)
+    grain_steps += m.rolling_mean * static_cast<double>(m.window_steps);
+  const auto [totals, rates] = totals_and_rates(sum(e, true), grain_steps);
+  Json j;
+  j["counted_over"] =
+      "the steady window of each steady member; rates per non-static grain (rolling, resting unsupported or "
+      "in free flight) and step";
+  j["grain_steps"] = grain_steps;
+  j["totals"] = totals;
+  j["per_grain_and_step"] = rates;
+  return j;
+}
+
+}  // namespace
+
+Json event_counts_json(const lattice::EnsembleProfiles& e) {
+  const lattice::Counters t = sum(e, false);
   const double n =
       t.injected > 0 ? static_cast<double>(t.injected) : std::numeric_limits<double>::quiet_NaN();
   const std::int64_t collisions = t.elastic + t.dissipative;
-  nlohmann::ordered_json j;
+  auto [totals, per_grain] = totals_and_rates(t, n);
+  Json j;
   j["counted_over"] = "every step of every member, the transient included";
-  j["totals"] = {{"injected", t.injected},
-                 {"elastic", t.elastic},
-                 {"dissipative", t.dissipative},
-                 {"friction_stops", t.friction_stops},
-                 {"reflections", t.reflections},
-                 {"forced_stops", t.forced_stops},
-                 {"moves", t.moves}};
-  auto per = [&](std::int64_t v) {
-    return t.injected > 0 ? nlohmann::ordered_json(static_cast<double>(v) / n)
-                          : nlohmann::ordered_json(nullptr);
-  };
-  j["per_injected_grain"] = {{"collisions", per(collisions)},
-                             {"elastic", per(t.elastic)},
-                             {"dissipative", per(t.dissipative)},
-                             {"friction_stops", per(t.friction_stops)},
-                             {"reflections", per(t.reflections)},
-                             {"forced_stops", per(t.forced_stops)},
-                             {"moves", per(t.moves)}};
+  totals["injected"] = t.injected;
+  j["totals"] = totals;
+  j["per_injected_grain"] = per_grain;
   j["elastic_fraction"] =
-      collisions > 0
-          ? nlohmann::ordered_json(static_cast<double>(t.elastic) / static_cast<double>(collisions))
-          : nlohmann::ordered_json(nullptr);
+      collisions > 0 ? Json(static_cast<double>(t.elastic) / static_cast<double>(collisions)) : Json(nullptr);
+  j["steady_window"] = window_json(e);
   return j;
 }
 

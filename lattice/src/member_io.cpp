@@ -7,11 +7,11 @@
 namespace silofill::lattice {
 namespace {
 
-constexpr std::string_view kMagic = "SILOFILL-MEMBERS 3\n";
-// A new field of MemberProfiles or Counters must be written and read here (and the version raised): these
-// sizes are those of the fields handled below (x86-64, GCC and clang).
-static_assert(sizeof(MemberProfiles) == 472, "MemberProfiles changed: update encode_members/decode_members");
-static_assert(sizeof(Counters) == 16 * sizeof(std::int64_t), "Counters changed: update put/get_counters");
+constexpr std::string_view kMagic = "SILOFILL-MEMBERS 4\n";
+// A new field of MemberProfiles must be written and read here (and the version raised): this size is that
+// of the fields handled below (x86-64, GCC and clang). Counters go field by field through Counters::kFields
+// (a new counter changes the format too: raise the version).
+static_assert(sizeof(MemberProfiles) == 600, "MemberProfiles changed: update encode_members/decode_members");
 // A member has at most a few vectors of `columns` entries and two snapshots of the silo: anything longer
 // is corruption (checked before allocating).
 constexpr std::uint64_t kMaxVector = std::uint64_t{1} << 32;
@@ -68,19 +68,12 @@ class Reader {
 };
 
 void put_counters(Writer& w, const Counters& c) {
-  for (std::int64_t v : {c.injected, c.injection_blocked, c.lost, c.injected_up, c.injection_blocked_up,
-                         c.lost_up, c.elastic, c.dissipative, c.friction_stops, c.reflections, c.forced_stops,
-                         c.full_marks, c.moves, c.erosions, c.unsupported, c.runner_stops})
-    w.put(v);
+  for (auto field : Counters::kFields) w.put(c.*field);
 }
 
 Counters get_counters(Reader& r) {
   Counters c;
-  for (std::int64_t* v :
-       {&c.injected, &c.injection_blocked, &c.lost, &c.injected_up, &c.injection_blocked_up, &c.lost_up,
-        &c.elastic, &c.dissipative, &c.friction_stops, &c.reflections, &c.forced_stops, &c.full_marks,
-        &c.moves, &c.erosions, &c.unsupported, &c.runner_stops})
-    *v = r.get<std::int64_t>("counters");
+  for (auto field : Counters::kFields) c.*field = r.get<std::int64_t>("counters");
   return c;
 }
 
@@ -117,6 +110,7 @@ std::string encode_members(const std::vector<std::optional<MemberProfiles>>& mem
     w.put(m.end_step);
     w.put(static_cast<std::uint8_t>(m.steady));
     put_counters(w, m.counters);
+    put_counters(w, m.window_counters);
     w.put(m.present);
     w.put(m.present_up);
     w.put(m.final_mean_height_rows);
@@ -178,6 +172,7 @@ std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes
     m.end_step = r.get<std::uint32_t>("end_step");
     m.steady = r.get<std::uint8_t>("steady") != 0;
     m.counters = get_counters(r);
+    m.window_counters = get_counters(r);
     m.present = r.get<std::int64_t>("present");
     m.present_up = r.get<std::int64_t>("present_up");
     m.final_mean_height_rows = r.get<double>("final_mean_height_rows");

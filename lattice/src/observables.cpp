@@ -89,6 +89,7 @@ void ProfileRecorder::observe(const Silo& silo) {
     out_.steady = true;
     out_.steady_step = step;
     next_sample_height_ = silo.mean_top();
+    counters_at_start_ = silo.counters();
     if (params_.two_species) {
       deposited_at_start_ = silo.deposits().total;
       deposited_up_at_start_ = silo.deposits().up;
@@ -144,6 +145,7 @@ MemberProfiles ProfileRecorder::finish(const Silo& silo) {
   }
   out.end_step = silo.steps();
   out.counters = silo.counters();
+  if (out.steady) out.window_counters = silo.counters() - counters_at_start_;
   out.present = silo.particles_present();
   out.present_up = silo.particles_present_up();
   out.final_mean_height_rows = silo.mean_top();

@@ -88,6 +88,20 @@ TEST(LatticeCli, ReportsTheExchangeLawBesideTheWindowSlope) {
   EXPECT_LT(law.at("theta_rep_deg").get<double>(), 90.0);
   EXPECT_GT(law.at("gamma").get<double>(), 0.0);
   EXPECT_NEAR(law.at("gamma").get<double>(), 0.3 / 40 / law.at("K").get<double>(), 1e-12);
+  // The steady window's events per non-static grain and step, the rates the law's gamma is made of: a
+  // contact is a friction stop, a reflection or a forced stop.
+  const nlohmann::json& w = j.at("events").at("steady_window");
+  const nlohmann::json& t = w.at("totals");
+  EXPECT_EQ(t.at("contacts").get<std::int64_t>(), t.at("friction_stops").get<std::int64_t>() +
+                                                       t.at("reflections").get<std::int64_t>() +
+                                                       t.at("forced_stops").get<std::int64_t>());
+  const double grain_steps = w.at("grain_steps").get<double>();
+  EXPECT_GT(grain_steps, 0.0);
+  for (const char* e : {"contacts", "erosions", "runner_stops", "moves"}) {
+    EXPECT_GT(t.at(e).get<std::int64_t>(), 0) << e;
+    EXPECT_LT(t.at(e).get<std::int64_t>(), j.at("events").at("totals").at(e).get<std::int64_t>()) << e;
+    EXPECT_DOUBLE_EQ(w.at("per_grain_and_step").at(e).get<double>(), t.at(e).get<double>() / grain_steps) << e;
+  }
   // One member has no standard errors: the law still gets an angle, its errors from the scatter.
   const auto one = run_silofill("lattice " + kSource +
                                 "/data/scenes/runners.toml --no-plot --members 1 "

@@ -46,6 +46,7 @@ void expect_same(const MemberProfiles& a, const MemberProfiles& b) {
   EXPECT_EQ(a.end_step, b.end_step);
   EXPECT_EQ(a.steady, b.steady);
   EXPECT_EQ(std::memcmp(&a.counters, &b.counters, sizeof(Counters)), 0);
+  EXPECT_EQ(std::memcmp(&a.window_counters, &b.window_counters, sizeof(Counters)), 0);
   EXPECT_EQ(a.present, b.present);
   EXPECT_EQ(a.present_up, b.present_up);
   EXPECT_EQ(a.final_mean_height_rows, b.final_mean_height_rows);
@@ -122,12 +123,12 @@ TEST(MemberIo, DamageIsReportedNotTrusted) {
   const std::string bytes = encode_members(all.finished, p.columns);
   EXPECT_THROW(decode_members("garbage", p.members, p.columns), CheckpointError);
   std::string older = bytes;  // a file of an earlier format version names both versions
-  older[std::string("SILOFILL-MEMBERS ").size()] = '2';
+  older[std::string("SILOFILL-MEMBERS ").size()] = '3';
   try {
     decode_members(older, p.members, p.columns);
     ADD_FAILURE() << "an older format version was read";
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("format version 2; this silofill reads version 3"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("format version 3; this silofill reads version 4"), std::string::npos)
         << e.what();
   }
   EXPECT_THROW(decode_members(bytes.substr(0, bytes.size() / 2), p.members, p.columns), CheckpointError);

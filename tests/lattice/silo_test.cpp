@@ -24,6 +24,31 @@ void run(Silo& s, std::int64_t particles) {
   while (s.counters().injected < particles) s.step();
 }
 
+// The steady window's event counts are the counters at the end minus those after the window's first step,
+// read here from a second silo of the same member stepped to that step (a silo is deterministic).
+TEST(Silo, WindowCountersAreTheEventsOfTheSteadyWindow) {
+  LatticeParams p = small();
+  p.erosion_on = true;  // every counter the runners rules have, erosion's too
+  p.erosion_release = ErosionRelease::run;
+  const MemberProfiles m = run_member(p, 1);
+  ASSERT_TRUE(m.steady);
+  ASSERT_GT(m.steady_step, 0u);
+  Silo s(p, 1);
+  while (s.steps() < m.steady_step) s.step();
+  const Counters at_start = s.counters();
+  for (auto field : Counters::kFields) EXPECT_EQ(m.window_counters.*field, m.counters.*field - at_start.*field);
+  EXPECT_GT(m.window_counters.injected, 0);
+  EXPECT_LT(m.window_counters.injected, m.counters.injected);
+  EXPECT_GT(m.window_counters.erosions, 0);
+  EXPECT_GT(m.window_counters.runner_stops, 0);
+
+  LatticeParams never = small();
+  never.particles = 20;  // far too few to reach the far wall
+  const MemberProfiles u = run_member(never, 0);
+  ASSERT_FALSE(u.steady);
+  for (auto field : Counters::kFields) EXPECT_EQ(u.window_counters.*field, 0);
+}
+
 TEST(Silo, ConservesParticlesForEveryEffectCombination) {
   for (int effects = 0; effects < 8; ++effects) {
     LatticeParams p = small();

@@ -48,7 +48,8 @@ struct MemberProfiles {
   std::uint32_t steady_step = 0;  // the window starts (0: never steady)
   std::uint32_t end_step = 0;
   bool steady = false;
-  Counters counters;
+  Counters counters;         // the whole run
+  Counters window_counters;  // the steady window's events (all zero when never steady)
   std::int64_t present = 0, present_up = 0;
   double final_mean_height_rows = 0.0;
   // The final state, when asked for (snapshot.hpp): node categories, and for two species the majority.
@@ -73,6 +74,7 @@ class ProfileRecorder {
   std::int64_t quiet_run_ = 0;
   double rolling_sum_ = 0.0, rolling_sum2_ = 0.0;
   std::vector<std::int64_t> deposited_at_start_, deposited_up_at_start_;
+  Counters counters_at_start_;
 };
 
 // Fills one silo to params.particles fed particles and returns its profiles. Checks particle conservation

@@ -52,6 +52,32 @@ struct Counters {
   std::int64_t erosions = 0;     // static nodes loosened by a mover that did not stop (erosion)
   std::int64_t unsupported = 0;  // bulk nodes that left the bulk because a loosened node supported them
   std::int64_t runner_stops = 0;  // runners (ErosionRelease::run) stopped at the first obstacle they met
+
+  // The events between two readings of one member's counters (later minus earlier), e.g. the steady window's.
+  friend Counters operator-(const Counters& later, const Counters& earlier) {
+    Counters d;
+    for (auto field : kFields) d.*field = later.*field - earlier.*field;
+    return d;
+  }
+  static constexpr std::int64_t Counters::*kFields[] = {&Counters::injected,
+                                                        &Counters::injection_blocked,
+                                                        &Counters::lost,
+                                                        &Counters::injected_up,
+                                                        &Counters::injection_blocked_up,
+                                                        &Counters::lost_up,
+                                                        &Counters::elastic,
+                                                        &Counters::dissipative,
+                                                        &Counters::friction_stops,
+                                                        &Counters::reflections,
+                                                        &Counters::forced_stops,
+                                                        &Counters::full_marks,
+                                                        &Counters::moves,
+                                                        &Counters::erosions,
+                                                        &Counters::unsupported,
+                                                        &Counters::runner_stops};
 };
+static_assert(sizeof(Counters) ==
+                  sizeof(Counters::kFields) / sizeof(Counters::kFields[0]) * sizeof(std::int64_t),
+              "a new Counters field must join Counters::kFields");
 
 }  // namespace silofill::lattice
