@@ -269,6 +269,9 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
       md +=
           fmt::format("| {} | {:.2g} | {} |\n", c.N, c.error, c.is_default ? "the scene's continuum.N" : "");
     for (const std::string& n : st.overlay.cost.notes) md += "- not measured: " + n + "\n";
+  } else if (!st.overlay.cost.notes.empty()) {
+    md += "\nWhat its accuracy costs was not measured:\n\n";
+    for (const std::string& n : st.overlay.cost.notes) md += "- " + n + "\n";
   }
   std::vector<std::string> notes = o.notes;
   notes.insert(notes.end(), st.mix.notes.begin(), st.mix.notes.end());

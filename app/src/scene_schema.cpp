@@ -665,6 +665,13 @@ std::vector<TableSpec> build_tables() {
      .description = "Give up (steady = false) after this time.",
      .apply = [](Scene& s, const Value& v) { s.pde.t_max = num(v); },
      .show = [](const Scene& s) { return show_double(s.pde.t_max); }},
+    {.table = "continuum", .name = "max_steps", .type = Type::integer, .bound = Bound::int_range,
+     .default_value = Value{std::int64_t{1000000}}, .default_doc = "1000000", .unit = "time steps",
+     .min_int = 0, .max_int = 1000000000,
+     .description = "Give up (no steady state, with a message giving the budget) after this many integrator "
+                    "steps in one run, so that a run that oscillates instead of settling ends; 0: no budget.",
+     .apply = [](Scene& s, const Value& v) { s.pde.max_steps = static_cast<long>(std::get<std::int64_t>(v)); },
+     .show = [](const Scene& s) { return std::to_string(s.pde.max_steps); }},
     {.table = "continuum", .name = "steady_tol", .type = Type::floating, .bound = Bound::positive,
      .default_value = Value{1e-9}, .default_doc = "1e-9",
      .description = "Steady when max |dh/dt - Q/L| and max |dR/dt| are below steady_tol Q/L.",

@@ -46,6 +46,7 @@ struct Solved {
 Solved solve(const continuum::TheoryParams& theory, pde::PdeParams p, int N, int repeats) {
   p.N = N;
   p.method = pde::Method::newton;
+  p.max_steps = p.max_steps > 0 ? std::min(p.max_steps, kCostStepBudget) : kCostStepBudget;
   std::vector<double> times;
   Solved s;
   for (int i = 0; i < repeats; ++i) {
@@ -68,7 +69,14 @@ ContinuumCost continuum_cost(const continuum::TheoryParams& theory,
   const int N0 = pde_params.N;
   ContinuumCost out;
   out.reference_N = 8 * N0;
-  const Solved ref = solve(theory, pde_params, out.reference_N, 1);
+  Solved ref;
+  try {
+    ref = solve(theory, pde_params, out.reference_N, 1);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format(
+        "N = {}: {} (the study gives each grid at most {} steps)", out.reference_N, e.what(),
+        pde_params.max_steps > 0 ? std::min(pde_params.max_steps, kCostStepBudget) : kCostStepBudget));
+  }
   double scale = 0;
   for (double t : ref.at.theta)
     if (std::isfinite(t)) scale = std::max(scale, std::abs(t));

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <random>
 
+#include "silofill/compare/continuum_cost.hpp"
 #include "silofill/continuum/mixture.hpp"
 #include "silofill/lattice/ensemble.hpp"
 
@@ -232,6 +233,26 @@ TEST(Study, FitAndBootstrapErrorsMatchTheScatterOverEnsembles) {
 TEST(Study, RefusesAnEnsembleWithoutMembers) {
   lattice::EnsembleProfiles e;
   EXPECT_THROW(analyse(e, theory(false), {}, options(0)), std::invalid_argument);
+}
+
+// The work-precision study's solves have a step budget (issue 17: a grid whose transient oscillates instead
+// of settling ran for ever): the scene's continuum.max_steps caps the study's own, and a reference grid that
+// runs out of it is a failure that names the grid and the budget.
+TEST(Study, ContinuumCostSolvesHaveAStepBudget) {
+  continuum::TheoryParams t;
+  t.theta_rep = 57.0 * M_PI / 180.0;
+  continuum::pde::PdeParams d;
+  d.N = 50;
+  d.max_steps = 3;
+  try {
+    (void)continuum_cost(t, d, 1);
+    ADD_FAILURE() << "a reference grid over its step budget was solved";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("N = 400: "), std::string::npos) << what;
+    EXPECT_NE(what.find("step budget of 3 time steps"), std::string::npos) << what;
+    EXPECT_NE(what.find("at most 3 steps"), std::string::npos) << what;
+  }
 }
 
 }  // namespace

@@ -14,7 +14,12 @@
 namespace silofill::continuum::pde {
 namespace {
 
-constexpr long kMaxSteps = 50'000'000;  // per advance(); the run's t_max is the real limit
+constexpr long kMaxSteps = 50'000'000;  // per advance(); the run's t_max and max_steps are the real limits
+
+// Steps one advance() may take: a run's step budget (PdeParams::max_steps) bounds every advance too.
+long steps_per_advance(const PdeParams& d) {
+  return d.max_steps > 0 ? std::min(d.max_steps, kMaxSteps) : kMaxSteps;
+}
 
 // The state, tolerance and constraint vectors and, for the implicit methods, the band matrix and solver.
 struct Vectors {
@@ -69,7 +74,7 @@ class Cvode final : public TimeIntegrator {
     check_cvode(CVodeSetUserData(m, const_cast<System*>(&s)), "CVodeSetUserData");
     check_cvode(CVodeSetLinearSolver(m, v_.LS.get(), v_.A.get()), "CVodeSetLinearSolver");
     check_cvode(CVodeSetJacFn(m, jac_all), "CVodeSetJacFn");
-    check_cvode(CVodeSetMaxNumSteps(m, kMaxSteps), "CVodeSetMaxNumSteps");
+    check_cvode(CVodeSetMaxNumSteps(m, steps_per_advance(d)), "CVodeSetMaxNumSteps");
     check_cvode(CVodeSetConstraints(m, v_.constraints.get()), "CVodeSetConstraints");
   }
   void advance(double t_out) override {
@@ -114,7 +119,7 @@ class ArkImex final : public TimeIntegrator {
     check_arkode(ARKStepSetUserData(m, const_cast<System*>(&s)), "ARKStepSetUserData");
     check_arkode(ARKStepSetLinearSolver(m, v_.LS.get(), v_.A.get()), "ARKStepSetLinearSolver");
     check_arkode(ARKStepSetJacFn(m, jac_implicit), "ARKStepSetJacFn");
-    check_arkode(ARKStepSetMaxNumSteps(m, kMaxSteps), "ARKStepSetMaxNumSteps");
+    check_arkode(ARKStepSetMaxNumSteps(m, steps_per_advance(d)), "ARKStepSetMaxNumSteps");
     check_arkode(ARKStepSetConstraints(m, v_.constraints.get()), "ARKStepSetConstraints");
   }
   void advance(double t_out) override {
@@ -157,7 +162,7 @@ class Erk final : public TimeIntegrator {
     void* m = mem_.get();
     check_arkode(ERKStepSVtolerances(m, d.rtol, v_.atol.get()), "ERKStepSVtolerances");
     check_arkode(ERKStepSetUserData(m, const_cast<System*>(&s)), "ERKStepSetUserData");
-    check_arkode(ERKStepSetMaxNumSteps(m, kMaxSteps), "ERKStepSetMaxNumSteps");
+    check_arkode(ERKStepSetMaxNumSteps(m, steps_per_advance(d)), "ERKStepSetMaxNumSteps");
     check_arkode(ERKStepSetConstraints(m, v_.constraints.get()), "ERKStepSetConstraints");
   }
   void advance(double t_out) override {

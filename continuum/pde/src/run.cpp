@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -152,26 +153,42 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
   auto integrator = make_integrator(system, params, y, t, context);
   const double t_end = options.t_end.value_or(params.t_max);
   const double interval = params.sample_interval > 0 ? params.sample_interval : p.L / p.v0;
+  // The step budget (PdeParams::max_steps): checked at every sample, and an advance that alone runs out of
+  // it fails inside the integrator (too much work); either way the run ends with a message naming it.
+  auto steps_so_far = [&] { return base.steps + integrator->stats().steps; };
+  auto over_budget = [&] { return params.max_steps > 0 && steps_so_far() >= params.max_steps; };
+  auto budget_error = [&] {
+    std::ostringstream m;
+    m << "no steady state within the step budget of " << params.max_steps
+      << " time steps: stopped at t = " << integrator->t() << " after " << steps_so_far() << " steps";
+    return SundialsError(m.str());
+  };
   while (t < t_end) {
     // Evenly spaced while the pile forms, then about 50 samples per decade of time.
     // A target within round-off of t_end is t_end (else a restarted integrator would be asked for a step
     // of 1e-13).
     t += std::max(interval, 0.05 * t);
     if (t >= t_end * (1 - 1e-12)) t = t_end;
-    if (p.matrix) {
-      // Step by step: the stratigraphy takes each step's deposit or erosion and sets what lies below.
-      Problem& live = r.problem;
-      while (integrator->t() < t) {
-        const double t_before = integrator->t();
-        const std::vector<double> y_before = integrator->y();
-        integrator->step(t);
-        r.stratigraphy.record(p, t_before, y_before, integrator->t(), integrator->y());
-        for (int i = 0; i < p.N; ++i)
-          live.buried_phi[static_cast<std::size_t>(i)] =
-              r.stratigraphy.top_phi(i, y_before[static_cast<std::size_t>(p.phi_index(i))]);
+    try {
+      if (p.matrix) {
+        // Step by step: the stratigraphy takes each step's deposit or erosion and sets what lies below.
+        Problem& live = r.problem;
+        while (integrator->t() < t) {
+          const double t_before = integrator->t();
+          const std::vector<double> y_before = integrator->y();
+          integrator->step(t);
+          r.stratigraphy.record(p, t_before, y_before, integrator->t(), integrator->y());
+          for (int i = 0; i < p.N; ++i)
+            live.buried_phi[static_cast<std::size_t>(i)] =
+                r.stratigraphy.top_phi(i, y_before[static_cast<std::size_t>(p.phi_index(i))]);
+          if (over_budget()) throw budget_error();
+        }
+      } else {
+        integrator->advance(t);
       }
-    } else {
-      integrator->advance(t);
+    } catch (const SundialsError&) {
+      if (over_budget()) throw budget_error();
+      throw;
     }
     Sample s = measure(system, integrator->t(), integrator->y(), mass0);
     if (p.matrix && s.t > 0) {
@@ -191,6 +208,7 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
       r.t_steady = s.t;
     }
     if (!r.finite || (steady && options.stop_when_steady)) break;
+    if (over_budget()) throw budget_error();
     if (options.checkpoint_every > 0 &&
         r.samples.size() % static_cast<std::size_t>(options.checkpoint_every) == 0) {
       // A segment boundary: restart the integrator from here, in every run, and offer the state.

@@ -7,10 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "silofill/continuum/monodisperse.hpp"
 #include "silofill/continuum/pde/profiles.hpp"
 #include "silofill/continuum/rt_equation.hpp"
+#include "silofill/continuum/sundials_check.hpp"
 
 namespace silofill::continuum::pde {
 namespace {
@@ -172,6 +174,33 @@ TEST(PdeRun, NonConservativeFormReportsItsMassLoss) {
   const RunResult r = run(t, d);
   EXPECT_TRUE(r.finite);
   EXPECT_GT(r.mass_balance_rel_err, 1e-3);
+}
+
+// The step budget (PdeParams::max_steps, issue 17): a run that would need more time steps ends with a
+// SundialsError that gives the budget, whether it runs out at a sample or inside one advance; a
+// budget the run does not reach changes nothing, bit for bit.
+TEST(PdeRun, StepBudgetEndsTheRunWithAMessageAndOtherwiseChangesNothing) {
+  const TheoryParams t = paper_silo();
+  PdeParams d = numerics(100);
+  const RunResult free = run(t, d);
+  ASSERT_TRUE(free.steady);
+  const long needed = free.stats.steps;
+  d.max_steps = 10 * needed;
+  const RunResult bounded = run(t, d);
+  EXPECT_EQ(bounded.y, free.y);
+  EXPECT_EQ(bounded.stats.steps, needed);
+  for (const long budget : {needed / 2, 10L}) {  // 10: inside the first advance
+    d.max_steps = budget;
+    try {
+      (void)run(t, d);
+      ADD_FAILURE() << "a run over its budget of " << budget << " steps ended normally";
+    } catch (const SundialsError& e) {
+      EXPECT_NE(std::string(e.what()).find("no steady state within the step budget of " +
+                                           std::to_string(budget) + " time steps"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace

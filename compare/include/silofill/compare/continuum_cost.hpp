@@ -5,6 +5,9 @@
 // with theta_ref_scale the largest |theta_ref|. The scene's N0 is the chosen default. Grids the solver
 // cannot do are left out (and named). Against a reference of 8 N0 the error of 2 N0 is underestimated by a
 // quarter for a first-order error (a sixteenth for second order); 4 N0 would be by half, so it is not shown.
+// Every solve of the study is given at most kCostStepBudget time steps of transient (or the scene's
+// continuum.max_steps if smaller): a grid on which Newton fails and the transient oscillates instead of
+// settling (physics.md §3 case 3) is then a note, not a run without end.
 #pragma once
 
 #include <string>
@@ -14,6 +17,8 @@
 #include "silofill/continuum/theory_params.hpp"
 
 namespace silofill::compare {
+
+inline constexpr long kCostStepBudget = 5000;
 
 struct CostPoint {
   int N = 0;

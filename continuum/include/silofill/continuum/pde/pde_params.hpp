@@ -76,6 +76,9 @@ struct PdeParams {
   double erosion_rate = 1.0;        // its rate: height per update step per radian above theta_max
   double kink_width = 1e-3;         // rad: thresholds are rounded over this width (physics.md §3 case 12)
   double t_max = 1e8;          // give up (steady = false) after this many update steps
+  // Give up (a SundialsError naming the budget) after this many time steps of the integrator in one run,
+  // so that a run that oscillates instead of settling (physics.md §3 case 3) ends; 0: no budget.
+  long max_steps = 0;
   double steady_tol = 1e-9;    // steady when max |dh/dt - Q/L| and max |dR/dt| are below steady_tol Q/L
   double sample_interval = 0;  // time between samples of the approach; 0: L/v0
 };
