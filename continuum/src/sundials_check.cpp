@@ -18,8 +18,10 @@ struct FlagName {
 };
 constexpr FlagName kCvodeGaps[] = {{-15, "CV_CONSTR_FAIL"}, {-28, "CV_VECTOROP_ERR"}};
 constexpr FlagName kArkodeGaps[] = {{-19, "ARK_CONSTR_FAIL"}};
-constexpr FlagName kKinsolGaps[] = {{-13, "KIN_SYSFUNC_FAIL"},     {-14, "KIN_FIRST_SYSFUNC_ERR"},
-                                    {-15, "KIN_REPTD_SYSFUNC_ERR"}, {-16, "KIN_VECTOROP_ERR"},
+constexpr FlagName kKinsolGaps[] = {{-13, "KIN_SYSFUNC_FAIL"},
+                                    {-14, "KIN_FIRST_SYSFUNC_ERR"},
+                                    {-15, "KIN_REPTD_SYSFUNC_ERR"},
+                                    {-16, "KIN_VECTOROP_ERR"},
                                     {-17, "KIN_CONTEXT_ERR"}};
 
 template <std::size_t n>
@@ -34,20 +36,38 @@ std::string flag_name(char* from_library, int flag, const FlagName (&gaps)[n]) {
   return name + " (" + std::to_string(flag) + ")";
 }
 
+thread_local std::string last_message;
+
+// The text record_sundials_message kept, as " (...)", consumed.
+std::string take_message() {
+  if (last_message.empty()) return "";
+  std::string m = " (" + last_message + ")";
+  last_message.clear();
+  return m;
+}
+
 }  // namespace
 
+void record_sundials_message(int error_code, const char* module, const char* function, char* msg, void*) {
+  if (error_code > 0) return;
+  last_message =
+      std::string(module ? module : "") + "::" + (function ? function : "") + ": " + (msg ? msg : "");
+}
+
 std::string cvode_flag_name(int flag) { return flag_name(CVodeGetReturnFlagName(flag), flag, kCvodeGaps); }
-std::string arkode_flag_name(int flag) { return flag_name(ARKStepGetReturnFlagName(flag), flag, kArkodeGaps); }
+std::string arkode_flag_name(int flag) {
+  return flag_name(ARKStepGetReturnFlagName(flag), flag, kArkodeGaps);
+}
 std::string kinsol_flag_name(int flag) { return flag_name(KINGetReturnFlagName(flag), flag, kKinsolGaps); }
 
 void check_cvode(int flag, std::string_view function) {
   if (flag >= 0) return;
-  throw SundialsError(std::string(function) + " failed: " + cvode_flag_name(flag));
+  throw SundialsError(std::string(function) + " failed: " + cvode_flag_name(flag) + take_message());
 }
 
 void check_arkode(int flag, std::string_view function) {
   if (flag >= 0) return;
-  throw SundialsError(std::string(function) + " failed: " + arkode_flag_name(flag));
+  throw SundialsError(std::string(function) + " failed: " + arkode_flag_name(flag) + take_message());
 }
 
 void check_kinsol(int flag, std::string_view function) {

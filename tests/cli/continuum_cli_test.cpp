@@ -17,7 +17,8 @@ const std::string kMono = kSource + "/data/scenes/continuum-mono.toml";
 
 TEST(ContinuumCli, NewtonWritesTheProfilesAndALevelRecord) {
   const auto dir = scratch_dir("continuum-newton");
-  const auto r = run_silofill("continuum " + kMono + " --set continuum.method=newton --no-plot --out " + dir.string());
+  const auto r =
+      run_silofill("continuum " + kMono + " --set continuum.method=newton --no-plot --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto s = nlohmann::json::parse(read_file(dir / "summary.json"));
   EXPECT_TRUE(s["steady"].get<bool>());
@@ -33,10 +34,11 @@ TEST(ContinuumCli, NewtonWritesTheProfilesAndALevelRecord) {
 TEST(ContinuumCli, MatrixClosureWritesTheStratigraphy) {
   const auto dir = scratch_dir("continuum-matrix");
   // A short matrix run: 50 cells, to t = 2e4 (the pile reaches the far wall; not yet steady, exit 1).
-  const auto r = run_silofill("continuum " + kSource +
-                              "/data/scenes/continuum-matrix.toml --set continuum.N=50 --set continuum.t_max=2e4 "
-                              "--no-plot --out " +
-                              dir.string());
+  const auto r =
+      run_silofill("continuum " + kSource +
+                   "/data/scenes/continuum-matrix.toml --set continuum.N=50 --set continuum.t_max=2e4 "
+                   "--no-plot --out " +
+                   dir.string());
   EXPECT_EQ(r.exit_code, 1) << r.err;  // not steady by t_max: said, and the outputs are still written
   const auto s = nlohmann::json::parse(read_file(dir / "summary.json"));
   EXPECT_FALSE(s["steady"].get<bool>());
@@ -45,11 +47,27 @@ TEST(ContinuumCli, MatrixClosureWritesTheStratigraphy) {
   EXPECT_NE(strata.find("\nx,z_bottom,z_top,phi_up\n"), std::string::npos);
 }
 
+// A run out of its step budget (continuum.max_steps, issue 17) ends with a message naming the budget, in
+// one advance (one species) and step by step (the matrix closure); the integrator's own error text goes into
+// that message, not raw onto stderr.
+TEST(ContinuumCli, StepBudgetEndsTheRunWithAMessage) {
+  for (const std::string& scene : {kMono, kSource + "/data/scenes/continuum-matrix.toml"}) {
+    const auto dir = scratch_dir("continuum-budget");
+    const auto r = run_silofill("continuum " + scene + " --set continuum.N=50 --set continuum.max_steps=20 " +
+                                "--no-plot --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 1) << scene << "\n" << r.err;
+    EXPECT_NE(r.err.find("no steady state within the step budget of 20 time steps"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("[CVODE ERROR]"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "summary.json")) << scene;
+  }
+}
+
 TEST(ContinuumCli, NewtonRefusesTheNonConservativeFormWithTheKey) {
   const auto dir = scratch_dir("continuum-newton-nc");
-  const auto r = run_silofill("continuum " + kMono +
-                              " --set continuum.method=newton --set continuum.advection=nonconservative --out " +
-                              dir.string());
+  const auto r = run_silofill(
+      "continuum " + kMono +
+      " --set continuum.method=newton --set continuum.advection=nonconservative --out " + dir.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("continuum.method"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));

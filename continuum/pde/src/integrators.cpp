@@ -75,6 +75,7 @@ class Cvode final : public TimeIntegrator {
     check_cvode(CVodeSetLinearSolver(m, v_.LS.get(), v_.A.get()), "CVodeSetLinearSolver");
     check_cvode(CVodeSetJacFn(m, jac_all), "CVodeSetJacFn");
     check_cvode(CVodeSetMaxNumSteps(m, steps_per_advance(d)), "CVodeSetMaxNumSteps");
+    check_cvode(CVodeSetErrHandlerFn(m, record_sundials_message, nullptr), "CVodeSetErrHandlerFn");
     check_cvode(CVodeSetConstraints(m, v_.constraints.get()), "CVodeSetConstraints");
   }
   void advance(double t_out) override {
@@ -120,6 +121,7 @@ class ArkImex final : public TimeIntegrator {
     check_arkode(ARKStepSetLinearSolver(m, v_.LS.get(), v_.A.get()), "ARKStepSetLinearSolver");
     check_arkode(ARKStepSetJacFn(m, jac_implicit), "ARKStepSetJacFn");
     check_arkode(ARKStepSetMaxNumSteps(m, steps_per_advance(d)), "ARKStepSetMaxNumSteps");
+    check_arkode(ARKStepSetErrHandlerFn(m, record_sundials_message, nullptr), "ARKStepSetErrHandlerFn");
     check_arkode(ARKStepSetConstraints(m, v_.constraints.get()), "ARKStepSetConstraints");
   }
   void advance(double t_out) override {
@@ -163,6 +165,7 @@ class Erk final : public TimeIntegrator {
     check_arkode(ERKStepSVtolerances(m, d.rtol, v_.atol.get()), "ERKStepSVtolerances");
     check_arkode(ERKStepSetUserData(m, const_cast<System*>(&s)), "ERKStepSetUserData");
     check_arkode(ERKStepSetMaxNumSteps(m, steps_per_advance(d)), "ERKStepSetMaxNumSteps");
+    check_arkode(ERKStepSetErrHandlerFn(m, record_sundials_message, nullptr), "ERKStepSetErrHandlerFn");
     check_arkode(ERKStepSetConstraints(m, v_.constraints.get()), "ERKStepSetConstraints");
   }
   void advance(double t_out) override {

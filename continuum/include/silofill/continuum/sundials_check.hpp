@@ -20,7 +20,8 @@ class SundialsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Throws SundialsError when flag < 0 (CVODE/ARKODE convention), naming the CVODE flag.
+// Throws SundialsError when flag < 0 (CVODE/ARKODE convention), naming the CVODE flag, and with the
+// integrator's own text of the failure when record_sundials_message received it.
 void check_cvode(int flag, std::string_view function);
 // The same for ARKODE's ARKStep and ERKStep (their flags share one name table).
 void check_arkode(int flag, std::string_view function);
@@ -30,6 +31,11 @@ std::string kinsol_flag_name(int flag);
 // Names of CVODE and ARKODE flags, e.g. "CV_CONSTR_FAIL (-15)" (including those SUNDIALS 6.4 calls NONE).
 std::string cvode_flag_name(int flag);
 std::string arkode_flag_name(int flag);
+// An error handler for CVODE and ARKODE (CVodeSetErrHandlerFn, ARKStepSetErrHandlerFn, ...): instead of
+// printing "[CVODE ERROR]" to stderr it keeps the text of the last error (of this thread), which the next
+// check_cvode/check_arkode that throws appends to its message. Warnings (error_code > 0) are dropped.
+void record_sundials_message(int error_code, const char* module, const char* function, char* msg,
+                             void* user_data);
 // Throws SundialsError when a constructor returned null.
 void check_allocation(const void* pointer, std::string_view function);
 
