@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "fuzz_bodies.hpp"
+#include "silofill/lattice/member_io.hpp"
 
 namespace {
 
@@ -42,6 +43,14 @@ TEST(FuzzRegressions, ContinuumCheckpoint) {
 }
 TEST(FuzzRegressions, MemberCheckpoint) {
   EXPECT_GE(run_all("member_checkpoint", silofill::fuzz::member_checkpoint), 2);
+  // The seeds are of the current format, so that the fuzzer starts inside the decoder, not at its version
+  // check: a change of the format must rewrite them (they were written by encode_members of a 3-member,
+  // 30-column mixture ensemble, one of them with member 1 missing).
+  const fs::path seeds = fs::path(SILOFILL_SOURCE_DIR) / "tests/fuzz/corpus/member_checkpoint";
+  for (const char* seed : {"three-members.bin", "two-of-three.bin"}) {
+    const auto members = silofill::lattice::decode_members(read_bytes(seeds / seed), 3, 30);
+    EXPECT_TRUE(members[0].has_value() && members[2].has_value()) << seed;
+  }
 }
 
 // The bodies do detect a broken promise (a test of the test): a CSV error must name the file.
