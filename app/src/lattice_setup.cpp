@@ -33,6 +33,15 @@ std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std:
     fmt::print(err, "{}: silo.Q: {} is not a probability per step (expected 0 <= Q <= 1 for the lattice)\n",
                scene.source, Q);
     ok = false;
+  } else if (const double steps = static_cast<double>(scene.lattice.particles) / Q;
+             !(steps <= kMaxFeedSteps)) {
+    // A member counts its steps in 32 bits, and one whose feed never ends would never end (issue 17).
+    fmt::print(
+        err,
+        "{}: silo.Q: {} feeds lattice.particles = {} in about {:.3g} steps, more than a member can run "
+        "(expected Q > 0 and particles / Q <= {:.0f})\n",
+        scene.source, Q, scene.lattice.particles, steps, kMaxFeedSteps);
+    ok = false;
   }
   const lattice::LatticeParams& l = scene.lattice;
   const bool mixture = scene.is_mixture();

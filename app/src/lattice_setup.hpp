@@ -11,9 +11,14 @@
 
 namespace silofill::app {
 
-// silo.L must be a whole number of columns (>= 2) and silo.Q a probability; a mixture needs lattice.mu_up
-// and lattice.mu_dn (mu_up >= mu_dn), a one-species scene none of the two-species frictions.
-// Prints one line per problem to err and returns nothing if there is any.
+// The most steps a member may need to feed its particles at the mean rate Q (particles / Q): half the
+// 32-bit step counter, so that the transient and the wait for a blocked entry slot still fit.
+inline constexpr double kMaxFeedSteps = 2147483648.0;
+
+// silo.L must be a whole number of columns (>= 2) and silo.Q a probability that feeds lattice.particles
+// within kMaxFeedSteps (so Q > 0); a mixture needs lattice.mu_up and lattice.mu_dn (mu_up >= mu_dn), a
+// one-species scene none of the two-species frictions. Prints one line per problem to err and returns
+// nothing if there is any.
 std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std::ostream& err);
 
 // The command line without the options that cannot change results (--threads), so that outputs made

@@ -93,14 +93,15 @@ TEST(LatticeCli, ReportsTheExchangeLawBesideTheWindowSlope) {
   const nlohmann::json& w = j.at("events").at("steady_window");
   const nlohmann::json& t = w.at("totals");
   EXPECT_EQ(t.at("contacts").get<std::int64_t>(), t.at("friction_stops").get<std::int64_t>() +
-                                                       t.at("reflections").get<std::int64_t>() +
-                                                       t.at("forced_stops").get<std::int64_t>());
+                                                      t.at("reflections").get<std::int64_t>() +
+                                                      t.at("forced_stops").get<std::int64_t>());
   const double grain_steps = w.at("grain_steps").get<double>();
   EXPECT_GT(grain_steps, 0.0);
   for (const char* e : {"contacts", "erosions", "runner_stops", "moves"}) {
     EXPECT_GT(t.at(e).get<std::int64_t>(), 0) << e;
     EXPECT_LT(t.at(e).get<std::int64_t>(), j.at("events").at("totals").at(e).get<std::int64_t>()) << e;
-    EXPECT_DOUBLE_EQ(w.at("per_grain_and_step").at(e).get<double>(), t.at(e).get<double>() / grain_steps) << e;
+    EXPECT_DOUBLE_EQ(w.at("per_grain_and_step").at(e).get<double>(), t.at(e).get<double>() / grain_steps)
+        << e;
   }
   // One member has no standard errors: the law still gets an angle, its errors from the scatter.
   const auto one = run_silofill("lattice " + kSource +
@@ -122,11 +123,17 @@ TEST(LatticeCli, RejectsWhatTheLatticeCannotRun) {
   const fs::path dir = scratch_dir("lattice-bad");
   for (const std::string& bad :
        {std::string("--set silo.L=60.5"), std::string("--set silo.Q=1.5"),
+        // A feed that never fills the silo would run for ever (issue 17): refused before the start.
+        std::string("--set silo.Q=0"), std::string("--set silo.Q=1e-300"),
+        std::string("--set silo.Q=1e-6 --set lattice.particles=3000"),
         std::string("--set mixture.Q_up=0.1 --set mixture.Q_dn=0.2 "
                     "--set mixture.theta_up_deg=57 --set mixture.theta_dn_deg=48")}) {
     const auto r = run_silofill("lattice " + kSmall + " " + bad + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_FALSE(r.err.empty());
+    if (bad.find("silo.Q=0") != std::string::npos || bad.find("e-") != std::string::npos) {
+      EXPECT_NE(r.err.find("more than a member can run (expected Q > 0"), std::string::npos) << r.err;
+    }
     EXPECT_FALSE(fs::exists(dir / "profiles.csv")) << bad;
   }
   fs::remove_all(dir);
