@@ -85,10 +85,12 @@ void run_members(const LatticeParams& params, int threads, EnsembleControl& cont
     for (std::size_t k = next++; k < todo.size() && !stopped(); k = next++) {
       const int m = todo[k];
       try {
-        MemberProfiles result = run_member(params, static_cast<std::uint32_t>(m), m == 0);
+        MemberProfiles result = run_member(params, static_cast<std::uint32_t>(m), m == 0, control.stop);
         std::lock_guard lock(mutex);
         control.finished[static_cast<std::size_t>(m)] = std::move(result);
         if (control.member_done) control.member_done(m);
+      } catch (const MemberAbandoned&) {
+        continue;  // stopped part-way: not finished, run again on resume
       } catch (...) {
         std::lock_guard lock(mutex);
         if (!failure) failure = std::current_exception();

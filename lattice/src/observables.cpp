@@ -152,7 +152,8 @@ MemberProfiles ProfileRecorder::finish(const Silo& silo) {
   return out;
 }
 
-MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, bool keep_snapshot) {
+MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, bool keep_snapshot,
+                          const std::atomic<bool>* stop) {
   Silo silo(params, member);
   ProfileRecorder recorder(params);
   // A member that stops taking grains (the entry slot stays taken: a silo full to the top, or a pile that
@@ -165,6 +166,9 @@ MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, boo
   while (silo.counters().injected < params.particles) {
     silo.step();
     recorder.observe(silo);
+    if (stop && silo.steps() % kStopCheckSteps == 0 && stop->load(std::memory_order_relaxed))
+      throw MemberAbandoned("member " + std::to_string(member) + " abandoned at step " +
+                            std::to_string(silo.steps()));
     if (silo.counters().injected != last_injected) {
       last_injected = silo.counters().injected;
       since_last = 0;

@@ -116,6 +116,26 @@ TEST(MemberIo, StopFlagInterruptsBeforeNewMembers) {
             1);
 }
 
+// A running member does not hold a stop up (issue 17): with the flag set it is abandoned within
+// kStopCheckSteps steps (here a member of 4e6 particles, minutes of work, started with the flag already
+// set, as a worker would be that began just before the signal), and an ensemble stopped before its last
+// member ends interrupted with that member not stored.
+TEST(MemberIo, StopAbandonsARunningMember) {
+  LatticeParams p = small_mixture();
+  p.members = 1;
+  p.particles = 4'000'000;
+  std::atomic<bool> stop{true};
+  EnsembleControl c;
+  c.stop = &stop;
+  c.finished.resize(1);
+  EXPECT_THROW(run_member(p, 0, false, &stop), MemberAbandoned);
+  EXPECT_THROW(run_members(p, 1, c), Interrupted);
+  EXPECT_FALSE(c.finished[0].has_value());
+  // Without the flag the same call is an ordinary member (the check costs nothing when stop is null).
+  p.particles = 1500;
+  EXPECT_NO_THROW(run_member(p, 0, false, nullptr));
+}
+
 TEST(MemberIo, DamageIsReportedNotTrusted) {
   const LatticeParams p = small_mixture();
   EnsembleControl all;
@@ -128,7 +148,8 @@ TEST(MemberIo, DamageIsReportedNotTrusted) {
     decode_members(older, p.members, p.columns);
     ADD_FAILURE() << "an older format version was read";
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("format version 3; this silofill reads version 4"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("format version 3; this silofill reads version 4"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_THROW(decode_members(bytes.substr(0, bytes.size() / 2), p.members, p.columns), CheckpointError);

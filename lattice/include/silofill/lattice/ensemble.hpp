@@ -49,7 +49,8 @@ EnsembleProfiles run_ensemble(const LatticeParams& params, int threads,
 // Checkpoints and interruption (issue 8). `finished` has one slot per member: members already there (a
 // resumed run) are not run again; every member that finishes is stored there and reported to
 // `member_done` (called under a lock, so it may write a checkpoint of `finished`). Once `stop` is set no
-// new member starts; when the running ones are done run_members throws Interrupted. Since every member is
+// new member starts and the running ones are abandoned within kStopCheckSteps steps (observables.hpp);
+// then run_members throws Interrupted. Since every member is
 // a pure function of (params, index), a resumed ensemble equals an uninterrupted one bit for bit.
 struct Interrupted : std::runtime_error {
   using std::runtime_error::runtime_error;

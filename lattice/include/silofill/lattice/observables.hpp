@@ -16,7 +16,9 @@
 // Column b holds nodes (b, j) of both row parities and sits at x = b + 1/2 (x = 0: far wall, x = L: pouring).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "silofill/lattice/lattice_params.hpp"
@@ -78,8 +80,15 @@ class ProfileRecorder {
 };
 
 // Fills one silo to params.particles fed particles and returns its profiles. Checks particle conservation
-// (in all and per species) at the end: throws std::runtime_error with the counts on a mismatch.
-MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, bool keep_snapshot = false);
+// (in all and per species) at the end: throws std::runtime_error with the counts on a mismatch. When `stop`
+// is set the member is abandoned within kStopCheckSteps steps: MemberAbandoned (its profiles are lost; a
+// member is a pure function of its index, so running it again gives the same).
+struct MemberAbandoned : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+inline constexpr std::uint32_t kStopCheckSteps = 4096;
+MemberProfiles run_member(const LatticeParams& params, std::uint32_t member, bool keep_snapshot = false,
+                          const std::atomic<bool>* stop = nullptr);
 
 // Slope dh/dx of a least-squares line through h over the columns [first, last) (x = b + 1/2).
 double fitted_slope(const std::vector<double>& h, int first, int last);
