@@ -1,7 +1,8 @@
 // The lattice ensemble of a command with checkpoints and clean stops (issue 8), shared by `silofill
 // lattice`, `run` and `reproduce`: members already in DIR/checkpoint/ are not run again, a checkpoint is
-// written after every `checkpoint_every` finished members, and SIGINT/SIGTERM let the running members
-// finish, write the checkpoint and resume.json, and end the command with kExitInterrupted.
+// written after every `checkpoint_every` finished members, and SIGINT/SIGTERM abandon the running members
+// (within lattice::kStopCheckSteps steps; they run again on resume), write the checkpoint and resume.json,
+// and end the command with kExitInterrupted.
 #pragma once
 
 #include <filesystem>
