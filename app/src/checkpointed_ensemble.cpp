@@ -38,7 +38,7 @@ std::optional<lattice::EnsembleProfiles> run_checkpointed_ensemble(const lattice
   }
   if (c.resume && (!c.resume_optional || std::filesystem::exists(checkpoint_dir(c.dir) / "members.bin"))) {
     try {
-      control.finished = read_member_checkpoint(c.dir, params.members, params.columns);
+      control.finished = read_member_checkpoint(c.dir, params.members, params.columns, c.binding);
     } catch (const lattice::CheckpointError& e) {
       fmt::print(err, "{}: cannot resume: {}\n", c.who, e.what());
       code = kExitBadInput;
@@ -51,7 +51,7 @@ std::optional<lattice::EnsembleProfiles> run_checkpointed_ensemble(const lattice
   control.member_done = [&](int) {  // under the ensemble's lock
     if (c.checkpoint_every > 0 && ++since_checkpoint >= c.checkpoint_every) {
       since_checkpoint = 0;
-      write_member_checkpoint(c.dir, control.finished, params.columns);
+      write_member_checkpoint(c.dir, control.finished, params.columns, c.binding);
     }
   };
   if (c.checkpoint_every > 0 && !c.args.empty()) write_resume_file(c.resume_dir, c.args);
@@ -64,7 +64,7 @@ std::optional<lattice::EnsembleProfiles> run_checkpointed_ensemble(const lattice
       return std::nullopt;
     }
     if (!c.args.empty()) write_resume_file(c.resume_dir, c.args);
-    write_member_checkpoint(c.dir, control.finished, params.columns);
+    write_member_checkpoint(c.dir, control.finished, params.columns, c.binding);
     fmt::print(err, "{}: {}; checkpoint in {}; continue with `silofill resume {}`\n", c.who, stopped.what(),
                checkpoint_dir(c.dir).string(), c.resume_dir.string());
     code = kExitInterrupted;

@@ -23,6 +23,7 @@ struct EnsembleCheckpoints {
   int checkpoint_every = 0;
   bool resume = false;           // read DIR/checkpoint/members.bin first
   bool resume_optional = false;  // with resume: no checkpoint is not an error (the run starts afresh)
+  std::string binding;           // checkpoint_binding of the scene: members.bin of another run is refused
 };
 
 // The ensemble's profiles; or the exit code (kExitInterrupted, or kExitBadInput for an unusable

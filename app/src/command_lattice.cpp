@@ -172,10 +172,11 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
 
   const auto start = std::chrono::steady_clock::now();
   int code = kExitOk;
-  const std::optional<lattice::EnsembleProfiles> ensemble = run_checkpointed_ensemble(
-      *params, thread_count(options.threads),
-      {"silofill lattice", dir, dir, options.args, options.checkpoint_every, options.resume, false}, err,
-      code);
+  const std::optional<lattice::EnsembleProfiles> ensemble =
+      run_checkpointed_ensemble(*params, thread_count(options.threads),
+                                {"silofill lattice", dir, dir, options.args, options.checkpoint_every,
+                                 options.resume, false, checkpoint_binding(*scene)},
+                                err, code);
   if (!ensemble) return code;
   const lattice::EnsembleProfiles& e = *ensemble;
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

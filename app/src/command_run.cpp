@@ -390,11 +390,11 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   std::optional<lattice::EnsembleProfiles> ensemble;
   TargetOutcome targeted;
   if (targets.empty()) {
-    ensemble =
-        run_checkpointed_ensemble(*params, threads,
-                                  {"silofill run", dir, options.resume_file_dir.value_or(dir), options.args,
-                                   options.checkpoint_every, options.resume, options.resume_optional},
-                                  err, code);
+    ensemble = run_checkpointed_ensemble(
+        *params, threads,
+        {"silofill run", dir, options.resume_file_dir.value_or(dir), options.args, options.checkpoint_every,
+         options.resume, options.resume_optional, checkpoint_binding(scene)},
+        err, code);
     if (!ensemble) return code;
   } else {
     // Each round's errors are those the run reports: the same analysis and bootstrap, without the

@@ -90,20 +90,32 @@ std::optional<ResumeCommand> read_resume_file(const std::filesystem::path& out_d
   }
 }
 
+std::string checkpoint_binding(const Scene& scene) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over "key=value\n" of every resolved parameter
+  for (const auto& [key, value] : resolved_parameters(scene)) {
+    if (key == "scene.source") continue;
+    for (const char c : key + "=" + value + "\n") {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ull;
+    }
+  }
+  return fmt::format("scene {:016x}", h);
+}
+
 void write_member_checkpoint(const std::filesystem::path& out_dir,
-                             const std::vector<std::optional<lattice::MemberProfiles>>& members,
-                             int columns) {
+                             const std::vector<std::optional<lattice::MemberProfiles>>& members, int columns,
+                             const std::string& binding) {
   std::filesystem::create_directories(checkpoint_dir(out_dir));
   compare::write_file_atomically(checkpoint_dir(out_dir) / "members.bin",
-                                 lattice::encode_members(members, columns));
+                                 lattice::encode_members(members, columns, binding));
 }
 
 std::vector<std::optional<lattice::MemberProfiles>> read_member_checkpoint(
-    const std::filesystem::path& out_dir, int members, int columns) {
+    const std::filesystem::path& out_dir, int members, int columns, const std::string& binding) {
   const std::filesystem::path file = checkpoint_dir(out_dir) / "members.bin";
   if (!std::filesystem::exists(file)) return std::vector<std::optional<lattice::MemberProfiles>>(members);
   try {
-    return lattice::decode_members(read_all(file), members, columns);
+    return lattice::decode_members(read_all(file), members, columns, binding);
   } catch (const lattice::CheckpointError& e) {
     throw lattice::CheckpointError(file.string() + ": " + e.what());
   }

@@ -79,11 +79,13 @@ Counters get_counters(Reader& r) {
 
 }  // namespace
 
-std::string encode_members(const std::vector<std::optional<MemberProfiles>>& members, int columns) {
+std::string encode_members(const std::vector<std::optional<MemberProfiles>>& members, int columns,
+                           std::string_view binding) {
   Writer w;
   w.out.append(kMagic);
   w.put(static_cast<std::uint32_t>(members.size()));
   w.put(static_cast<std::uint32_t>(columns));
+  w.put_vector(std::vector<std::uint8_t>(binding.begin(), binding.end()));
   std::uint32_t stored = 0;
   for (const auto& m : members) stored += m.has_value();
   w.put(stored);
@@ -121,12 +123,13 @@ std::string encode_members(const std::vector<std::optional<MemberProfiles>>& mem
   return std::move(w.out);
 }
 
-std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes, int members, int columns) {
+std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes, int members, int columns,
+                                                          std::string_view binding) {
   constexpr std::string_view kFamily = "SILOFILL-MEMBERS ";
   if (bytes.substr(0, kFamily.size()) == kFamily && bytes.substr(0, kMagic.size()) != kMagic) {
     const std::string_view rest = bytes.substr(kFamily.size());
-    throw CheckpointError("member checkpoint of format version " + std::string(rest.substr(0, rest.find('\n'))) +
-                          "; this silofill reads version " +
+    throw CheckpointError("member checkpoint of format version " +
+                          std::string(rest.substr(0, rest.find('\n'))) + "; this silofill reads version " +
                           std::string(kMagic.substr(kFamily.size(), kMagic.size() - kFamily.size() - 1)) +
                           ": run the ensemble again");
   }
@@ -143,6 +146,11 @@ std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes
     throw CheckpointError("written for " + std::to_string(n) + " members of " + std::to_string(c) +
                           " columns, resumed with " + std::to_string(members) + " of " +
                           std::to_string(columns));
+  const std::vector<std::uint8_t> bound = r.get_vector<std::uint8_t>("binding");
+  if (std::string_view(reinterpret_cast<const char*>(bound.data()), bound.size()) != binding)
+    throw CheckpointError("written by another run (bound to \"" + std::string(bound.begin(), bound.end()) +
+                          "\", this run is \"" + std::string(binding) +
+                          "\"): its scene, seed, member count or rules differ");
   const auto stored = r.get<std::uint32_t>("stored count");
   if (stored > n) throw CheckpointError("more stored members than the ensemble has");
   std::vector<std::optional<MemberProfiles>> out(n);

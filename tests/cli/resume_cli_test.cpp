@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
 
@@ -229,6 +231,41 @@ TEST(ResumeCli, ReproduceInterruptedAndResumedEqualsUninterrupted) {
       EXPECT_EQ(read_file(dir / scene / f), read_file(reference / scene / f)) << scene << "/" << f;
   EXPECT_FALSE(fs::exists(dir / "checkpoint"));
   EXPECT_FALSE(fs::exists(dir / "mixture-A" / "checkpoint"));
+  fs::remove_all(base);
+}
+
+// A checkpoint is bound to the run that wrote it (issue 17 items 3 and 6): resume.json edited to another
+// seed or friction, or another scene's members.bin put beside it, is refused with exit 2 and the
+// checkpoint left as it was; the unedited checkpoint then resumes.
+TEST(ResumeCli, ACheckpointResumesOnlyTheRunThatWroteIt) {
+  const fs::path base = scratch_dir("resume-bound");
+  const fs::path dir = base / "run", other = base / "other";
+  ASSERT_EQ(start_and_stop(lattice_args(dir), dir / "checkpoint" / "members.bin", SIGINT), 130);
+  const fs::path resume_json = dir / "checkpoint" / "resume.json";
+  const std::string original = read_file(resume_json),
+                    members = read_file(dir / "checkpoint" / "members.bin");
+  for (const char* edit : {"--seed", "--set"}) {
+    nlohmann::json j = nlohmann::json::parse(original);
+    j["args"].push_back(edit);
+    j["args"].push_back(std::string(edit) == "--seed" ? "5" : "lattice.mu_up=0.3");
+    std::ofstream(resume_json) << j.dump();
+    const auto r = run_silofill("resume " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << edit << "\n" << r.err;
+    EXPECT_NE(r.err.find("written by another run"), std::string::npos) << r.err;
+    EXPECT_EQ(read_file(dir / "checkpoint" / "members.bin"), members);
+  }
+  std::ofstream(resume_json) << original;
+  // Another scene's members of the same count and width (mono-small at the same L and members).
+  std::vector<std::string> mono = lattice_args(other);
+  mono[1] = std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/mono-small.toml";
+  ASSERT_EQ(start_and_stop(mono, other / "checkpoint" / "members.bin", SIGINT), 130);
+  fs::copy_file(other / "checkpoint" / "members.bin", dir / "checkpoint" / "members.bin",
+                fs::copy_options::overwrite_existing);
+  const auto foreign = run_silofill("resume " + dir.string());
+  EXPECT_EQ(foreign.exit_code, 2) << foreign.err;
+  EXPECT_NE(foreign.err.find("written by another run"), std::string::npos) << foreign.err;
+  std::ofstream(dir / "checkpoint" / "members.bin", std::ios::binary) << members;
+  EXPECT_EQ(run_silofill("resume " + dir.string()).exit_code, 0);
   fs::remove_all(base);
 }
 

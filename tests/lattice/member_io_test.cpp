@@ -157,6 +157,17 @@ TEST(MemberIo, DamageIsReportedNotTrusted) {
   flipped[bytes.size() / 3] ^= 0x10;
   EXPECT_THROW(decode_members(flipped, p.members, p.columns), CheckpointError);
   EXPECT_THROW(decode_members(bytes, p.members + 1, p.columns), CheckpointError);  // another ensemble
+  // Members bound to one run are refused by another, however alike their sizes (issue 17).
+  const std::string bound = encode_members(all.finished, p.columns, "scene 0123456789abcdef");
+  EXPECT_EQ(decode_members(bound, p.members, p.columns, "scene 0123456789abcdef").size(), 3u);
+  for (const std::string_view other : {std::string_view("scene 0123456789abcdee"), std::string_view()}) {
+    try {
+      decode_members(bound, p.members, p.columns, other);
+      ADD_FAILURE() << "members of another run were accepted";
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find("written by another run"), std::string::npos) << e.what();
+    }
+  }
   try {
     decode_members(bytes, p.members, p.columns + 1);
   } catch (const CheckpointError& e) {
