@@ -91,15 +91,10 @@ std::optional<ResumeCommand> read_resume_file(const std::filesystem::path& out_d
 }
 
 std::string checkpoint_binding(const Scene& scene) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over "key=value\n" of every resolved parameter
-  for (const auto& [key, value] : resolved_parameters(scene)) {
-    if (key == "scene.source") continue;
-    for (const char c : key + "=" + value + "\n") {
-      h ^= static_cast<unsigned char>(c);
-      h *= 1099511628211ull;
-    }
-  }
-  return fmt::format("scene {:016x}", h);
+  std::string text;  // "key=value\n" of every resolved parameter
+  for (const auto& [key, value] : resolved_parameters(scene))
+    if (key != "scene.source") text += key + "=" + value + "\n";
+  return fmt::format("scene {:016x}", lattice::fnv1a(text));
 }
 
 void write_member_checkpoint(const std::filesystem::path& out_dir,

@@ -43,10 +43,15 @@ struct Solved {
   double seconds = 0;
 };
 
+// The steps each solve of the study may take: kCostStepBudget, or the scene's budget if smaller.
+long step_budget(const pde::PdeParams& p) {
+  return p.max_steps > 0 ? std::min(p.max_steps, kCostStepBudget) : kCostStepBudget;
+}
+
 Solved solve(const continuum::TheoryParams& theory, pde::PdeParams p, int N, int repeats) {
   p.N = N;
   p.method = pde::Method::newton;
-  p.max_steps = p.max_steps > 0 ? std::min(p.max_steps, kCostStepBudget) : kCostStepBudget;
+  p.max_steps = step_budget(p);
   std::vector<double> times;
   Solved s;
   for (int i = 0; i < repeats; ++i) {
@@ -73,9 +78,8 @@ ContinuumCost continuum_cost(const continuum::TheoryParams& theory,
   try {
     ref = solve(theory, pde_params, out.reference_N, 1);
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format(
-        "N = {}: {} (the study gives each grid at most {} steps)", out.reference_N, e.what(),
-        pde_params.max_steps > 0 ? std::min(pde_params.max_steps, kCostStepBudget) : kCostStepBudget));
+    throw std::runtime_error(fmt::format("N = {}: {} (the study gives each grid at most {} steps)",
+                                         out.reference_N, e.what(), step_budget(pde_params)));
   }
   double scale = 0;
   for (double t : ref.at.theta)

@@ -16,12 +16,6 @@ static_assert(sizeof(MemberProfiles) == 600, "MemberProfiles changed: update enc
 // is corruption (checked before allocating).
 constexpr std::uint64_t kMaxVector = std::uint64_t{1} << 32;
 
-std::uint64_t fnv1a(std::string_view bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 class Writer {
  public:
   template <class T>
@@ -78,6 +72,12 @@ Counters get_counters(Reader& r) {
 }
 
 }  // namespace
+
+std::uint64_t fnv1a(std::string_view bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
 
 std::string encode_members(const std::vector<std::optional<MemberProfiles>>& members, int columns,
                            std::string_view binding) {

@@ -13,6 +13,7 @@
 // wrong; it never reads out of bounds, whatever the bytes.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,9 @@ namespace silofill::lattice {
 struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// The 64-bit FNV-1a hash of the bytes: the checkpoint's checksum, and the app's digest for the binding.
+std::uint64_t fnv1a(std::string_view bytes);
 
 std::string encode_members(const std::vector<std::optional<MemberProfiles>>& members, int columns,
                            std::string_view binding = {});
