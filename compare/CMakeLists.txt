@@ -1,6 +1,7 @@
 add_library(silofill_compare
   src/linear_fit.cpp
   src/atomic_file.cpp
+  src/bounded_read.cpp
   src/profile_table.cpp
   src/plot_profiles.cpp
   src/theory_figure.cpp

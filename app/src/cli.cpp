@@ -5,6 +5,8 @@
 #include <fmt/ostream.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
 #include <iostream>
 
 #include "command_bench_lattice.hpp"
@@ -14,6 +16,7 @@
 #include "silofill/app/command_lattice.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
+#include "silofill/app/output_header.hpp"
 #include "silofill/app/processes.hpp"
 #include "silofill/app/scene.hpp"
 
@@ -22,9 +25,21 @@ namespace {
 
 std::string joined_command_line(int argc, const char* const* argv) {
   std::string line = "silofill";
-  for (int i = 1; i < argc; ++i) line += fmt::format(" {}", argv[i]);
+  for (int i = 1; i < argc; ++i) line += " " + shell_word(argv[i]);
   return line;
 }
+
+// --seed: an integer in [0, 2^53], the range of lattice.seed. CLI11 would read "-1" into a uint64 as
+// 2^64 - 1 (issue 17 item 13), so the text is checked before it is converted.
+const CLI::Validator kSeedRange(
+    [](std::string& text) -> std::string {
+      std::int64_t n = 0;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+      if (ec != std::errc() || end != text.data() + text.size() || n < 0 || n > (std::int64_t{1} << 53))
+        return fmt::format("'{}' is not a seed (expected an integer, 0 <= seed <= 9007199254740992)", text);
+      return {};
+    },
+    "0..2^53");
 
 // The scene positional and its --set overrides, shared by every subcommand that runs a scene.
 void add_scene_arguments(CLI::App* sub, SceneSelection& scene) {
@@ -68,6 +83,12 @@ int run_cli(int argc, const char* const* argv) {
   check_cmd->add_option("files", check.files, "Scene files (TOML)")->required();
   check_cmd->add_option("--set", check.overrides, "Override a scene key before validating (repeatable)")
       ->type_name("KEY=VALUE");
+  check_cmd
+      ->add_option("--for", check.purpose,
+                   "What to check the scene for: auto (the lattice's needs too if it has a [lattice] table), "
+                   "lattice, or theory (the schema only)")
+      ->check(CLI::IsMember({"auto", "lattice", "theory"}))
+      ->default_str("auto");
 
   TheoryOptions theory;
   theory.command_line = command_line;
@@ -89,7 +110,8 @@ int run_cli(int argc, const char* const* argv) {
   run_cmd->add_option("--out", run.out_dir,
                       "Output directory (default ./silofill-out without a scene, out/<scene name> with one)");
   add_ensemble_options(run_cmd, run.members, run.threads);
-  run_cmd->add_option("--seed", run.seed, "Random seed (overrides lattice.seed; also seeds the bootstrap)");
+  run_cmd->add_option("--seed", run.seed, "Random seed (overrides lattice.seed; also seeds the bootstrap)")
+      ->check(kSeedRange);
   run_cmd->add_option("--bootstrap", run.bootstrap,
                       "Bootstrap resamples over members (0: none; default 200)");
   run_cmd->add_flag("!--no-plot", run.plot, "Do not write the figures");
@@ -145,7 +167,7 @@ int run_cli(int argc, const char* const* argv) {
   rt_cmd->add_option("--v0", rt.v0, "Rolling velocity at theta_rep (> 0)")->required();
   rt_cmd->add_option("--lambda", rt.lambda, "Velocity correction dv/dtheta (any sign)")->required();
   rt_cmd->add_option("--gamma", rt.gamma, "Exchange rate (> 0)")->required();
-  rt_cmd->add_option("--x", rt.x, "Comma-separated positions in (0, L]")->delimiter(',');
+  rt_cmd->add_option("--x", rt.x, "Comma-separated positions in (0, L]");
   rt_cmd->add_option("--range", rt.range, "Linear range a:b:n (n points from a to b)");
   rt_cmd->add_option("--logrange", rt.logrange, "Geometric range a:b:n (a, b > 0)");
   std::string form_name = "paper";
@@ -172,14 +194,14 @@ int run_cli(int argc, const char* const* argv) {
   plan_cmd->add_option("--bootstrap", plan.run.bootstrap, "Bootstrap resamples, as for run (default 200)");
   plan_cmd->add_option("--max-members", plan.run.max_members, "As for run (default 1000)")
       ->check(CLI::Range(2, 1000000));
-  plan_cmd->add_option("--seed", plan.run.seed, "Random seed (overrides lattice.seed)");
+  plan_cmd->add_option("--seed", plan.run.seed, "Random seed (overrides lattice.seed)")->check(kSeedRange);
 
   auto* lattice_cmd = app.add_subcommand(
       "lattice", "Fill a silo with the granular lattice gas; ensemble profiles, summary and snapshot");
   add_scene_arguments(lattice_cmd, lattice.scene);
   lattice_cmd->add_option("--out", lattice.out_dir, "Output directory (default out/<scene name>)");
   add_ensemble_options(lattice_cmd, lattice.members, lattice.threads);
-  lattice_cmd->add_option("--seed", lattice.seed, "Random seed (overrides lattice.seed)");
+  lattice_cmd->add_option("--seed", lattice.seed, "Random seed (overrides lattice.seed)")->check(kSeedRange);
   lattice_cmd->add_flag("!--no-plot", lattice.plot, "Do not write DIR/snapshot.png and DIR/profiles.png");
   lattice_cmd
       ->add_option("--checkpoint-every", lattice.checkpoint_every,
@@ -274,7 +296,7 @@ int run_cli(int argc, const char* const* argv) {
       ->check(CLI::Range(1, 4096));
   bench_lattice_cmd->add_option("--bootstrap", lattice_bench.run.bootstrap,
                                 "Bootstrap resamples, as for run (default 200)");
-  bench_lattice_cmd->add_option("--seed", lattice_bench.run.seed, "Random seed (overrides lattice.seed)");
+  bench_lattice_cmd->add_option("--seed", lattice_bench.run.seed, "Random seed (overrides lattice.seed)")->check(kSeedRange);
   bench_lattice_cmd->add_option("--max-members", lattice_bench.max_members,
                                 "The ensemble-size series: 4, 8, ... this many members (default 64)");
   bench_lattice_cmd->add_option("--length-members", lattice_bench.length_members,

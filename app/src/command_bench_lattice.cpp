@@ -12,6 +12,7 @@
 
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "scene_overrides.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
@@ -186,7 +187,7 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
   std::vector<Scene> variants;
   for (const Systematic& s : systematics) {
     RunOptions vo = o.run;
-    vo.scene.overrides.insert(vo.scene.overrides.end(), s.overrides.begin(), s.overrides.end());
+    vo.scene.overrides = layered_overrides(vo.scene.overrides, s.overrides);
     std::optional<Scene> v = run_scene(vo, err);
     if (!v || !lattice_params_of(*v, err)) {
       fmt::print(err,

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -12,6 +13,8 @@
 
 namespace silofill::app {
 namespace {
+
+constexpr double kMaxValidatedKappa = 1e3;
 
 struct BadOption {
   std::string option, message;
@@ -45,6 +48,20 @@ std::vector<double> parse_range(const std::string& spec, const std::string& opti
   return xs;
 }
 
+// "a,b,c" -> {a, b, c}; an empty entry (",," or an empty list) is an error, not a silent zero or a skip.
+std::vector<double> parse_list(const std::string& list, const std::string& option) {
+  std::vector<double> xs;
+  for (std::size_t from = 0;;) {
+    const std::size_t comma = std::min(list.find(',', from), list.size());
+    const std::string entry = list.substr(from, comma - from);
+    if (entry.empty())
+      throw BadOption{option, fmt::format("'{}' has an empty entry (expected comma-separated numbers)", list)};
+    xs.push_back(parse_double(entry, option));
+    if (comma == list.size()) return xs;
+    from = comma + 1;
+  }
+}
+
 void require(bool ok, const std::string& option, const std::string& message) {
   if (!ok) throw BadOption{option, message};
 }
@@ -61,11 +78,18 @@ int rt_command(const RtOptions& o, std::ostream& out, std::ostream& err) {
             fmt::format("{} must be > 0 (the rolling velocity)", o.v0));
     require(std::isfinite(o.gamma) && o.gamma > 0, "--gamma", fmt::format("{} must be > 0", o.gamma));
     require(std::isfinite(o.lambda), "--lambda", fmt::format("{} must be finite", o.lambda));
-    const int sources = !o.x.empty() + o.range.has_value() + o.logrange.has_value();
+    const int sources = o.x.has_value() + o.range.has_value() + o.logrange.has_value();
     require(sources == 1, "--x", "give exactly one of --x, --range, --logrange");
-    xs = !o.x.empty() ? o.x
-         : o.range    ? parse_range(*o.range, "--range", false)
-                      : parse_range(*o.logrange, "--logrange", true);
+    xs = o.x       ? parse_list(*o.x, "--x")
+         : o.range ? parse_range(*o.range, "--range", false)
+                   : parse_range(*o.logrange, "--logrange", true);
+    // solve_log_equation is validated for |c| = |kappa| <= 1e3 (continuum/log_equation.hpp); beyond it the
+    // answer would be a number nobody has checked (lambda = -1e300 gave R = 3.9e300 as "ok").
+    const double kappa = o.lambda / (o.L * o.gamma);
+    require(std::abs(kappa) <= kMaxValidatedKappa, "--lambda",
+            fmt::format("|lambda/(L gamma)| = {:.3g} is outside the range the R_t solver is validated for "
+                        "(at most {:g})",
+                        std::abs(kappa), kMaxValidatedKappa));
     for (double x : xs)
       require(
           std::isfinite(x) && x > 0 && x <= o.L, "--x",

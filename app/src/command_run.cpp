@@ -24,6 +24,7 @@
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
+#include "silofill/app/output_header.hpp"
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/figure_files.hpp"
 #include "silofill/compare/study.hpp"
@@ -171,8 +172,8 @@ std::string report_markdown(const Scene& scene, const compare::Study& st, const 
                             const std::vector<Reference>& refs, const std::vector<fs::path>& figures,
                             const std::string& command_line) {
   std::string md;
-  md += fmt::format("# silofill run: {}\n\n", scene.name);
-  md += fmt::format("{}\n\n", scene.description);
+  md += fmt::format("# silofill run: {}\n\n", markdown_text(scene.name));
+  md += fmt::format("{}\n\n", markdown_text(scene.description));
   md += fmt::format(
       "- command: `{}`\n- scene source: {}\n- silofill {} ({})\n- seed {}, {} members, bootstrap: {} "
       "resamples (seed {})\n- wall times: timing.json (the one file that differs between identical "

@@ -1,5 +1,7 @@
 #include "command_support.hpp"
 
+#include "silofill/compare/bounded_read.hpp"
+
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
@@ -22,12 +24,11 @@ nlohmann::ordered_json resolved_parameters_json(const Scene& scene) {
 }
 
 std::optional<nlohmann::ordered_json> read_json_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    return nlohmann::ordered_json::parse(ss.str());
+    return nlohmann::ordered_json::parse(
+        compare::read_file_bounded(path, compare::kMaxTableInputBytes, "silofill JSON output"));
+  } catch (const compare::InputError&) {
+    return std::nullopt;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }

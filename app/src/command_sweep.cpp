@@ -50,7 +50,7 @@ bool check_points(const SweepSpec& spec, const std::vector<SweepPoint>& points, 
       }
       Diagnostic at = d;
       at.file = spec.file.string();
-      at.line = sweep_line_of_override(spec, d.line);
+      at.line = p.line_of_override(d.line);
       at.column = 1;
       lines.push_back(at.format() + " [point " + std::to_string(p.index) + ": " + p.label + "]");
     }

@@ -8,6 +8,7 @@
 
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/compare/atomic_file.hpp"
+#include "silofill/compare/bounded_read.hpp"
 
 namespace silofill::app {
 namespace {
@@ -129,12 +130,9 @@ void write_continuum_checkpoint(const std::filesystem::path& out_dir, const pde:
 
 pde::RunCheckpoint read_continuum_checkpoint(const std::filesystem::path& out_dir) {
   const std::filesystem::path file = checkpoint_dir(out_dir) / "continuum.json";
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(file.string() + ": cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = compare::read_file_bounded(file, compare::kMaxTextInputBytes, "continuum checkpoint");
   try {
-    return decode_continuum_checkpoint(ss.str());
+    return decode_continuum_checkpoint(text);
   } catch (const std::exception& e) {
     throw std::runtime_error(file.string() + ": " + e.what());
   }

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "silofill/compare/atomic_file.hpp"
+#include "silofill/compare/bounded_read.hpp"
 #include "silofill/lattice/member_io.hpp"
 
 namespace silofill::app {
@@ -21,12 +22,13 @@ static_assert(std::atomic<bool>::is_always_lock_free);
 extern "C" void on_stop_signal(int) { g_stop.store(true); }
 int g_depth = 0;  // nested StopSignals (reproduce around each run) share the flag; only the outer resets it
 
-std::string read_all(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw lattice::CheckpointError(p.string() + ": cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// The file's bytes, bounded; its problems as a CheckpointError without the path (the caller adds it).
+std::string read_all(const std::filesystem::path& p, std::size_t max_bytes, std::string_view what) {
+  try {
+    return compare::read_file_bounded(p, max_bytes, what);
+  } catch (const compare::InputError& e) {
+    throw lattice::CheckpointError(e.reason());
+  }
 }
 
 }  // namespace
@@ -83,7 +85,7 @@ std::optional<ResumeCommand> read_resume_file(const std::filesystem::path& out_d
     return std::nullopt;
   }
   try {
-    return parse_resume_file(read_all(file));
+    return parse_resume_file(read_all(file, compare::kMaxTextInputBytes, "resume.json"));
   } catch (const std::exception& e) {
     err << fmt::format("silofill resume: {}: unusable checkpoint: {}\n", file.string(), e.what());
     return std::nullopt;
@@ -110,7 +112,8 @@ std::vector<std::optional<lattice::MemberProfiles>> read_member_checkpoint(
   const std::filesystem::path file = checkpoint_dir(out_dir) / "members.bin";
   if (!std::filesystem::exists(file)) return std::vector<std::optional<lattice::MemberProfiles>>(members);
   try {
-    return lattice::decode_members(read_all(file), members, columns, binding);
+    return lattice::decode_members(read_all(file, compare::kMaxCheckpointInputBytes, "member checkpoint"),
+                                   members, columns, binding);
   } catch (const lattice::CheckpointError& e) {
     throw lattice::CheckpointError(file.string() + ": " + e.what());
   }

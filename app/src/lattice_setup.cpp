@@ -19,63 +19,61 @@ int thread_count(const std::optional<int>& requested) {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std::ostream& err) {
-  bool ok = true;
+namespace {
+
+// A problem at the key as the user wrote it, or at the top of the scene file when it took its default.
+Diagnostic at_key(const Scene& scene, const std::string& key, std::string message, std::string expected) {
+  const auto it = scene.given_at.find(key);
+  const Scene::Position pos = it != scene.given_at.end() ? it->second : Scene::Position{scene.source, 1, 1};
+  return {pos.file, pos.line, pos.column, key, std::move(message), std::move(expected)};
+}
+
+}  // namespace
+
+std::vector<Diagnostic> lattice_problems(const Scene& scene) {
+  std::vector<Diagnostic> problems;
   const double L = scene.theory.L, Q = scene.theory.Q;
-  if (!(L == std::floor(L) && L >= 2 && L <= 1e5)) {
-    fmt::print(
-        err,
-        "{}: silo.L: {} is not a whole number of lattice columns (expected an integer, 2 <= L <= 100000)\n",
-        scene.source, L);
-    ok = false;
-  }
+  if (L != std::floor(L))
+    problems.push_back(at_key(scene, "silo.L", fmt::format("{} is not a whole number of lattice columns", L),
+                              "an integer, 2 <= L <= 100000"));
+  else if (!(L >= 2 && L <= 1e5))
+    problems.push_back(at_key(scene, "silo.L", fmt::format("{:.0f} columns is outside what the lattice runs", L),
+                              "an integer, 2 <= L <= 100000"));
   if (!(Q >= 0 && Q <= 1)) {
-    fmt::print(err, "{}: silo.Q: {} is not a probability per step (expected 0 <= Q <= 1 for the lattice)\n",
-               scene.source, Q);
-    ok = false;
-  } else if (const double steps = static_cast<double>(scene.lattice.particles) / Q;
-             !(steps <= kMaxFeedSteps)) {
+    problems.push_back(at_key(scene, scene.given_at.count("silo.Q") || !scene.is_mixture() ? "silo.Q" : "mixture.Q_up",
+                              fmt::format("{} is not a probability per step", Q),
+                              scene.is_mixture() ? "0 <= Q_up + Q_dn <= 1 for the lattice"
+                                                 : "0 <= Q <= 1 for the lattice"));
+  } else if (const double steps = static_cast<double>(scene.lattice.particles) / Q; !(steps <= kMaxFeedSteps)) {
     // A member counts its steps in 32 bits, and one whose feed never ends would never end (issue 17).
-    fmt::print(
-        err,
-        "{}: silo.Q: {} feeds lattice.particles = {} in about {:.3g} steps, more than a member can run "
-        "(expected Q > 0 and particles / Q <= {:.0f})\n",
-        scene.source, Q, scene.lattice.particles, steps, kMaxFeedSteps);
-    ok = false;
+    problems.push_back(at_key(
+        scene, "silo.Q",
+        fmt::format("{} feeds lattice.particles = {} in about {:.3g} steps, more than a member can run", Q,
+                    scene.lattice.particles, steps),
+        fmt::format("Q > 0 and particles / Q <= {:.0f}", kMaxFeedSteps)));
   }
   const lattice::LatticeParams& l = scene.lattice;
-  const bool mixture = scene.is_mixture();
-  if (!mixture) {
-    for (const auto& [name, value] : {std::pair{"mu_up", l.mu_up},
-                                      {"mu_dn", l.mu_dn},
-                                      {"mu_up_dn", l.mu_up_dn},
-                                      {"mu_dn_up", l.mu_dn_up}})
-      if (!std::isnan(value)) {
-        fmt::print(err,
-                   "{}: lattice.{}: a friction of two species in a one-species scene (expected a [mixture] "
-                   "table, or lattice.mu alone)\n",
-                   scene.source, name);
-        ok = false;
-      }
-  } else {
+  if (scene.is_mixture()) {
     for (const auto& [name, value] : {std::pair{"mu_up", l.mu_up}, {"mu_dn", l.mu_dn}})
-      if (std::isnan(value)) {
-        fmt::print(err,
-                   "{}: lattice.{}: missing; a mixture on the lattice needs the friction of each species "
-                   "(expected lattice.mu_up and lattice.mu_dn, probabilities; docs/calibration.md gives the "
-                   "angle of repose of each mu)\n",
-                   scene.source, name);
-        ok = false;
-      }
-    if (l.mu_up < l.mu_dn) {
-      fmt::print(err,
-                 "{}: lattice.mu_up: {} is less than lattice.mu_dn = {} (expected mu_up >= mu_dn: up is the "
-                 "stickier species, physics.md §0)\n",
-                 scene.source, l.mu_up, l.mu_dn);
-      ok = false;
-    }
+      if (std::isnan(value))
+        problems.push_back(at_key(scene, fmt::format("lattice.{}", name),
+                                  "missing; a mixture on the lattice needs the friction of each species",
+                                  "lattice.mu_up and lattice.mu_dn, probabilities; docs/calibration.md gives the "
+                                  "angle of repose of each mu"));
+    if (l.mu_up < l.mu_dn)
+      problems.push_back(at_key(scene, "lattice.mu_up",
+                                fmt::format("{} is less than lattice.mu_dn = {}", l.mu_up, l.mu_dn),
+                                "mu_up >= mu_dn: up is the stickier species, physics.md §0"));
   }
-  if (!ok) return std::nullopt;
+  return problems;
+}
+
+std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std::ostream& err) {
+  const std::vector<Diagnostic> problems = lattice_problems(scene);
+  for (const Diagnostic& d : problems) fmt::print(err, "{}\n", d.format());
+  if (!problems.empty()) return std::nullopt;
+  const double L = scene.theory.L, Q = scene.theory.Q;
+  const bool mixture = scene.is_mixture();
   lattice::LatticeParams p = scene.lattice;
   p.columns = static_cast<int>(L);
   p.Q = Q;

@@ -15,10 +15,13 @@ namespace silofill::app {
 // 32-bit step counter, so that the transient and the wait for a blocked entry slot still fit.
 inline constexpr double kMaxFeedSteps = 2147483648.0;
 
-// silo.L must be a whole number of columns (>= 2) and silo.Q a probability that feeds lattice.particles
-// within kMaxFeedSteps (so Q > 0); a mixture needs lattice.mu_up and lattice.mu_dn (mu_up >= mu_dn), a
-// one-species scene none of the two-species frictions. Prints one line per problem to err and returns
-// nothing if there is any.
+// What the lattice needs beyond the scene schema, at the key as written: silo.L a whole number of columns
+// (2 <= L <= 1e5), silo.Q a probability that feeds lattice.particles within kMaxFeedSteps (so Q > 0), and
+// for a mixture lattice.mu_up >= lattice.mu_dn, both given. The one lattice validation: the lattice
+// commands and `silofill check` (for a scene with a [lattice] table, or --for lattice) both use it.
+std::vector<Diagnostic> lattice_problems(const Scene& scene);
+
+// The scene's lattice parameters; prints each of lattice_problems to err and returns nothing if there is any.
 std::optional<lattice::LatticeParams> lattice_params_of(const Scene& scene, std::ostream& err);
 
 // The command line without the options that cannot change results (--threads), so that outputs made

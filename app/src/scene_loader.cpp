@@ -10,6 +10,8 @@
 #include <set>
 #include <tuple>
 
+#include "scene_key_use.hpp"
+#include "silofill/compare/bounded_read.hpp"
 #include "scene_overrides.hpp"
 #include "scene_schema.hpp"
 #include "silofill/app/scene.hpp"
@@ -61,6 +63,7 @@ class Loader {
   Scene build(std::string source, std::string stem) const;
   std::string rules_value() const;
   void check_cross(const Scene& scene);
+  void check_unused(const Scene& scene);
   Pos table_pos(std::string_view table) const {
     auto it = table_pos_.find(std::string(table));
     return it != table_pos_.end() ? it->second : Pos{label_, 1, 1};
@@ -155,6 +158,14 @@ void Loader::add(const TableSpec& table, std::string_view name, Entry e) {
       failed_.insert(spec->dotted());
       return;
     }
+    // Two --set of one key: the last would win silently, even over an invalid first (issue 17 item 15).
+    if (first.from_override && e.from_override) {
+      report(e.key_pos, dotted, fmt::format("given twice on the command line (--set {} and --set {})",
+                                            first.key_pos.line, e.key_pos.line),
+             "each key in one --set only");
+      failed_.insert(spec->dotted());
+      return;
+    }
   }
   entries_.insert_or_assign(spec, std::move(e));
 }
@@ -230,6 +241,8 @@ Scene Loader::build(std::string source, std::string stem) const {
   }
   if (mixture && q_spec && !entries_.count(q_spec))
     s.theory.Q = s.theory.mixture->Q_up + s.theory.mixture->Q_dn;
+  for (const auto& [spec, e] : entries_) s.given_at[spec->dotted()] = {e.key_pos.file, e.key_pos.line, e.key_pos.column};
+  for (const auto& [table, pos] : table_pos_) s.tables_given.insert(table);
   return s;
 }
 
@@ -270,6 +283,15 @@ void Loader::check_cross(const Scene& scene) {
   }
 }
 
+// A key the scene gives but does not use would be ignored without a word (issue 17 item 14).
+void Loader::check_unused(const Scene& scene) {
+  for (const auto& [spec, e] : entries_) {
+    if (failed_.count(spec->dotted())) continue;
+    if (const auto why = unused_key_reason(spec->dotted(), scene))
+      report(e.key_pos, e.written, "unused by this scene: " + why->message, why->expected);
+  }
+}
+
 LoadResult Loader::run(std::string_view text, std::string source, std::string stem,
                        const std::vector<std::string>& overrides) {
   LoadResult result;
@@ -299,6 +321,7 @@ LoadResult Loader::run(std::string_view text, std::string source, std::string st
   check_required();
   Scene scene = build(std::move(source), std::move(stem));
   check_cross(scene);
+  check_unused(scene);
 
   // File problems first, then the overrides in command-line order; each in line and column order.
   std::stable_sort(problems_.begin(), problems_.end(), [](const Diagnostic& a, const Diagnostic& b) {
@@ -334,20 +357,11 @@ LoadResult load_scene_text(std::string_view text, std::string_view source_name,
 LoadResult load_scene_file(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   const std::string label = file.string();
   std::string text;
-  std::error_code ec;
-  // A directory opens fine as an ifstream on Linux and then reads as empty: test it explicitly.
-  bool readable = !std::filesystem::is_directory(file, ec);
-  if (readable) {
-    std::ifstream in(file, std::ios::binary);
-    readable = in.is_open();
-    if (readable) {
-      text.assign(std::istreambuf_iterator<char>(in), {});
-      readable = !in.bad();
-    }
-  }
-  if (!readable) {
+  try {
+    text = compare::read_file_bounded(file, compare::kMaxTextInputBytes, "scene file");
+  } catch (const compare::InputError& e) {
     LoadResult r;
-    r.problems.push_back({label, 1, 1, "", "cannot read file", "a readable TOML scene file"});
+    r.problems.push_back({label, 1, 1, "", e.reason(), "a readable TOML scene file"});
     return r;
   }
   return load_guarded(text, label, file.stem().string(), overrides);

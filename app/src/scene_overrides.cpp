@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 
 #include "scene_schema.hpp"
@@ -193,6 +194,17 @@ ParsedOverrides parse_overrides(const std::vector<std::string>& overrides) {
     o.holder = read_value(text.substr(eq + 1));
     out.items.push_back(std::move(o));
   }
+  return out;
+}
+
+std::vector<std::string> layered_overrides(const std::vector<std::string>& base,
+                                           const std::vector<std::string>& on_top) {
+  const auto key_of = [](const std::string& o) { return o.substr(0, o.find('=')); };
+  std::vector<std::string> out;
+  for (const std::string& b : base)
+    if (std::none_of(on_top.begin(), on_top.end(), [&](const std::string& t) { return key_of(t) == key_of(b); }))
+      out.push_back(b);
+  out.insert(out.end(), on_top.begin(), on_top.end());
   return out;
 }
 

@@ -31,6 +31,12 @@ struct ParsedOverrides {
 
 ParsedOverrides parse_overrides(const std::vector<std::string>& overrides);
 
+// `base` with `on_top` laid over it: a key of on_top replaces the same key of base (as written, "key=..."),
+// since the loader refuses one key in two --set (issue 17 item 15). For what silofill itself layers over
+// the user's overrides (a systematic of `bench lattice`, a sweep's axis over its `set`).
+std::vector<std::string> layered_overrides(const std::vector<std::string>& base,
+                                           const std::vector<std::string>& on_top);
+
 // toml++ recurses once per nesting level while parsing, so keys like [a.a.a...] a few ten thousand
 // levels deep overflow the stack. Returns the 1-based line and column where TOML text first nests more
 // than kMaxNesting levels (counting dotted-key parts, inline tables and arrays); empty when it does not.

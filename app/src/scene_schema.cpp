@@ -64,7 +64,7 @@ std::vector<TableSpec> build_tables() {
      .description = "Silo width: distance between the pouring wall and the far wall.",
      .apply = [](Scene& s, const Value& v) { s.theory.L = num(v); },
      .show = [](const Scene& s) { return show_double(s.theory.L); }},
-    {.table = "silo", .name = "Q", .type = Type::floating, .bound = Bound::flux,
+    {.table = "silo", .name = "Q", .type = Type::floating, .bound = Bound::positive_flux,
      .need = Need::required_without_mixture, .default_doc = "Q_up + Q_dn of a [mixture]",
      .unit = "particles per update step", .cross_rule = "with a [mixture]: Q = Q_up + Q_dn",
      .description = "Total feed poured next to the pouring wall.",
@@ -836,10 +836,35 @@ std::string range_text(const KeySpec& spec, bool degrees) {
   return "";
 }
 
+namespace {
+
+// A string goes into one line of every output header, and scene.name also names the default output
+// directory out/<name>: a newline, tab or NUL would break the header (issue 17 item 10), a '/' or ".."
+// would put the outputs elsewhere.
+std::optional<ValueProblem> text_problem(const KeySpec& spec, const std::string& text) {
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      return ValueProblem{fmt::format("contains the control character U+{:04X}", u),
+                          "one line of printable text, without newline, tab or NUL"};
+  }
+  if (spec.table == "scene" && spec.name == "name" &&
+      (text.find('/') != std::string::npos || text == "." || text == ".."))
+    return ValueProblem{fmt::format("'{}' cannot name a directory", text),
+                        "a name without '/', other than . and .., since it names the default output "
+                        "directory out/<name>"};
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::variant<Value, ValueProblem> check_value(const KeySpec& spec, bool degrees, const toml::node& node) {
   switch (spec.type) {
     case Type::string:
-      if (auto s = node.value_exact<std::string>()) return Value{*s};
+      if (auto s = node.value_exact<std::string>()) {
+        if (auto p = text_problem(spec, *s)) return *p;
+        return Value{*s};
+      }
       return wrong_type(spec, degrees, node);
     case Type::choice: {
       auto s = node.value_exact<std::string>();
@@ -855,7 +880,10 @@ std::variant<Value, ValueProblem> check_value(const KeySpec& spec, bool degrees,
     case Type::integer: {
       if (!node.is_integer()) return wrong_type(spec, degrees, node);
       const std::int64_t n = *node.value_exact<std::int64_t>();
-      if (auto p = check_range(spec, degrees, static_cast<double>(n))) {
+      // Compared as integers: 2^53 + 1 rounds to 2^53 as a double and would pass (issue 17 item 13).
+      const bool outside_ints = spec.bound == Bound::int_range && (n < spec.min_int || n > spec.max_int);
+      if (auto p = check_range(spec, degrees, static_cast<double>(n)); p || outside_ints) {
+        if (!p) p = ValueProblem{"", range_text(spec, degrees)};
         p->message = fmt::format("{} is out of range", n);  // the exact integer, not its double
         return *p;
       }

@@ -1,5 +1,7 @@
 #include "sweep_spec.hpp"
 
+#include "silofill/compare/bounded_read.hpp"
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -58,16 +60,16 @@ std::optional<std::string> override_text(const toml::node& v, double& number) {
 std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic>& problems) {
   const std::size_t before = problems.size();
   Reader r(file, problems);
-  std::ifstream in(file);
-  if (!in) {
-    problems.push_back({file.string(), 1, 1, "", "cannot read the sweep file", "a readable TOML file"});
+  std::string content;
+  try {
+    content = compare::read_file_bounded(file, compare::kMaxTextInputBytes, "sweep file");
+  } catch (const compare::InputError& e) {
+    problems.push_back({file.string(), 1, 1, "", e.reason() + ": the sweep file", "a readable TOML file"});
     return std::nullopt;
   }
-  std::stringstream content;
-  content << in.rdbuf();
   toml::table root;
   try {
-    root = toml::parse(content.str(), file.string());
+    root = toml::parse(content, file.string());
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     problems.push_back({file.string(), std::max(1, static_cast<int>(b.line)),
@@ -236,12 +238,25 @@ std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
     SweepPoint p;
     p.index = index;
     p.at = at;
-    p.overrides = spec.set;
+    // An axis key replaces the same key of the sweep's `set` (the loader takes one --set per key).
+    const auto on_an_axis = [&](const std::string& o) {
+      const std::string key = o.substr(0, o.find('='));
+      return std::any_of(spec.axes.begin(), spec.axes.end(), [&](const SweepAxis& axis) {
+        return std::find(axis.keys.begin(), axis.keys.end(), key) != axis.keys.end();
+      });
+    };
+    for (std::size_t k = 0; k < spec.set.size(); ++k) {
+      if (on_an_axis(spec.set[k])) continue;
+      p.overrides.push_back(spec.set[k]);
+      p.override_lines.push_back(k < spec.set_lines.size() ? spec.set_lines[k] : 1);
+    }
     for (std::size_t a = 0; a < spec.axes.size(); ++a) {
       const SweepAxis& axis = spec.axes[a];
       const auto i = static_cast<std::size_t>(at[a]);
-      for (std::size_t k = 0; k < axis.keys.size(); ++k)
+      for (std::size_t k = 0; k < axis.keys.size(); ++k) {
         p.overrides.push_back(axis.keys[k] + "=" + axis.values[i][k]);
+        p.override_lines.push_back(axis.line);
+      }
       p.label += fmt::format("{}{}", a ? ", " : "", axis.label(i));
     }
     points.push_back(std::move(p));
@@ -252,15 +267,9 @@ std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
   return points;
 }
 
-int sweep_line_of_override(const SweepSpec& spec, int override_index) {
-  auto k = static_cast<std::size_t>(override_index - 1);  // 1-based, as the loader counts --set
-  if (k < spec.set_lines.size()) return spec.set_lines[k];
-  k -= spec.set.size();
-  for (const SweepAxis& axis : spec.axes) {
-    if (k < axis.keys.size()) return axis.line;
-    k -= axis.keys.size();
-  }
-  return 1;
+int SweepPoint::line_of_override(int override_index) const {
+  const auto k = static_cast<std::size_t>(override_index - 1);  // 1-based, as the loader counts --set
+  return k < override_lines.size() ? override_lines[k] : 1;
 }
 
 std::string SweepAxis::label(std::size_t i) const {

@@ -59,17 +59,17 @@ inline const std::vector<std::string>& derived_sweep_variables() {
 struct SweepPoint {
   int index = 0;
   std::vector<int> at;                 // the value index on each axis
-  std::vector<std::string> overrides;  // spec.set, then one per axis
+  std::vector<std::string> overrides;  // spec.set (less the keys an axis sets), then one per axis key
+  std::vector<int> override_lines;     // the sweep file's line of each override
   std::string label;                   // "lattice.mu_dn=0.1, lattice.epsilon=0.25"
+
+  // The sweep file's line of the loader's --set index (1-based), for a problem of that override.
+  int line_of_override(int override_index) const;
 };
 
 // Reads and checks a sweep file; every problem as a Diagnostic (FILE:LINE:COL: key: what, expected).
 std::optional<SweepSpec> load_sweep(const std::filesystem::path& file, std::vector<Diagnostic>& problems);
 
 std::vector<SweepPoint> sweep_points(const SweepSpec& spec);
-
-// The sweep file's line of an override's position among a point's overrides (for the scene loader's
-// "--set" diagnostics).
-int sweep_line_of_override(const SweepSpec& spec, int override_index);
 
 }  // namespace silofill::app

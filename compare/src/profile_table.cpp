@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "silofill/compare/atomic_file.hpp"
+#include "silofill/compare/bounded_read.hpp"
 
 namespace silofill::compare {
 
@@ -65,11 +66,7 @@ void write_csv(const std::filesystem::path& path, const ProfileTable& table) {
 }
 
 ProfileTable read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot read");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_csv(text.str(), path.string());
+  return parse_csv(read_file_bounded(path, kMaxTableInputBytes, "profile table"), path.string());
 }
 
 ProfileTable parse_csv(std::string_view text, std::string_view source) {

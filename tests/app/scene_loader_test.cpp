@@ -206,7 +206,7 @@ TEST(scene_loader, NegativeFlux) {
   EXPECT_EQ(d.line, 3);
   EXPECT_EQ(d.column, 5);
   EXPECT_EQ(d.message, "-0.1 is a negative flux");
-  EXPECT_EQ(d.expected, "Q >= 0, in particles per update step");
+  EXPECT_EQ(d.expected, "Q > 0, in particles per update step");
 }
 
 TEST(scene_loader, AngleOutOfRangeInTheUnitWritten) {
@@ -322,10 +322,10 @@ TEST(scene_loader, UnreadableFile) {
   EXPECT_FALSE(r.scene);
   ASSERT_EQ(r.problems.size(), 1u);
   EXPECT_EQ(r.problems[0].format(),
-            missing.string() + ":1:1: cannot read file (expected a readable TOML scene file)");
+            missing.string() + ":1:1: cannot read (expected a readable TOML scene file)");
   auto dir = load_scene_file(kData);
   ASSERT_EQ(dir.problems.size(), 1u);
-  EXPECT_EQ(dir.problems[0].message, "cannot read file");
+  EXPECT_EQ(dir.problems[0].message, "cannot read (a directory)");
 }
 
 TEST(scene_loader, FormatWithoutKeyOrExpectation) {
@@ -333,6 +333,49 @@ TEST(scene_loader, FormatWithoutKeyOrExpectation) {
             "f.toml:3:7: syntax error: bad");
   EXPECT_EQ((Diagnostic{"--set", 2, 9, "silo.L", "-1 is out of range", "L > 0"}.format()),
             "--set:2:9: silo.L: -1 is out of range (expected L > 0)");
+}
+
+// Issue 17 item 4: a file that never ends (/dev/zero) was read without limit.
+TEST(scene_loader, AFileThatNeverEndsIsRefusedAtItsBound) {
+  auto r = load_scene_file("/dev/zero");
+  EXPECT_FALSE(r.scene);
+  ASSERT_EQ(r.problems.size(), 1u);
+  EXPECT_EQ(r.problems[0].message, "more than 16 MiB, far more than a scene file holds; is it the right file?");
+}
+
+// Issue 17 item 10: a newline, tab or NUL went raw into the header lines; '/' or ".." in the name would move
+// the default output directory out/<name>.
+TEST(scene_loader, SceneTextIsOneLineAndTheNameNamesADirectory) {
+  for (const std::string& bad : {std::string("description = \"a\\nb\""), std::string("description = \"a\\tb\""),
+                                 std::string("name = \"x\\u0000y\""), std::string("name = \"../up\""),
+                                 std::string("name = \"a/b\""), std::string("name = \"..\"")}) {
+    auto r = load(std::string(kSilo) + "[scene]\n" + bad + "\n");
+    EXPECT_FALSE(r.scene) << bad;
+    ASSERT_EQ(r.problems.size(), 1u) << bad;
+    EXPECT_EQ(r.problems[0].line, 5) << bad;
+  }
+  auto ok = load(std::string(kSilo) + "[scene]\nname = \"mixture <A> & more\"\n");
+  ASSERT_TRUE(ok.scene);
+  EXPECT_EQ(ok.scene->name, "mixture <A> & more");
+}
+
+// Issue 17 item 13: 2^53 + 1 compared as a double equals 2^53 and passed the documented maximum.
+TEST(scene_loader, IntegerBoundsAreComparedAsIntegers) {
+  auto d = problem_for(load(std::string(kSilo) + "[lattice]\nseed = 9007199254740993\n"), "lattice.seed");
+  EXPECT_EQ(d.message, "9007199254740993 is out of range");
+  EXPECT_TRUE(load(std::string(kSilo) + "[lattice]\nseed = 9007199254740992\n").scene);
+}
+
+// Issue 17 item 14: lattice.mu in a mixture was ignored without a word.
+TEST(scene_loader, AKeyTheSceneDoesNotUseIsReportedAtItsLine) {
+  const std::string mixture =
+      "[silo]\nL = 60\n[mixture]\nQ_up = 0.1\nQ_dn = 0.1\ntheta_up_deg = 57\ntheta_dn_deg = 48\n";
+  auto d = problem_for(load(mixture + "[lattice]\nmu = 0.9\n"), "lattice.mu");
+  EXPECT_EQ(d.line, 9);
+  EXPECT_NE(d.message.find("unused by this scene"), std::string::npos) << d.message;
+  auto one = problem_for(load(std::string(kSilo) + "[lattice]\nmu_up = 0.3\n"), "lattice.mu_up");
+  EXPECT_NE(one.message.find("two species in a one-species scene"), std::string::npos) << one.message;
+  EXPECT_TRUE(load(mixture + "[lattice]\nmu_up = 0.3\nmu_dn = 0.1\n").scene);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "scene_overrides.hpp"
 #include "silofill/app/scene.hpp"
 
 namespace {
@@ -34,8 +35,23 @@ TEST(scene_overrides, ReplaceValuesWithTheirTomlType) {
   EXPECT_EQ(r.scene->theory.rt_form, silofill::continuum::RtForm::minus);  // a bare word is a string
 }
 
-TEST(scene_overrides, LaterOverrideOfTheSameKeyWins) {
-  auto r = with({"silo.L=300", "silo.L=400"});
+// Issue 17 item 15: the last of two --set of one key used to win silently, even over an invalid first.
+TEST(scene_overrides, OneKeyInTwoOverridesIsAnError) {
+  for (const std::vector<std::string>& twice : {std::vector<std::string>{"silo.L=300", "silo.L=400"},
+                                                std::vector<std::string>{"silo.L=abc", "silo.L=400"}}) {
+    auto r = with(twice);
+    EXPECT_FALSE(r.scene);
+    ASSERT_EQ(r.problems.size(), 1u) << dump(r);
+    EXPECT_EQ(r.problems[0].format(),
+              "--set:2:1: silo.L: given twice on the command line (--set 1 and --set 2) (expected each key in "
+              "one --set only)");
+  }
+}
+
+TEST(scene_overrides, LayeredOverridesReplaceTheSameKeyOfTheBase) {
+  EXPECT_EQ(silofill::app::layered_overrides({"silo.L=300", "lattice.mu=0.2", "silo.Q=0.1"}, {"silo.L=400"}),
+            (std::vector<std::string>{"lattice.mu=0.2", "silo.Q=0.1", "silo.L=400"}));
+  auto r = with(silofill::app::layered_overrides({"silo.L=300"}, {"silo.L=400"}));
   ASSERT_TRUE(r.scene) << dump(r);
   EXPECT_EQ(r.scene->theory.L, 400.0);
 }

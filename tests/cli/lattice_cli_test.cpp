@@ -131,7 +131,9 @@ TEST(LatticeCli, RejectsWhatTheLatticeCannotRun) {
     const auto r = run_silofill("lattice " + kSmall + " " + bad + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_FALSE(r.err.empty());
-    if (bad.find("silo.Q=0") != std::string::npos || bad.find("e-") != std::string::npos) {
+    if (bad.find("silo.Q=0") != std::string::npos) {
+      EXPECT_NE(r.err.find("silo.Q: 0 is out of range (expected Q > 0"), std::string::npos) << r.err;
+    } else if (bad.find("e-") != std::string::npos) {
       EXPECT_NE(r.err.find("more than a member can run (expected Q > 0"), std::string::npos) << r.err;
     }
     EXPECT_FALSE(fs::exists(dir / "profiles.csv")) << bad;

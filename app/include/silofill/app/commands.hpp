@@ -24,6 +24,9 @@ struct SceneSelection {
 struct CheckOptions {
   std::vector<std::filesystem::path> files;
   std::vector<std::string> overrides;
+  // "auto": also what the lattice needs (lattice_setup.hpp) when the scene has a [lattice] table;
+  // "lattice": always; "theory": the schema alone.
+  std::string purpose = "auto";
 };
 int check_command(const CheckOptions& options, std::ostream& out, std::ostream& err);
 
@@ -38,7 +41,7 @@ int theory_command(const TheoryOptions& options, std::ostream& out, std::ostream
 struct RtOptions {
   double Q = 0, L = 0, v0 = 0, lambda = 0, gamma = 0;
   continuum::RtForm form = continuum::RtForm::paper;
-  std::vector<double> x;                // --x
+  std::optional<std::string> x;         // --x, comma-separated
   std::optional<std::string> range;     // --range a:b:n (linear)
   std::optional<std::string> logrange;  // --logrange a:b:n (geometric)
   bool comments = true;                 // "# " lines with the parameters before the header

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -27,6 +29,15 @@ struct Scene {
   // lattice.rules: the rule set whose defaults the [lattice] keys not given take ("runners" or
   // "old-model", docs/calibration.md "The defaults").
   std::string lattice_rules = "runners";
+
+  // Where each key the user gave was written (dotted key, e.g. "silo.Q" -> position), and the tables the
+  // file or the overrides hold: what later checks (the lattice's, lattice_setup.hpp) report against.
+  struct Position {
+    std::string file;  // the scene file, or "--set"
+    int line = 1, column = 1;
+  };
+  std::map<std::string, Position> given_at;
+  std::set<std::string> tables_given;
 
   bool is_mixture() const { return theory.mixture.has_value(); }
 };
