@@ -18,6 +18,7 @@ add_library(silofill_app_files STATIC
   "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp"
   src/scene_schema.cpp
+  src/output_directory.cpp
   src/scene_key_use.cpp
   src/scene_loader.cpp
   src/scene_overrides.cpp

@@ -12,6 +12,7 @@
 #include "command_bench_lattice.hpp"
 #include "command_run.hpp"
 #include "command_sweep.hpp"
+#include "output_directory.hpp"
 #include "silofill/app/command_continuum.hpp"
 #include "silofill/app/command_lattice.hpp"
 #include "silofill/app/commands.hpp"
@@ -40,6 +41,23 @@ const CLI::Validator kSeedRange(
       return {};
     },
     "0..2^53");
+
+// ARGS with its --out (either spelling) replaced in place by `--out DIR`, or `--out DIR` appended.
+std::vector<std::string> with_out_dir(std::vector<std::string> args, const std::filesystem::path& dir) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--out" && i + 1 < args.size()) {
+      args[i + 1] = dir.string();
+      return args;
+    }
+    if (args[i].rfind("--out=", 0) == 0) {
+      args[i] = "--out=" + dir.string();
+      return args;
+    }
+  }
+  args.push_back("--out");
+  args.push_back(dir.string());
+  return args;
+}
 
 // The scene positional and its --set overrides, shared by every subcommand that runs a scene.
 void add_scene_arguments(CLI::App* sub, SceneSelection& scene) {
@@ -326,6 +344,19 @@ int run_cli(int argc, const char* const* argv) {
   auto* version_cmd = app.add_subcommand("version", "Print the version, git commit and library versions");
   auto* schema_cmd = app.add_subcommand("scene-doc", "Print the scene-format reference (docs/scenes.md)");
 
+  // Every command with --out: --replace clears a DIR that holds another command's outputs
+  // (output_directory.hpp).
+  bool replace_outputs = false;
+  std::vector<CLI::App*> with_out;
+  for (CLI::App* sub : app.get_subcommands({})) {
+    with_out.push_back(sub);
+    for (CLI::App* nested : sub->get_subcommands({})) with_out.push_back(nested);
+  }
+  for (CLI::App* sub : with_out)
+    if (sub->get_option_no_throw("--out"))
+      sub->add_flag("--replace", replace_outputs,
+                    "Remove the outputs of another command from DIR first, instead of refusing it");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -338,6 +369,8 @@ int run_cli(int argc, const char* const* argv) {
     app.exit(e);
     return kExitBadInput;
   }
+
+  set_replace_outputs(replace_outputs);
 
   // Across MPI processes only the commands that share one ensemble's members run (processes.hpp); any
   // other would run whole on every rank, each writing the same files.
@@ -366,6 +399,10 @@ int run_cli(int argc, const char* const* argv) {
   if (resume_cmd->parsed()) {
     std::optional<ResumeCommand> again = read_resume_file(resume_dir, std::cerr);
     if (!again) return kExitBadInput;
+    // The run continues in the directory that holds the checkpoint, wherever it was written first: a
+    // copied checkpoint must not resume into (and overwrite) the original --out (issue 17 item 7).
+    std::error_code abs_ec;
+    again->args = with_out_dir(again->args, std::filesystem::absolute(resume_dir, abs_ec));
     // The command runs again where it ran first (its scene and --out paths may be relative).
     std::error_code ec;
     std::filesystem::current_path(again->cwd, ec);

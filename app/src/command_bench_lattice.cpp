@@ -12,6 +12,7 @@
 
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "output_directory.hpp"
 #include "scene_overrides.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
@@ -203,6 +204,8 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
   const int threads =
       o.run.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   const fs::path dir = o.run.out_dir.value_or(fs::path("out") / "bench-lattice");
+  const auto claim = claim_output_directory(dir, "bench lattice", ClaimMode::fresh, err);
+  if (!claim) return kExitBadInput;
 
   fmt::print(out, "silofill bench lattice: scene '{}', {} threads\n", scene->name, threads);
   const StopSignal stop;

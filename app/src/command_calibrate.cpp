@@ -10,6 +10,7 @@
 
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "output_directory.hpp"
 #include "pile_exchange_law.hpp"
 #include "silofill/app/command_lattice.hpp"
 #include "silofill/app/output_header.hpp"
@@ -220,6 +221,8 @@ int calibrate_command(const CalibrateOptions& options, std::ostream& out, std::o
   std::optional<lattice::LatticeParams> params = lattice_params_of(*scene, err);
   if (!params) return kExitBadInput;
   const fs::path dir = options.out_dir.value_or(fs::path("out") / "calibration");
+  const auto claim = claim_output_directory(dir, "calibrate", ClaimMode::fresh, err);
+  if (!claim) return kExitBadInput;
   const int L0 = params->columns;
   const std::vector<int> sizes = options.sizes.empty() ? std::vector<int>{L0} : options.sizes;
 

@@ -14,6 +14,7 @@
 
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "output_directory.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/continuum_checkpoint.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
@@ -128,6 +129,9 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   const std::optional<Scene> scene = load_selected_scene(options.scene, err);
   if (!scene) return kExitBadInput;
   const fs::path dir = options.out_dir.value_or(fs::path("out") / scene->name);
+  const auto claim =
+      claim_output_directory(dir, "continuum", options.resume ? ClaimMode::resume : ClaimMode::fresh, err);
+  if (!claim) return kExitBadInput;
   pde::RunResult r;
   pde::SteadyResult newton;
   const std::vector<pde::SteadyLevel>& levels = newton.levels;
@@ -345,6 +349,8 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
   std::optional<Scene> scene = load_selected_scene(options.scene, err);
   if (!scene) return kExitBadInput;
   const fs::path dir = options.out_dir.value_or(fs::path("out") / "bench-continuum");
+  const auto claim = claim_output_directory(dir, "bench continuum", ClaimMode::fresh, err);
+  if (!claim) return kExitBadInput;
   const std::vector<double> tols =
       options.quick ? std::vector<double>{1e-4, 1e-6} : std::vector<double>{1e-3, 1e-4, 1e-6, 1e-8, 1e-10};
   const std::vector<int> grids =

@@ -16,6 +16,7 @@
 #include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "output_directory.hpp"
 #include "pile_exchange_law.hpp"
 #include "run_events.hpp"
 #include "silofill/app/build_info.hpp"
@@ -169,6 +170,9 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   if (!params) return kExitBadInput;
   const fs::path dir = options.out_dir.value_or(fs::path("out") / scene->name);
   const std::string command_line = result_relevant_command_line(options.command_line);
+  const auto claim =
+      claim_output_directory(dir, "lattice", options.resume ? ClaimMode::resume : ClaimMode::fresh, err);
+  if (!claim) return kExitBadInput;
 
   const auto start = std::chrono::steady_clock::now();
   int code = kExitOk;

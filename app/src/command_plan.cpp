@@ -14,6 +14,7 @@
 #include "command_run.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "output_directory.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/compare/atomic_file.hpp"
@@ -107,6 +108,9 @@ int plan_command(const PlanOptions& options, std::ostream& out, std::ostream& er
       options.run.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   if (const std::optional<std::string> last = plan_check(dir))
     fmt::print(out, "silofill plan: last time {}\n", *last);
+  // Claimed after reading the last plan, which the claim removes (this plan replaces it).
+  const auto claim = claim_output_directory(dir, "plan", ClaimMode::fresh, err);
+  if (!claim) return kExitBadInput;
 
   const StopSignal stop;
   lattice::EnsembleControl control;

@@ -14,6 +14,7 @@
 #include "command_run.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "output_directory.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
@@ -182,6 +183,9 @@ int reproduce_command(const ReproduceOptions& options, std::ostream& out, std::o
                options.bootstrap);
     return kExitBadInput;
   }
+  const auto claim = claim_output_directory(options.out_dir, "reproduce",
+                                            options.resume ? ClaimMode::resume : ClaimMode::fresh, err);
+  if (!claim) return kExitBadInput;
   const StopSignal stop;  // a signal between two scenes stops before the next
   if (options.checkpoint_every > 0 && !options.args.empty()) write_resume_file(options.out_dir, options.args);
   const auto scenes = paper_scenes();

@@ -17,6 +17,7 @@
 #include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "output_directory.hpp"
 #include "pile_exchange_law.hpp"
 #include "run_constancy.hpp"
 #include "run_events.hpp"
@@ -369,6 +370,11 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   if (!params) return kExitBadInput;
   const fs::path dir = run_dir(options, scene);
   const std::string command_line = result_relevant_command_line(options.command_line);
+  // A reproduce's scene may not have started when it is resumed: then its DIR is claimed afresh.
+  const auto claim = claim_output_directory(
+      dir, "run",
+      !options.resume ? ClaimMode::fresh : options.resume_optional ? ClaimMode::continue_ : ClaimMode::resume, err);
+  if (!claim) return kExitBadInput;
 
   const int threads =
       options.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));

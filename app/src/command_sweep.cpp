@@ -16,6 +16,7 @@
 #include "command_run.hpp"
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
+#include "output_directory.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/processes.hpp"
 #include "silofill/compare/atomic_file.hpp"
@@ -105,6 +106,12 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
           o.out_dir.string());
     return kExitBadInput;
   }
+  // One sweep per DIR at a time, and no other command's outputs in it; a rerun continues (output_directory.hpp).
+  // Under MPI a refusal on rank 0 would leave the other ranks at the barrier below, so there the grid check
+  // above is the guard.
+  const std::optional<OutputDirectory> claim =
+      procs.size == 1 ? claim_output_directory(o.out_dir, "sweep", ClaimMode::continue_, err) : std::nullopt;
+  if (procs.size == 1 && !claim) return kExitBadInput;
   std::vector<int> todo;
   for (const SweepPoint& p : points)
     if (!point_done(o.out_dir, p.index)) todo.push_back(p.index);

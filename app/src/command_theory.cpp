@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "command_support.hpp"
+#include "output_directory.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/output_header.hpp"
@@ -78,6 +79,8 @@ std::optional<Written> write_theory(const TheoryOptions& options, std::ostream& 
             continuum::compute_theory_profiles(scene->theory),
             options.out_dir.value_or(fs::path("out") / scene->name),
             {}};
+  const auto claim = claim_output_directory(w.dir, "theory", ClaimMode::fresh, err);
+  if (!claim) return std::nullopt;
   compare::write_csv(w.dir / "profiles.csv", profile_table(w.scene, w.profiles, options.command_line));
   w.files.push_back(w.dir / "profiles.csv");
   if (options.plot) {

@@ -41,6 +41,15 @@ std::string panel_commands(const PlotPanel& p, std::size_t first_series) {
   g += p.log_y ? "set logscale y\n" : "unset logscale y\n";
   g += "set key " + p.key + "\nset autoscale\n";
   if (!p.extra.empty()) g += p.extra + "\n";
+  // A panel without a finite point says so: gnuplot cannot scale an empty plot and would fail the figure.
+  const bool empty = std::none_of(p.series.begin(), p.series.end(), [](const PlotSeries& s) {
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) return true;
+    return false;
+  });
+  if (empty)
+    return g + "unset logscale x\nunset logscale y\nset label 1 'no data' at graph 0.5,0.5 center\n"
+               "plot [0:1][0:1] NaN notitle\nunset label 1\n";
   g += "plot ";
   for (std::size_t i = 0; i < p.series.size(); ++i) {
     const PlotSeries& s = p.series[i];
@@ -50,7 +59,6 @@ std::string panel_commands(const PlotPanel& p, std::size_t first_series) {
     g += fmt::format("{}datafile using {} with {} title {}", i ? ", \\\n     " : "", cols, with_clause(s),
                      quoted(s.label));
   }
-  if (p.series.empty()) g += "NaN notitle";
   return g + "\n";
 }
 
@@ -110,7 +118,8 @@ std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir
     const std::filesystem::path tmp_abs = std::filesystem::absolute(tmp);
     const std::string log = tmp_abs.string() + ".log";
     {
-      Gnuplot g(fmt::format("cd {} && {} -e {} {} 2>{}", shell_quoted(dir.string()), SILOFILL_GNUPLOT,
+      // "|| true": a failed figure is told by its missing file and the log (issue 17 item 18).
+      Gnuplot g(fmt::format("cd {} && {} -e {} {} 2>{} || true", shell_quoted(dir.string()), SILOFILL_GNUPLOT,
                             shell_quoted("outfile=" + quoted(tmp_abs.string())),
                             shell_quoted(gp_path.filename().string()), shell_quoted(log)));
     }

@@ -45,7 +45,9 @@ std::vector<std::vector<double>> finite_points(const Series& s, const Panel& pan
 void plot_png(const std::filesystem::path& path, const Figure& figure) {
   produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
     {
-      Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>" + (tmp.string() + ".log"));
+      // "|| true": a failed figure is told by its missing file and the log, not by gnuplot-iostream's
+      // "pclose returned error" on stderr (issue 17 item 18).
+      Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>" + (tmp.string() + ".log") + " || true");
       const int rows = static_cast<int>((figure.panels.size() + figure.columns - 1) / figure.columns);
       gp << fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,10'\n", figure.width,
                         figure.height);
@@ -60,11 +62,19 @@ void plot_png(const std::filesystem::path& path, const Figure& figure) {
         gp << "set key " << panel.key << "\n";
         if (!panel.extra.empty()) gp << panel.extra << "\n";
         std::vector<std::vector<std::vector<double>>> data;
+        for (const Series& s : panel.series) data.push_back(finite_points(s, panel));
+        // A panel without a finite point (no member reached the steady state) says so: gnuplot cannot
+        // scale an empty plot and would fail the figure.
+        if (std::all_of(data.begin(), data.end(), [](const auto& d) { return d.empty(); })) {
+          gp << "unset logscale x\nunset logscale y\nset label 1 'no data' at graph 0.5,0.5 center\n";
+          gp << "plot [0:1][0:1] NaN notitle\nunset label 1\n";
+          if (!panel.extra.empty()) gp << "unset label\nunset colorbox\nset autoscale\n";
+          continue;
+        }
         std::string plot = "plot ";
         for (std::size_t i = 0; i < panel.series.size(); ++i) {
           const Series& s = panel.series[i];
-          data.push_back(finite_points(s, panel));
-          if (data.back().empty()) data.back().push_back(std::vector<double>(2 + s.more.size(), std::nan("")));
+          if (data[i].empty()) data[i].push_back(std::vector<double>(2 + s.more.size(), std::nan("")));
           std::string columns = "1:2";
           for (std::size_t c = 0; c < s.more.size(); ++c) columns += fmt::format(":{}", c + 3);
           plot += fmt::format("{}'-' using {} with {} title {}", i ? ", " : "", columns, s.style, quoted(s.label));

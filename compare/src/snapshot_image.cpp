@@ -17,7 +17,7 @@ void plot_snapshot(const std::filesystem::path& path, const std::vector<std::uin
   const int rows = static_cast<int>(cells.size() / static_cast<std::size_t>(columns));
   produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
     {
-      Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>/dev/null");
+      Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>/dev/null || true");  // a failure: no file (below)
       const int width = std::clamp(columns * 3, 400, 2000);
       const int height = std::clamp(static_cast<int>(rows * 3 * 0.866) + 80, 300, 2400);
       gp << fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,10'\n", width, height);

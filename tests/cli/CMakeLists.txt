@@ -14,3 +14,7 @@ silofill_add_test(bench_lattice_cli_test bench_lattice_cli_test.cpp LIBS nlohman
 add_dependencies(bench_lattice_cli_test silofill)
 silofill_add_test(sweep_cli_test sweep_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(sweep_cli_test silofill)
+silofill_add_test(output_directory_cli_test output_directory_cli_test.cpp LIBS)
+add_dependencies(output_directory_cli_test silofill)
+silofill_add_test(hostile_input_cli_test hostile_input_cli_test.cpp LIBS)
+add_dependencies(hostile_input_cli_test silofill)

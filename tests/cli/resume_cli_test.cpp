@@ -269,6 +269,27 @@ TEST(ResumeCli, ACheckpointResumesOnlyTheRunThatWroteIt) {
   fs::remove_all(base);
 }
 
+// Issue 17 item 7: resume of a copied checkpoint wrote into (and over) the original --out.
+TEST(ResumeCli, ACopiedCheckpointResumesIntoTheCopy) {
+  const fs::path base = scratch_dir("resume-copy");
+  const fs::path original = base / "run", copy = base / "copy", bare = base / "bare";
+  ASSERT_EQ(start_and_stop(lattice_args(original), original / "checkpoint" / "members.bin", SIGINT), 130);
+  const std::string members = read_file(original / "checkpoint" / "members.bin");
+  fs::copy(original, copy, fs::copy_options::recursive);
+  fs::create_directories(bare);
+  fs::copy(original / "checkpoint", bare / "checkpoint", fs::copy_options::recursive);
+  for (const fs::path& d : {copy, bare}) {
+    const auto r = run_silofill("resume " + d.string());
+    ASSERT_EQ(r.exit_code, 0) << d << "\n" << r.err;
+    EXPECT_TRUE(fs::exists(d / "profiles.csv")) << d;
+  }
+  EXPECT_FALSE(fs::exists(original / "profiles.csv"));
+  EXPECT_EQ(read_file(original / "checkpoint" / "members.bin"), members);
+  EXPECT_EQ(read_file(copy / "profiles.csv").substr(read_file(copy / "profiles.csv").find("\n# scene")),
+            read_file(bare / "profiles.csv").substr(read_file(bare / "profiles.csv").find("\n# scene")));
+  fs::remove_all(base);
+}
+
 TEST(ResumeCli, NothingToResumeIsABadInput) {
   const fs::path dir = scratch_dir("resume-none");
   const auto r = run_silofill("resume " + dir.string());

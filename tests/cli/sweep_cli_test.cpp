@@ -194,16 +194,17 @@ TEST(SweepCli, AnAxisOfStringsIsPlottedAgainstItsValueIndex) {
   fs::remove_all(dir);
 }
 
-// An output directory that cannot be made (here a regular file is in its place): every point says so, the
-// exit is 1, and no point ran (serially as over MPI ranks, where a rank that left early would hang the rest).
+// An output directory that cannot be made (here a regular file is in its place) is refused before any point
+// runs, exit 2 (over MPI ranks, where the claim is skipped, every point says so and the exit is 1: a rank
+// that left early would hang the rest).
 TEST(SweepCli, AnOutputThatCannotBeMadeIsAnErrorNotACrash) {
   const fs::path dir = scratch_dir("sweep-unwritable");
   write(dir / "toy.toml", kToy);
   write(dir / "out", "a file, not a directory\n");
   const auto r = run_silofill("sweep " + (dir / "toy.toml").string() + " --out " + (dir / "out").string());
-  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(count_of(r.err, ": done in "), 0) << r.err;
-  EXPECT_EQ(count_of(r.err, "silofill sweep: point "), 4) << r.err;
+  EXPECT_NE(r.err.find("exists and is not a directory"), std::string::npos) << r.err;
   EXPECT_EQ(read_file(dir / "out"), "a file, not a directory\n");
   fs::remove_all(dir);
 }
