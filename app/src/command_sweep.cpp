@@ -17,6 +17,7 @@
 #include "command_support.hpp"
 #include "lattice_setup.hpp"
 #include "output_directory.hpp"
+#include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/processes.hpp"
 #include "silofill/compare/atomic_file.hpp"
@@ -137,9 +138,15 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   }
   barrier();
 
+  // SIGINT/SIGTERM: the running point is abandoned (its lattice within a few thousand steps), no new one
+  // starts, and the sweep ends with exit 130; the same command again continues (issue 17 item 5).
+  const StopSignal stop;
+  bool interrupted = false;
+  const auto loop_start = std::chrono::steady_clock::now();
+  int ran_here = 0;
   {
     SharedCounter counter;
-    for (int k = counter.next(); k < static_cast<int>(todo.size()); k = counter.next()) try {
+    for (int k = counter.next(); k < static_cast<int>(todo.size()) && !stop.flag().load(); k = counter.next()) try {
         const SweepPoint& p = points[static_cast<std::size_t>(todo[static_cast<std::size_t>(k)])];
         const fs::path pd = sweep_point_dir(o.out_dir, p.index);
         fs::create_directories(pd);
@@ -164,17 +171,25 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
         }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         compare::write_file_atomically(pd / "log.txt", log_out.str() + log_err.str());
-        const bool done = code == kExitOk;
-        failed = failed || !done;
-        const ordered_json status = {{"status", done ? "done" : "failed"},
+        const bool done = code == kExitOk, stopped = code == kExitInterrupted && stop.flag().load();
+        failed = failed || (!done && !stopped);
+        interrupted = interrupted || stopped;
+        ++ran_here;
+        const ordered_json status = {{"status", done ? "done" : stopped ? "interrupted" : "failed"},
                                      {"exit_code", code},
                                      {"point", p.label},
                                      {"seconds", seconds},
                                      {"rank", procs.rank}};
         compare::write_file_atomically(pd / "status.json", status.dump(2) + "\n");
-        fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}\n", p.index, p.label,
-                   done ? "done" : fmt::format("FAILED (exit {}; {})", code, (pd / "log.txt").string()),
-                   seconds, procs.rank);
+        // The estimate: this rank's mean time per point, over the points left, shared by every rank.
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+        const int left = static_cast<int>(todo.size()) - k - 1;
+        fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}; {} left, about {:.0f} s\n", p.index,
+                   p.label,
+                   done      ? "done"
+                   : stopped ? "interrupted"
+                             : fmt::format("FAILED (exit {}; {})", code, (pd / "log.txt").string()),
+                   seconds, procs.rank, left, elapsed / ran_here * left / procs.size);
       } catch (const std::exception& ex) {  // the point's directory, log or status could not be written
         fmt::print(err, "silofill sweep: point {}: {} (rank {})\n", todo[static_cast<std::size_t>(k)],
                    ex.what(), procs.rank);
@@ -182,6 +197,11 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       }
   }
   barrier();
+  if (stop.flag().load() || interrupted) {
+    if (procs.root())
+      fmt::print(err, "silofill sweep: interrupted; run the same command again to continue with the points not done\n");
+    return kExitInterrupted;
+  }
   if (!procs.root()) return failed ? kExitFailure : kExitOk;
   try {
     write_sweep_products(o.out_dir, o.command_line, *spec, points, out);

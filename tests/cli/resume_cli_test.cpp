@@ -15,55 +15,18 @@
 
 #include "run_silofill.hpp"
 
-extern char** environ;
-
 namespace {
 
 namespace fs = std::filesystem;
 using silofill::testing::read_file;
 using silofill::testing::run_silofill;
+using silofill::testing::file_appears;
 using silofill::testing::scratch_dir;
+using silofill::testing::start_and_stop;
+using silofill::testing::start_silofill;
+using silofill::testing::wait_for_exit;
 
 const std::string kSmall = std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/mixture-small.toml";
-
-// Starts `silofill ARGS...` without waiting (stdout/stderr to /dev/null).
-pid_t start(const std::vector<std::string>& args) {
-  std::vector<char*> argv{const_cast<char*>(SILOFILL_BINARY)};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, SILOFILL_BINARY, &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
-
-int wait_for(pid_t pid, bool* signalled = nullptr) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (signalled) *signalled = WIFSIGNALED(status);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-// Waits (at most 60 s) until the file exists.
-bool appears(const fs::path& file) {
-  for (int i = 0; i < 6000; ++i) {
-    if (fs::exists(file)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
-// Starts the command, waits for `marker` (a checkpoint file) and stops it with `signal`; its exit code.
-int start_and_stop(const std::vector<std::string>& args, const fs::path& marker, int signal = SIGTERM) {
-  const pid_t pid = start(args);
-  EXPECT_TRUE(appears(marker)) << marker;
-  kill(pid, signal);
-  return wait_for(pid);
-}
 
 // mixture-small at L = 40 (its 6.7 L^2 particles: steady piles), 12 members of about 0.1 s each on one
 // thread: long enough to be stopped part-way, short enough for the sanitizer build.
@@ -80,14 +43,14 @@ TEST(ResumeCli, InterruptedAndResumedEqualsUninterrupted) {
   const fs::path base = scratch_dir("resume");
   const fs::path dir = base / "run", reference = base / "reference";
   // The uninterrupted run, into the same --out (the recorded command must be the same), then set aside.
-  ASSERT_EQ(wait_for(start(lattice_args(dir))), 0);
+  ASSERT_EQ(wait_for_exit(start_silofill(lattice_args(dir))), 0);
   EXPECT_FALSE(fs::exists(dir / "checkpoint"));  // a complete run leaves no checkpoint
   fs::rename(dir, reference);
 
-  const pid_t pid = start(lattice_args(dir));
-  ASSERT_TRUE(appears(dir / "checkpoint" / "members.bin"));
+  const pid_t pid = start_silofill(lattice_args(dir));
+  ASSERT_TRUE(file_appears(dir / "checkpoint" / "members.bin"));
   kill(pid, SIGINT);
-  EXPECT_EQ(wait_for(pid), 130);
+  EXPECT_EQ(wait_for_exit(pid), 130);
   EXPECT_TRUE(fs::exists(dir / "checkpoint" / "resume.json"));
   for (const char* f : {"profiles.csv", "summary.json", "snapshot.png", "profiles.png"})
     EXPECT_FALSE(fs::exists(dir / f)) << f << " written by an interrupted run";
@@ -105,11 +68,11 @@ TEST(ResumeCli, InterruptedAndResumedEqualsUninterrupted) {
 TEST(ResumeCli, KillNineNeverLeavesATruncatedFile) {
   const fs::path dir = scratch_dir("kill9") / "run";
   for (int delay_ms : {50, 400, 900}) {
-    const pid_t pid = start(lattice_args(dir));
+    const pid_t pid = start_silofill(lattice_args(dir));
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     kill(pid, SIGKILL);
     bool signalled = false;
-    wait_for(pid, &signalled);
+    wait_for_exit(pid, &signalled);
     if (!signalled) continue;  // finished first on a fast machine: nothing to check
     EXPECT_FALSE(fs::exists(dir / "profiles.csv"));
     EXPECT_FALSE(fs::exists(dir / "summary.json"));
@@ -134,7 +97,7 @@ void expect_continuum_resume(const char* scene, const char* tag, const char* abs
                                       "5",
                                       "--out",
                                       dir.string()};
-  ASSERT_EQ(wait_for(start(args)), 0);
+  ASSERT_EQ(wait_for_exit(start_silofill(args)), 0);
   fs::rename(dir, reference);
   const int code = start_and_stop(args, dir / "checkpoint" / "continuum.json");
   if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
@@ -169,7 +132,7 @@ TEST(ResumeCli, RunPipelineInterruptedAndResumedEqualsUninterrupted) {
   std::vector<std::string> args{"run",         kSmall, "--members",          "12", "--threads", "1",
                                 "--bootstrap", "20",   "--checkpoint-every", "1",  "--out",     dir.string()};
   args.insert(args.end(), kSmallSilo.begin(), kSmallSilo.end());
-  ASSERT_EQ(wait_for(start(args)), 0);
+  ASSERT_EQ(wait_for_exit(start_silofill(args)), 0);
   EXPECT_FALSE(fs::exists(dir / "checkpoint"));
   fs::rename(dir, reference);
   const int code = start_and_stop(args, dir / "checkpoint" / "members.bin");
@@ -215,7 +178,7 @@ TEST(ResumeCli, ReproduceInterruptedAndResumedEqualsUninterrupted) {
                                       "1",
                                       "--out",
                                       dir.string()};
-  ASSERT_EQ(wait_for(start(args)), 0);
+  ASSERT_EQ(wait_for_exit(start_silofill(args)), 0);
   EXPECT_FALSE(fs::exists(dir / "checkpoint"));
   fs::rename(dir, reference);
   const int code = start_and_stop(args, dir / "mixture-A" / "checkpoint" / "members.bin");

@@ -1,14 +1,23 @@
 // Runs the built `silofill` binary as a user would, capturing stdout, stderr and the exit code.
 #pragma once
 
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
 
 namespace silofill::testing {
 
@@ -54,6 +63,46 @@ inline Invocation run_silofill(const std::string& arguments) {
   std::filesystem::remove(base.string() + ".out");
   std::filesystem::remove(base.string() + ".err");
   return r;
+}
+
+// Starts `silofill ARGS...` without waiting (stdout/stderr to /dev/null).
+inline pid_t start_silofill(const std::vector<std::string>& args) {
+  std::vector<char*> argv{const_cast<char*>(SILOFILL_BINARY)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, SILOFILL_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+inline int wait_for_exit(pid_t pid, bool* signalled = nullptr) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (signalled) *signalled = WIFSIGNALED(status);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Waits (at most 60 s) until the file exists.
+inline bool file_appears(const std::filesystem::path& file) {
+  for (int i = 0; i < 6000; ++i) {
+    if (std::filesystem::exists(file)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// Starts the command, waits for `marker` (a file it writes) and stops it with `signal`; its exit code.
+inline int start_and_stop(const std::vector<std::string>& args, const std::filesystem::path& marker,
+                          int signal = SIGTERM) {
+  const pid_t pid = start_silofill(args);
+  EXPECT_TRUE(file_appears(marker)) << marker;
+  kill(pid, signal);
+  return wait_for_exit(pid);
 }
 
 }  // namespace silofill::testing

@@ -16,6 +16,7 @@ using silofill::testing::count_of;
 using silofill::testing::read_file;
 using silofill::testing::run_silofill;
 using silofill::testing::scratch_dir;
+using silofill::testing::start_and_stop;
 
 namespace {
 
@@ -206,5 +207,31 @@ TEST(SweepCli, AnOutputThatCannotBeMadeIsAnErrorNotACrash) {
   EXPECT_EQ(count_of(r.err, ": done in "), 0) << r.err;
   EXPECT_NE(r.err.find("exists and is not a directory"), std::string::npos) << r.err;
   EXPECT_EQ(read_file(dir / "out"), "a file, not a directory\n");
+  fs::remove_all(dir);
+}
+
+// Issue 17 item 5: SIGINT was taken by each point's lattice and the sweep went on to the next point. Now the
+// running point is abandoned, no new one starts, and the sweep ends with 130; the points done stay done.
+TEST(SweepCli, SigintStopsTheSweepAndKeepsThePointsDone) {
+  const fs::path dir = scratch_dir("sweep-sigint");
+  write(dir / "two.toml", R"(
+[sweep]
+name = "two"
+description = "a quick point, then one of several seconds"
+scene = ")" + std::string(SILOFILL_SOURCE_DIR) + R"(/data/scenes/mixture-small.toml"
+set = ["silo.L=30", "lattice.members=4"]
+bootstrap = 0
+
+[[axis]]
+key = "lattice.particles"
+values = [1500, 2000000]
+)");
+  const fs::path out = dir / "out";
+  EXPECT_EQ(start_and_stop({"sweep", (dir / "two.toml").string(), "--threads", "1", "--out", out.string()},
+                           out / "p0000" / "status.json", SIGINT),
+            130);
+  EXPECT_EQ(nlohmann::json::parse(read_file(out / "p0000" / "status.json"))["status"], "done");
+  EXPECT_EQ(nlohmann::json::parse(read_file(out / "p0001" / "status.json"))["status"], "interrupted");
+  EXPECT_FALSE(fs::exists(out / "summary.csv"));
   fs::remove_all(dir);
 }
