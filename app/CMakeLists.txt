@@ -18,7 +18,6 @@ add_library(silofill_app_files STATIC
   "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp"
   src/scene_schema.cpp
-  src/output_directory.cpp
   src/scene_key_use.cpp
   src/scene_loader.cpp
   src/scene_overrides.cpp
@@ -58,6 +57,7 @@ add_library(silofill_app_core
   src/lattice_setup.cpp
   src/pile_exchange_law.cpp
   src/command_support.cpp
+  src/output_directory.cpp
   src/cli.cpp
 )
 target_include_directories(silofill_app_core PUBLIC include PRIVATE src)

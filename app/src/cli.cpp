@@ -314,7 +314,8 @@ int run_cli(int argc, const char* const* argv) {
       ->check(CLI::Range(1, 4096));
   bench_lattice_cmd->add_option("--bootstrap", lattice_bench.run.bootstrap,
                                 "Bootstrap resamples, as for run (default 200)");
-  bench_lattice_cmd->add_option("--seed", lattice_bench.run.seed, "Random seed (overrides lattice.seed)")->check(kSeedRange);
+  bench_lattice_cmd->add_option("--seed", lattice_bench.run.seed, "Random seed (overrides lattice.seed)")
+      ->check(kSeedRange);
   bench_lattice_cmd->add_option("--max-members", lattice_bench.max_members,
                                 "The ensemble-size series: 4, 8, ... this many members (default 64)");
   bench_lattice_cmd->add_option("--length-members", lattice_bench.length_members,

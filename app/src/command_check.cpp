@@ -14,8 +14,9 @@ int check_command(const CheckOptions& options, std::ostream& out, std::ostream& 
   int status = kExitOk;
   for (const auto& file : options.files) {
     LoadResult result = load_scene_file(file, options.overrides);
-    const bool for_lattice = result.scene && (options.purpose == "lattice" ||
-                                              (options.purpose == "auto" && result.scene->tables_given.count("lattice")));
+    const bool for_lattice =
+        result.scene && (options.purpose == "lattice" ||
+                         (options.purpose == "auto" && result.scene->tables_given.count("lattice")));
     if (for_lattice)
       for (Diagnostic& d : lattice_problems(*result.scene)) result.problems.push_back(std::move(d));
     for (const Diagnostic& d : result.problems) fmt::print(err, "{}\n", d.format());
@@ -23,10 +24,10 @@ int check_command(const CheckOptions& options, std::ostream& out, std::ostream& 
       status = kExitBadInput;
       continue;
     }
-    fmt::print(out, "{}: ok ({}, {} parameters resolved; {})\n", file.string(),
-               result.scene->is_mixture() ? "mixture" : "one species",
-               resolved_parameters(*result.scene).size(),
-               for_lattice ? "runs on the lattice" : "theory only: not checked for the lattice (--for lattice)");
+    fmt::print(
+        out, "{}: ok ({}, {} parameters resolved; {})\n", file.string(),
+        result.scene->is_mixture() ? "mixture" : "one species", resolved_parameters(*result.scene).size(),
+        for_lattice ? "runs on the lattice" : "theory only: not checked for the lattice (--for lattice)");
   }
   return status;
 }

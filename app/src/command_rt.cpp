@@ -55,7 +55,8 @@ std::vector<double> parse_list(const std::string& list, const std::string& optio
     const std::size_t comma = std::min(list.find(',', from), list.size());
     const std::string entry = list.substr(from, comma - from);
     if (entry.empty())
-      throw BadOption{option, fmt::format("'{}' has an empty entry (expected comma-separated numbers)", list)};
+      throw BadOption{option,
+                      fmt::format("'{}' has an empty entry (expected comma-separated numbers)", list)};
     xs.push_back(parse_double(entry, option));
     if (comma == list.size()) return xs;
     from = comma + 1;

@@ -371,9 +371,11 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
   const fs::path dir = run_dir(options, scene);
   const std::string command_line = result_relevant_command_line(options.command_line);
   // A reproduce's scene may not have started when it is resumed: then its DIR is claimed afresh.
-  const auto claim = claim_output_directory(
-      dir, "run",
-      !options.resume ? ClaimMode::fresh : options.resume_optional ? ClaimMode::continue_ : ClaimMode::resume, err);
+  const auto claim = claim_output_directory(dir, "run",
+                                            !options.resume           ? ClaimMode::fresh
+                                            : options.resume_optional ? ClaimMode::continue_
+                                                                      : ClaimMode::resume,
+                                            err);
   if (!claim) return kExitBadInput;
 
   const int threads =

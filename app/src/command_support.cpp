@@ -1,12 +1,12 @@
 #include "command_support.hpp"
 
-#include "silofill/compare/bounded_read.hpp"
-
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
 #include <fstream>
 #include <sstream>
+
+#include "silofill/compare/bounded_read.hpp"
 
 namespace silofill::app {
 

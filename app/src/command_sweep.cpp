@@ -107,9 +107,9 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
           o.out_dir.string());
     return kExitBadInput;
   }
-  // One sweep per DIR at a time, and no other command's outputs in it; a rerun continues (output_directory.hpp).
-  // Under MPI a refusal on rank 0 would leave the other ranks at the barrier below, so there the grid check
-  // above is the guard.
+  // One sweep per DIR at a time, and no other command's outputs in it; a rerun continues
+  // (output_directory.hpp). Under MPI a refusal on rank 0 would leave the other ranks at the barrier below,
+  // so there the grid check above is the guard.
   const std::optional<OutputDirectory> claim =
       procs.size == 1 ? claim_output_directory(o.out_dir, "sweep", ClaimMode::continue_, err) : std::nullopt;
   if (procs.size == 1 && !claim) return kExitBadInput;
@@ -146,7 +146,8 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   int ran_here = 0;
   {
     SharedCounter counter;
-    for (int k = counter.next(); k < static_cast<int>(todo.size()) && !stop.flag().load(); k = counter.next()) try {
+    for (int k = counter.next(); k < static_cast<int>(todo.size()) && !stop.flag().load(); k = counter.next())
+      try {
         const SweepPoint& p = points[static_cast<std::size_t>(todo[static_cast<std::size_t>(k)])];
         const fs::path pd = sweep_point_dir(o.out_dir, p.index);
         fs::create_directories(pd);
@@ -175,17 +176,20 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
         failed = failed || (!done && !stopped);
         interrupted = interrupted || stopped;
         ++ran_here;
-        const ordered_json status = {{"status", done ? "done" : stopped ? "interrupted" : "failed"},
+        const ordered_json status = {{"status", done      ? "done"
+                                                : stopped ? "interrupted"
+                                                          : "failed"},
                                      {"exit_code", code},
                                      {"point", p.label},
                                      {"seconds", seconds},
                                      {"rank", procs.rank}};
         compare::write_file_atomically(pd / "status.json", status.dump(2) + "\n");
         // The estimate: this rank's mean time per point, over the points left, shared by every rank.
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
         const int left = static_cast<int>(todo.size()) - k - 1;
-        fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}; {} left, about {:.0f} s\n", p.index,
-                   p.label,
+        fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}; {} left, about {:.0f} s\n",
+                   p.index, p.label,
                    done      ? "done"
                    : stopped ? "interrupted"
                              : fmt::format("FAILED (exit {}; {})", code, (pd / "log.txt").string()),
@@ -199,7 +203,9 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   barrier();
   if (stop.flag().load() || interrupted) {
     if (procs.root())
-      fmt::print(err, "silofill sweep: interrupted; run the same command again to continue with the points not done\n");
+      fmt::print(
+          err,
+          "silofill sweep: interrupted; run the same command again to continue with the points not done\n");
     return kExitInterrupted;
   }
   if (!procs.root()) return failed ? kExitFailure : kExitOk;

@@ -130,7 +130,8 @@ void write_continuum_checkpoint(const std::filesystem::path& out_dir, const pde:
 
 pde::RunCheckpoint read_continuum_checkpoint(const std::filesystem::path& out_dir) {
   const std::filesystem::path file = checkpoint_dir(out_dir) / "continuum.json";
-  const std::string text = compare::read_file_bounded(file, compare::kMaxTextInputBytes, "continuum checkpoint");
+  const std::string text =
+      compare::read_file_bounded(file, compare::kMaxTextInputBytes, "continuum checkpoint");
   try {
     return decode_continuum_checkpoint(text);
   } catch (const std::exception& e) {

@@ -37,14 +37,16 @@ std::vector<Diagnostic> lattice_problems(const Scene& scene) {
     problems.push_back(at_key(scene, "silo.L", fmt::format("{} is not a whole number of lattice columns", L),
                               "an integer, 2 <= L <= 100000"));
   else if (!(L >= 2 && L <= 1e5))
-    problems.push_back(at_key(scene, "silo.L", fmt::format("{:.0f} columns is outside what the lattice runs", L),
+    problems.push_back(at_key(scene, "silo.L",
+                              fmt::format("{:.0f} columns is outside what the lattice runs", L),
                               "an integer, 2 <= L <= 100000"));
   if (!(Q >= 0 && Q <= 1)) {
-    problems.push_back(at_key(scene, scene.given_at.count("silo.Q") || !scene.is_mixture() ? "silo.Q" : "mixture.Q_up",
-                              fmt::format("{} is not a probability per step", Q),
-                              scene.is_mixture() ? "0 <= Q_up + Q_dn <= 1 for the lattice"
-                                                 : "0 <= Q <= 1 for the lattice"));
-  } else if (const double steps = static_cast<double>(scene.lattice.particles) / Q; !(steps <= kMaxFeedSteps)) {
+    problems.push_back(
+        at_key(scene, scene.given_at.count("silo.Q") || !scene.is_mixture() ? "silo.Q" : "mixture.Q_up",
+               fmt::format("{} is not a probability per step", Q),
+               scene.is_mixture() ? "0 <= Q_up + Q_dn <= 1 for the lattice" : "0 <= Q <= 1 for the lattice"));
+  } else if (const double steps = static_cast<double>(scene.lattice.particles) / Q;
+             !(steps <= kMaxFeedSteps)) {
     // A member counts its steps in 32 bits, and one whose feed never ends would never end (issue 17).
     problems.push_back(at_key(
         scene, "silo.Q",
@@ -56,10 +58,11 @@ std::vector<Diagnostic> lattice_problems(const Scene& scene) {
   if (scene.is_mixture()) {
     for (const auto& [name, value] : {std::pair{"mu_up", l.mu_up}, {"mu_dn", l.mu_dn}})
       if (std::isnan(value))
-        problems.push_back(at_key(scene, fmt::format("lattice.{}", name),
-                                  "missing; a mixture on the lattice needs the friction of each species",
-                                  "lattice.mu_up and lattice.mu_dn, probabilities; docs/calibration.md gives the "
-                                  "angle of repose of each mu"));
+        problems.push_back(
+            at_key(scene, fmt::format("lattice.{}", name),
+                   "missing; a mixture on the lattice needs the friction of each species",
+                   "lattice.mu_up and lattice.mu_dn, probabilities; docs/calibration.md gives the "
+                   "angle of repose of each mu"));
     if (l.mu_up < l.mu_dn)
       problems.push_back(at_key(scene, "lattice.mu_up",
                                 fmt::format("{} is less than lattice.mu_dn = {}", l.mu_up, l.mu_dn),

@@ -158,7 +158,8 @@ std::optional<OutputDirectory> claim_output_directory(const fs::path& dir, const
   std::error_code ec;
   const fs::path absolute = fs::weakly_canonical(fs::absolute(dir, ec), ec);
   if (absolute == absolute.root_path())
-    return refuse(fmt::format("{} is the root of the filesystem (expected a directory of its own)", dir.string()));
+    return refuse(
+        fmt::format("{} is the root of the filesystem (expected a directory of its own)", dir.string()));
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     return refuse(fmt::format("{} exists and is not a directory", dir.string()));
   const bool had_records = fs::is_directory(dir / kRecordDir, ec);
@@ -177,8 +178,8 @@ std::optional<OutputDirectory> claim_output_directory(const fs::path& dir, const
   if (fd < 0) return refuse(fmt::format("cannot open {}", (dir / kRecordDir / "lock").string()));
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd);
-    return refuse(fmt::format("{} is in use by another silofill run (expected one run per directory at a time)",
-                              dir.string()));
+    return refuse(fmt::format(
+        "{} is in use by another silofill run (expected one run per directory at a time)", dir.string()));
   }
   const std::vector<Record> records = read_records(dir);
   if (const auto why = refusal(dir, command, records)) {

@@ -8,8 +8,9 @@
 //   command (`lattice` into the DIR of a `run`) is refused unless the user passed --replace;
 // - what the same command wrote there before (listed in DIR/.silofill/<command>.json, or everything
 //   changed since its start if it died) is removed first, so that no stale file stays beside new ones —
-//   except on resume, which continues that run.
+//   except on resume, which continues that run (also from a checkpoint/ copied into a directory of its own).
 // `run` and `plan` are one family: a targeted run keeps the plan.json of its plan (docs/accuracy.md).
+// Under MPI only rank 0 claims (the others write nothing). docs/reliability.md lists the tests.
 #pragma once
 
 #include <filesystem>
@@ -38,8 +39,8 @@ class OutputDirectory {
   const std::filesystem::path& path() const { return dir_; }
 
  private:
-  friend std::optional<OutputDirectory> claim_output_directory(const std::filesystem::path&, const std::string&,
-                                                               ClaimMode, std::ostream&);
+  friend std::optional<OutputDirectory> claim_output_directory(const std::filesystem::path&,
+                                                               const std::string&, ClaimMode, std::ostream&);
   OutputDirectory(std::filesystem::path dir, std::string command, int lock_fd, double started);
   std::filesystem::path dir_;
   std::string command_;
@@ -49,7 +50,8 @@ class OutputDirectory {
 
 // Claims DIR for `command` ("lattice", "run", ...); a message naming DIR and what to do on err, and
 // nothing, if it cannot (the command then exits with kExitBadInput).
-std::optional<OutputDirectory> claim_output_directory(const std::filesystem::path& dir, const std::string& command,
-                                                      ClaimMode mode, std::ostream& err);
+std::optional<OutputDirectory> claim_output_directory(const std::filesystem::path& dir,
+                                                      const std::string& command, ClaimMode mode,
+                                                      std::ostream& err);
 
 }  // namespace silofill::app

@@ -11,10 +11,10 @@
 #include <tuple>
 
 #include "scene_key_use.hpp"
-#include "silofill/compare/bounded_read.hpp"
 #include "scene_overrides.hpp"
 #include "scene_schema.hpp"
 #include "silofill/app/scene.hpp"
+#include "silofill/compare/bounded_read.hpp"
 
 namespace silofill::app {
 namespace {
@@ -160,8 +160,9 @@ void Loader::add(const TableSpec& table, std::string_view name, Entry e) {
     }
     // Two --set of one key: the last would win silently, even over an invalid first (issue 17 item 15).
     if (first.from_override && e.from_override) {
-      report(e.key_pos, dotted, fmt::format("given twice on the command line (--set {} and --set {})",
-                                            first.key_pos.line, e.key_pos.line),
+      report(e.key_pos, dotted,
+             fmt::format("given twice on the command line (--set {} and --set {})", first.key_pos.line,
+                         e.key_pos.line),
              "each key in one --set only");
       failed_.insert(spec->dotted());
       return;
@@ -241,7 +242,8 @@ Scene Loader::build(std::string source, std::string stem) const {
   }
   if (mixture && q_spec && !entries_.count(q_spec))
     s.theory.Q = s.theory.mixture->Q_up + s.theory.mixture->Q_dn;
-  for (const auto& [spec, e] : entries_) s.given_at[spec->dotted()] = {e.key_pos.file, e.key_pos.line, e.key_pos.column};
+  for (const auto& [spec, e] : entries_)
+    s.given_at[spec->dotted()] = {e.key_pos.file, e.key_pos.line, e.key_pos.column};
   for (const auto& [table, pos] : table_pos_) s.tables_given.insert(table);
   return s;
 }

@@ -202,7 +202,8 @@ std::vector<std::string> layered_overrides(const std::vector<std::string>& base,
   const auto key_of = [](const std::string& o) { return o.substr(0, o.find('=')); };
   std::vector<std::string> out;
   for (const std::string& b : base)
-    if (std::none_of(on_top.begin(), on_top.end(), [&](const std::string& t) { return key_of(t) == key_of(b); }))
+    if (std::none_of(on_top.begin(), on_top.end(),
+                     [&](const std::string& t) { return key_of(t) == key_of(b); }))
       out.push_back(b);
   out.insert(out.end(), on_top.begin(), on_top.end());
   return out;

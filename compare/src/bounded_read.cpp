@@ -6,7 +6,8 @@
 
 namespace silofill::compare {
 
-std::string read_file_bounded(const std::filesystem::path& path, std::size_t max_bytes, std::string_view what) {
+std::string read_file_bounded(const std::filesystem::path& path, std::size_t max_bytes,
+                              std::string_view what) {
   std::error_code ec;
   // A directory opens fine as an ifstream on Linux and then reads as empty: test it explicitly.
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "cannot read (a directory)");

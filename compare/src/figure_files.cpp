@@ -48,8 +48,9 @@ std::string panel_commands(const PlotPanel& p, std::size_t first_series) {
     return false;
   });
   if (empty)
-    return g + "unset logscale x\nunset logscale y\nset label 1 'no data' at graph 0.5,0.5 center\n"
-               "plot [0:1][0:1] NaN notitle\nunset label 1\n";
+    return g +
+           "unset logscale x\nunset logscale y\nset label 1 'no data' at graph 0.5,0.5 center\n"
+           "plot [0:1][0:1] NaN notitle\nunset label 1\n";
   g += "plot ";
   for (std::size_t i = 0; i < p.series.size(); ++i) {
     const PlotSeries& s = p.series[i];

@@ -1,11 +1,12 @@
 // `--set table.key=value` overrides: typed replacement, additions, and problems reported at
 // "--set:INDEX:COLUMN".
+#include "scene_overrides.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "scene_overrides.hpp"
 #include "silofill/app/scene.hpp"
 
 namespace {
@@ -42,9 +43,10 @@ TEST(scene_overrides, OneKeyInTwoOverridesIsAnError) {
     auto r = with(twice);
     EXPECT_FALSE(r.scene);
     ASSERT_EQ(r.problems.size(), 1u) << dump(r);
-    EXPECT_EQ(r.problems[0].format(),
-              "--set:2:1: silo.L: given twice on the command line (--set 1 and --set 2) (expected each key in "
-              "one --set only)");
+    EXPECT_EQ(
+        r.problems[0].format(),
+        "--set:2:1: silo.L: given twice on the command line (--set 1 and --set 2) (expected each key in "
+        "one --set only)");
   }
 }
 

@@ -34,16 +34,19 @@ void expect_refused(const Case& c) {
 TEST(HostileInputCli, CheckRunsTheLatticesOwnValidation) {
   for (const Case& c : {
            Case{"check " + kMono + " --set silo.Q=7", "silo.Q: 7 is not a probability per step"},
-           Case{"check " + kMixture + " --set mixture.Q_up=0.8 --set mixture.Q_dn=0.5", "1.3 is not a probability"},
+           Case{"check " + kMixture + " --set mixture.Q_up=0.8 --set mixture.Q_dn=0.5",
+                "1.3 is not a probability"},
            Case{"check " + kMixture + " --set lattice.mu_up=0.01", "is less than lattice.mu_dn"},
            Case{"check " + kMono + " --set lattice.mu_up=0.3", "two species in a one-species scene"},
            Case{"check " + kMono + " --set silo.L=60.5", "60.5 is not a whole number of lattice columns"},
-           Case{"check " + kMono + " --set silo.L=1e9", "1000000000 columns is outside what the lattice runs"},
+           Case{"check " + kMono + " --set silo.L=1e9",
+                "1000000000 columns is outside what the lattice runs"},
            Case{"check " + kSource + "/data/scenes/continuum-mono.toml --set silo.L=60.5 --for lattice",
                 "not a whole number"},
        })
     expect_refused(c);
-  const auto theory_only = run_silofill("check " + kSource + "/data/scenes/continuum-mono.toml --set silo.L=60.5");
+  const auto theory_only =
+      run_silofill("check " + kSource + "/data/scenes/continuum-mono.toml --set silo.L=60.5");
   EXPECT_EQ(theory_only.exit_code, 0) << theory_only.err;
   EXPECT_NE(theory_only.out.find("theory only"), std::string::npos) << theory_only.out;
 }
@@ -51,11 +54,13 @@ TEST(HostileInputCli, CheckRunsTheLatticesOwnValidation) {
 // Items 11, 13-17.
 TEST(HostileInputCli, ValuesThatWereTakenWithoutAWordAreRefused) {
   for (const Case& c : {
-           Case{"theory " + kMono + " --set silo.Q=0 --out " + (scratch_dir("q0") / "o").string(), "silo.Q: 0"},
+           Case{"theory " + kMono + " --set silo.Q=0 --out " + (scratch_dir("q0") / "o").string(),
+                "silo.Q: 0"},
            Case{"lattice " + kMono + kQuickLattice + " --seed -1", "'-1' is not a seed"},
            Case{"lattice " + kMono + kQuickLattice + " --set lattice.seed=9007199254740993",
                 "9007199254740993 is out of range"},
-           Case{"lattice " + kMixture + kQuickLattice + " --set lattice.mu=0.9", "lattice.mu: unused by this scene"},
+           Case{"lattice " + kMixture + kQuickLattice + " --set lattice.mu=0.9",
+                "lattice.mu: unused by this scene"},
            Case{"lattice " + kMono + kQuickLattice + " --set lattice.mu=abc --set lattice.mu=0.2",
                 "given twice on the command line"},
            Case{"rt --Q 0.3 --L 60 --v0 0.9 --lambda 0.1 --gamma 1 --x 1,,2", "'1,,2' has an empty entry"},
@@ -71,20 +76,23 @@ TEST(HostileInputCli, HeaderLinesStayLinesAndTheReportShowsTextAsText) {
   const fs::path base = scratch_dir("hostile-text");
   const fs::path out = base / "new\nline";
   // run_silofill's shell is sh: the newline comes from printf.
-  const auto r = run_silofill("theory " + kMono + " --no-plot --out \"$(printf '" + base.string() + "/new\\nline')\"");
+  const auto r =
+      run_silofill("theory " + kMono + " --no-plot --out \"$(printf '" + base.string() + "/new\\nline')\"");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream csv(read_file(out / "profiles.csv"));
   std::string line;
   while (std::getline(csv, line) && line.rfind("x,", 0) != 0)
     EXPECT_EQ(line.rfind("# ", 0), 0u) << "a header line that is not a comment: " << line;
   EXPECT_NE(read_file(out / "profiles.csv").find("$'"), std::string::npos);
-  expect_refused({"theory " + kMono + " --set \"$(printf 'scene.description=\"a\\nb\"')\"", "control character U+000A"});
+  expect_refused(
+      {"theory " + kMono + " --set \"$(printf 'scene.description=\"a\\nb\"')\"", "control character U+000A"});
 
-  const auto run = run_silofill("run " + kMixture +
-                                " --members 2 --threads 2 --bootstrap 0 --no-plot --set silo.L=30 --set "
-                                "lattice.rules=old-model --set lattice.particles=1800 --set lattice.mu_dn=0.073 "
-                                "--set 'scene.description=\"<script>alert(1)</script>\"' --out " +
-                                (base / "run").string());
+  const auto run =
+      run_silofill("run " + kMixture +
+                   " --members 2 --threads 2 --bootstrap 0 --no-plot --set silo.L=30 --set "
+                   "lattice.rules=old-model --set lattice.particles=1800 --set lattice.mu_dn=0.073 "
+                   "--set 'scene.description=\"<script>alert(1)</script>\"' --out " +
+                   (base / "run").string());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string md = read_file(base / "run" / "report.md");
   // As text in the description line; the command line stays a code span, where Markdown shows it verbatim.
@@ -96,7 +104,8 @@ TEST(HostileInputCli, HeaderLinesStayLinesAndTheReportShowsTextAsText) {
 // Item 18: a figure with an empty panel printed gnuplot-iostream's "pclose returned error".
 TEST(HostileInputCli, AFigureWithoutDataSaysSoQuietly) {
   const fs::path dir = scratch_dir("hostile-empty-figure");
-  const auto r = run_silofill("lattice " + kMono + " --members 2 --set lattice.particles=2000 --out " + dir.string());
+  const auto r =
+      run_silofill("lattice " + kMono + " --members 2 --set lattice.particles=2000 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("pclose"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("never reached the steady state"), std::string::npos) << r.err;

@@ -20,8 +20,9 @@ using silofill::testing::run_silofill;
 using silofill::testing::scratch_dir;
 
 // The run default at L = 30 with the old model's rules: a fraction of a second per command.
-const std::string kQuick = " --members 2 --threads 2 --set silo.L=30 --set lattice.rules=old-model "
-                           "--set lattice.particles=1800 --set lattice.mu_dn=0.073 --no-plot";
+const std::string kQuick =
+    " --members 2 --threads 2 --set silo.L=30 --set lattice.rules=old-model "
+    "--set lattice.particles=1800 --set lattice.mu_dn=0.073 --no-plot";
 const std::string kMixture = std::string(SILOFILL_SOURCE_DIR) + "/data/scenes/mixture-small.toml";
 
 TEST(OutputDirectoryCli, AnEmptyPathOrTheRootIsRefused) {

@@ -18,9 +18,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using silofill::testing::file_appears;
 using silofill::testing::read_file;
 using silofill::testing::run_silofill;
-using silofill::testing::file_appears;
 using silofill::testing::scratch_dir;
 using silofill::testing::start_and_stop;
 using silofill::testing::start_silofill;

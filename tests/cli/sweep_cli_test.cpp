@@ -218,7 +218,8 @@ TEST(SweepCli, SigintStopsTheSweepAndKeepsThePointsDone) {
 [sweep]
 name = "two"
 description = "a quick point, then one of several seconds"
-scene = ")" + std::string(SILOFILL_SOURCE_DIR) + R"(/data/scenes/mixture-small.toml"
+scene = ")" + std::string(SILOFILL_SOURCE_DIR) +
+                              R"(/data/scenes/mixture-small.toml"
 set = ["silo.L=30", "lattice.members=4"]
 bootstrap = 0
 

@@ -1,6 +1,12 @@
 #include "fuzz_bodies.hpp"
 
+#include <unistd.h>
+
 #include <exception>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -101,6 +107,56 @@ std::string continuum_checkpoint(std::string_view data) {
             app::encode_continuum_checkpoint(c))) != app::encode_continuum_checkpoint(c))
       return "the checkpoint does not round-trip";
   } catch (const std::exception&) {
+  }
+  return {};
+}
+
+namespace {
+
+// A directory of its own for one input, removed afterwards.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    static int counter = 0;
+    path = std::filesystem::temp_directory_path() /
+           ("silofill-fuzz-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+void write_bytes(const std::filesystem::path& p, std::string_view bytes) {
+  std::ofstream(p, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+}  // namespace
+
+std::string checkpoint_directory(std::string_view data) {
+  const std::size_t nul = data.find('\0');
+  const ScratchDir dir;
+  const std::filesystem::path cp = app::checkpoint_dir(dir.path);
+  std::filesystem::create_directories(cp);
+  write_bytes(cp / "resume.json", data.substr(0, nul));
+  if (nul != std::string_view::npos) write_bytes(cp / "members.bin", data.substr(nul + 1));
+  try {
+    std::ostringstream err;
+    const std::optional<app::ResumeCommand> c = app::read_resume_file(dir.path, err);
+    if (!c && err.str().find((cp / "resume.json").string()) == std::string::npos)
+      return "a refused resume.json without its file name: " + err.str();
+    if (c && c->args.empty()) return "accepted a resume.json without a command";
+    const auto members = app::read_member_checkpoint(dir.path, 3, 30, "");
+    if (members.size() != 3) return "read a different number of members";
+    for (const auto& m : members)
+      if (m && m->h.size() != 30) return "accepted a profile of the wrong length";
+  } catch (const lattice::CheckpointError& e) {
+    if (std::string_view(e.what()).find((cp / "members.bin").string()) == std::string_view::npos)
+      return std::string("a refused members.bin without its file name: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("an unexpected exception: ") + e.what();
   }
   return {};
 }

@@ -53,6 +53,11 @@ TEST(FuzzRegressions, MemberCheckpoint) {
   }
 }
 
+TEST(FuzzRegressions, CheckpointDirectory) {
+  EXPECT_GE(run_all("checkpoint_directory", silofill::fuzz::checkpoint_directory), 3);
+}
+TEST(FuzzRegressions, CommandLine) { EXPECT_GE(run_all("command_line", silofill::fuzz::command_line), 5); }
+
 // The bodies do detect a broken promise (a test of the test): a CSV error must name the file.
 TEST(FuzzRegressions, BodiesReportWhatTheyCheck) {
   EXPECT_EQ(silofill::fuzz::csv_reader("a,b\n1\n"), "");  // a diagnostic naming fuzz.csv: fine

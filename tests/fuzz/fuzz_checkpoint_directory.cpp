@@ -1,0 +1,18 @@
+// libFuzzer entry point for silofill::fuzz::checkpoint_directory (fuzz_bodies.hpp); built by the clang preset
+// "fuzz".
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "fuzz_bodies.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string broken =
+      silofill::fuzz::checkpoint_directory(std::string_view(reinterpret_cast<const char*>(data), size));
+  if (!broken.empty()) {
+    std::fprintf(stderr, "fuzz_checkpoint_directory: broken promise: %s\n", broken.c_str());
+    std::abort();
+  }
+  return 0;
+}
