@@ -73,7 +73,7 @@ TEST(scene_loader, EveryKeyIsRead) {
   auto r = load(
       "[scene]\nname = \"n\"\ndescription = \"d\"\n[silo]\nL = 300\nQ = 0.4\n"
       "[theory]\nv0 = 0.8\ngamma = 2\ntheta_rep = 0.9\nlambda = -0.2\nrt_form = \"conservative\"\n"
-      "flow = \"thin\"\ntheta_n_deg = 45\nslope = \"tan\"\nx_min = 2.5\npoints = 17\n"
+      "flow = \"thin\"\nslope = \"tan\"\nx_min = 2.5\npoints = 17\n"
       "[lattice]\nepsilon = 0\nmu = 1\n");
   ASSERT_TRUE(r.scene) << dump(r);
   const auto& s = *r.scene;
@@ -86,7 +86,6 @@ TEST(scene_loader, EveryKeyIsRead) {
   EXPECT_EQ(s.theory.theta_rep, 0.9);
   EXPECT_EQ(s.theory.lambda, -0.2);
   EXPECT_EQ(s.theory.rt_form, silofill::continuum::RtForm::conservative);
-  EXPECT_NEAR(s.theory.theta_n, std::numbers::pi / 4, 1e-15);
   EXPECT_EQ(s.theory.slope, silofill::continuum::SlopeModel::tangent);
   EXPECT_EQ(s.theory.x_min, 2.5);
   EXPECT_EQ(s.theory.points, 17);
@@ -118,7 +117,8 @@ TEST(scene_loader, UnknownKeyFarFromEveryKeyGetsNoSuggestion) {
   auto d = problem_for(load(std::string(kSilo) + "[lattice]\n  temperature = 3\n"), "lattice.temperature");
   EXPECT_EQ(d.line, 5);
   EXPECT_EQ(d.column, 3);
-  EXPECT_EQ(d.expected.rfind("one of: rules, epsilon, mu, mu_wall, g, g_rest, g_loose, gravity,", 0), 0u) << d.expected;
+  EXPECT_EQ(d.expected.rfind("one of: rules, epsilon, mu, mu_wall, g, g_rest, g_loose, gravity,", 0), 0u)
+      << d.expected;
   EXPECT_EQ(d.expected.find("did you mean"), std::string::npos) << d.expected;
 }
 
@@ -340,15 +340,17 @@ TEST(scene_loader, AFileThatNeverEndsIsRefusedAtItsBound) {
   auto r = load_scene_file("/dev/zero");
   EXPECT_FALSE(r.scene);
   ASSERT_EQ(r.problems.size(), 1u);
-  EXPECT_EQ(r.problems[0].message, "more than 16 MiB, far more than a scene file holds; is it the right file?");
+  EXPECT_EQ(r.problems[0].message,
+            "more than 16 MiB, far more than a scene file holds; is it the right file?");
 }
 
 // Issue 17 item 10: a newline, tab or NUL went raw into the header lines; '/' or ".." in the name would move
 // the default output directory out/<name>.
 TEST(scene_loader, SceneTextIsOneLineAndTheNameNamesADirectory) {
-  for (const std::string& bad : {std::string("description = \"a\\nb\""), std::string("description = \"a\\tb\""),
-                                 std::string("name = \"x\\u0000y\""), std::string("name = \"../up\""),
-                                 std::string("name = \"a/b\""), std::string("name = \"..\"")}) {
+  for (const std::string& bad :
+       {std::string("description = \"a\\nb\""), std::string("description = \"a\\tb\""),
+        std::string("name = \"x\\u0000y\""), std::string("name = \"../up\""), std::string("name = \"a/b\""),
+        std::string("name = \"..\"")}) {
     auto r = load(std::string(kSilo) + "[scene]\n" + bad + "\n");
     EXPECT_FALSE(r.scene) << bad;
     ASSERT_EQ(r.problems.size(), 1u) << bad;
@@ -375,6 +377,18 @@ TEST(scene_loader, AKeyTheSceneDoesNotUseIsReportedAtItsLine) {
   EXPECT_NE(d.message.find("unused by this scene"), std::string::npos) << d.message;
   auto one = problem_for(load(std::string(kSilo) + "[lattice]\nmu_up = 0.3\n"), "lattice.mu_up");
   EXPECT_NE(one.message.find("two species in a one-species scene"), std::string::npos) << one.message;
+  // Keys of a rule the scene does not use: thick flow's angle under thin flow (theta_n is read under
+  // thick flow: scene_files.ThickFlowScene), the drop feed's height under the surface feed, and
+  // erosion's rules with erosion off.
+  for (const auto& [text, key] :
+       {std::pair{"[theory]\nflow = \"thin\"\ntheta_n_deg = 45\n", "theory.theta_n_deg"},
+        std::pair{"[lattice]\nfeed = \"surface\"\ndrop_height = 3\n", "lattice.drop_height"},
+        std::pair{"[lattice]\nerosion = \"off\"\nloose_steps = 3\n", "lattice.loose_steps"},
+        std::pair{"[lattice]\nerosion_release = \"fall\"\nrun_mature = 0.2\n", "lattice.run_mature"}}) {
+    auto u = problem_for(load(std::string(kSilo) + text), key);
+    EXPECT_NE(u.message.find("unused by this scene"), std::string::npos) << text << u.message;
+  }
+  EXPECT_TRUE(load(std::string(kSilo) + "[lattice]\nfeed = \"drop\"\ndrop_height = 3\n").scene);
   EXPECT_TRUE(load(mixture + "[lattice]\nmu_up = 0.3\nmu_dn = 0.1\n").scene);
 }
 

@@ -101,6 +101,24 @@ TEST(HostileInputCli, HeaderLinesStayLinesAndTheReportShowsTextAsText) {
   fs::remove_all(base);
 }
 
+// Item 1: runs that could not end sat at 100 % CPU until killed -9. Without gravity the feed still ends
+// (no member is steady, and the warning says so); a frictionless silo whose entry slot stays taken is
+// stopped by the progress bound with a message.
+TEST(HostileInputCli, ARunThatCannotFinishSaysSoAndEnds) {
+  const fs::path dir = scratch_dir("hostile-no-end");
+  const auto no_gravity =
+      run_silofill("lattice " + kMono + kQuickLattice + " --set lattice.g=0 --out " + (dir / "g0").string());
+  EXPECT_EQ(no_gravity.exit_code, 0) << no_gravity.err;
+  EXPECT_NE(no_gravity.err.find("never reached the steady state"), std::string::npos) << no_gravity.err;
+  const auto frictionless =
+      run_silofill("lattice " + kMono + kQuickLattice + " --set lattice.mu=0 --set lattice.mu_wall=0 --out " +
+                   (dir / "mu0").string());
+  EXPECT_NE(frictionless.exit_code, 0);
+  EXPECT_NE(frictionless.err.find("makes no progress"), std::string::npos) << frictionless.err;
+  EXPECT_FALSE(fs::exists(dir / "mu0" / "summary.json"));
+  fs::remove_all(dir);
+}
+
 // Item 18: a figure with an empty panel printed gnuplot-iostream's "pclose returned error".
 TEST(HostileInputCli, AFigureWithoutDataSaysSoQuietly) {
   const fs::path dir = scratch_dir("hostile-empty-figure");
