@@ -42,15 +42,22 @@ const CLI::Validator kSeedRange(
     },
     "0..2^53");
 
-// ARGS with its --out (either spelling) replaced in place by `--out DIR`, or `--out DIR` appended.
-std::vector<std::string> with_out_dir(std::vector<std::string> args, const std::filesystem::path& dir) {
+// ARGS with its --out (either spelling) replaced in place by `--out DIR`, or `--out DIR` appended. An --out
+// that names DIR already (relative to CWD, where the command ran) is kept as written, so that a resumed
+// run records the command line of the first.
+std::vector<std::string> with_out_dir(std::vector<std::string> args, const std::filesystem::path& dir,
+                                      const std::filesystem::path& cwd) {
+  const auto names_dir = [&](const std::string& out) {
+    std::error_code ec;
+    return std::filesystem::equivalent(cwd / out, dir, ec);
+  };
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--out" && i + 1 < args.size()) {
-      args[i + 1] = dir.string();
+      if (!names_dir(args[i + 1])) args[i + 1] = dir.string();
       return args;
     }
     if (args[i].rfind("--out=", 0) == 0) {
-      args[i] = "--out=" + dir.string();
+      if (!names_dir(args[i].substr(6))) args[i] = "--out=" + dir.string();
       return args;
     }
   }
@@ -403,7 +410,7 @@ int run_cli(int argc, const char* const* argv) {
     // The run continues in the directory that holds the checkpoint, wherever it was written first: a
     // copied checkpoint must not resume into (and overwrite) the original --out (issue 17 item 7).
     std::error_code abs_ec;
-    again->args = with_out_dir(again->args, std::filesystem::absolute(resume_dir, abs_ec));
+    again->args = with_out_dir(again->args, std::filesystem::absolute(resume_dir, abs_ec), again->cwd);
     // The command runs again where it ran first (its scene and --out paths may be relative).
     std::error_code ec;
     std::filesystem::current_path(again->cwd, ec);

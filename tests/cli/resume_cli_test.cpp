@@ -63,6 +63,23 @@ TEST(ResumeCli, InterruptedAndResumedEqualsUninterrupted) {
   fs::remove_all(base);
 }
 
+// A relative --out: the resumed run records the command line of the first, so that its outputs equal an
+// uninterrupted run's (resume continues in the directory it is given, issue 17 item 7, without rewriting an
+// --out that already names it).
+TEST(ResumeCli, ARelativeOutResumesWithTheSameCommandLine) {
+  const fs::path base = scratch_dir("resume-relative");
+  ASSERT_EQ(wait_for_exit(start_silofill(lattice_args("run"), base)), 0);
+  fs::rename(base / "run", base / "reference");
+  const pid_t pid = start_silofill(lattice_args("run"), base);
+  ASSERT_TRUE(file_appears(base / "run" / "checkpoint" / "members.bin"));
+  kill(pid, SIGINT);
+  ASSERT_EQ(wait_for_exit(pid), 130);
+  const auto resumed = run_silofill("resume " + (base / "run").string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(read_file(base / "run" / "profiles.csv"), read_file(base / "reference" / "profiles.csv"));
+  fs::remove_all(base);
+}
+
 // kill -9 at several moments: whatever exists under a final name is complete (the checkpoint decodes,
 // so resume accepts it, and no output exists before the run's end).
 TEST(ResumeCli, KillNineNeverLeavesATruncatedFile) {

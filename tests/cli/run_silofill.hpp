@@ -65,8 +65,8 @@ inline Invocation run_silofill(const std::string& arguments) {
   return r;
 }
 
-// Starts `silofill ARGS...` without waiting (stdout/stderr to /dev/null).
-inline pid_t start_silofill(const std::vector<std::string>& args) {
+// Starts `silofill ARGS...` without waiting (stdout/stderr to /dev/null), in CWD if one is given.
+inline pid_t start_silofill(const std::vector<std::string>& args, const std::filesystem::path& cwd = {}) {
   std::vector<char*> argv{const_cast<char*>(SILOFILL_BINARY)};
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -74,6 +74,7 @@ inline pid_t start_silofill(const std::vector<std::string>& args) {
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
   pid_t pid = -1;
   EXPECT_EQ(posix_spawn(&pid, SILOFILL_BINARY, &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
