@@ -59,6 +59,9 @@ TEST(SweepCli, RunsEveryPointOnceAndRestartsWhereItStopped) {
   const auto r = run_silofill(cmd);
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_EQ(count_of(r.err, ": done in "), 4) << r.err;
+  // Each point's line says how many are left and how long they will take (issue 17 item 5).
+  for (const char* left : {"; 3 left, about ", "; 2 left, about ", "; 1 left, about ", "; 0 left, about "})
+    EXPECT_EQ(count_of(r.err, left), 1) << left << "\n" << r.err;
   for (int p = 0; p < 4; ++p) {
     const fs::path pd = dir / "out" / ("p000" + std::to_string(p));
     EXPECT_EQ(nlohmann::json::parse(read_file(pd / "status.json"))["status"], "done") << pd;
