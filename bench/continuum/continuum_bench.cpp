@@ -65,7 +65,7 @@ BENCHMARK(BM_MonoSteadyState)->Args({400, 0})->Unit(benchmark::kMillisecond)->It
 BENCHMARK(BM_MonoSteadyState)->Args({400, 1})->Unit(benchmark::kMillisecond)->Iterations(20);
 
 // continuum-closureA.toml: two species, closure A, R_c = 1e-4, gamma = 0.003 (r = 0.3), N = 400, upwind,
-// CVODE BDF, rtol 1e-8, steady_tol 1e-5.
+// CVODE BDF, rtol 1e-6, steady_tol 1e-5.
 void BM_ClosureASteadyState(benchmark::State& state) {
   TheoryParams t;
   t.gamma = 0.003;
@@ -76,7 +76,7 @@ void BM_ClosureASteadyState(benchmark::State& state) {
   d.N = static_cast<int>(state.range(0));
   d.closure = pde::Closure::A;
   d.R_c = 1e-4;
-  d.rtol = 1e-8;
+  d.rtol = 1e-6;
   d.steady_tol = 1e-5;
   pde::RunResult r;
   for (auto _ : state) {

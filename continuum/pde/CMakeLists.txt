@@ -9,13 +9,15 @@ target_sources(silofill_continuum PRIVATE
   src/diffusion.cpp
   src/erosion.cpp
   src/rhs.cpp
+  src/serial_vector.cpp
+  src/band_solver.cpp
   src/integrators.cpp
   src/run.cpp
   src/profiles.cpp
   src/steady.cpp
 )
 # ARKODE for the IMEX and explicit integrators, KINSOL for the steady Newton solve; sundials_check.cpp
-# names their flags. The band matrix
-# and solver are linked explicitly although CVODE's library also carries them.
+# names their flags. The band matrix is linked explicitly although CVODE's library also carries it; its LU
+# is silofill's (band_solver.hpp).
 target_link_libraries(silofill_continuum PUBLIC
-  SUNDIALS::arkode_shared SUNDIALS::kinsol_shared SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared)
+  SUNDIALS::arkode_shared SUNDIALS::kinsol_shared SUNDIALS::sunmatrixband_shared)

@@ -4,11 +4,12 @@
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_band.h>
 #include <sunmatrix/sunmatrix_band.h>
 
 #include <algorithm>
 
+#include "silofill/continuum/pde/band_solver.hpp"
+#include "silofill/continuum/pde/serial_vector.hpp"
 #include "silofill/continuum/sundials_check.hpp"
 
 namespace silofill::continuum::pde {
@@ -30,12 +31,12 @@ struct Vectors {
   Vectors(const System& s, const PdeParams& d, const std::vector<double>& y0, SUNContext ctx, bool implicit) {
     const Problem& p = *s.problem;
     const sunindextype n = p.size();
-    y.reset(N_VNew_Serial(n, ctx));
-    atol.reset(N_VNew_Serial(n, ctx));
-    constraints.reset(N_VNew_Serial(n, ctx));
-    check_allocation(y.get(), "N_VNew_Serial");
-    check_allocation(atol.get(), "N_VNew_Serial");
-    check_allocation(constraints.get(), "N_VNew_Serial");
+    y.reset(new_serial_vector(n, ctx));
+    atol.reset(new_serial_vector(n, ctx));
+    constraints.reset(new_serial_vector(n, ctx));
+    check_allocation(y.get(), "new_serial_vector");
+    check_allocation(atol.get(), "new_serial_vector");
+    check_allocation(constraints.get(), "new_serial_vector");
     std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y.get()));
     double* a = N_VGetArrayPointer(atol.get());
     double* c = N_VGetArrayPointer(constraints.get());
@@ -54,10 +55,10 @@ struct Vectors {
       }
     }
     if (implicit) {
-      A.reset(SUNBandMatrix(n, p.bandwidth(), p.bandwidth(), ctx));
-      check_allocation(A.get(), "SUNBandMatrix");
-      LS.reset(SUNLinSol_Band(y.get(), A.get(), ctx));
-      check_allocation(LS.get(), "SUNLinSol_Band");
+      A.reset(new_band_matrix(n, p.bandwidth(), p.bandwidth(), ctx));
+      check_allocation(A.get(), "new_band_matrix");
+      LS.reset(new_band_solver(A.get(), ctx));
+      check_allocation(LS.get(), "new_band_solver");
     }
   }
 };

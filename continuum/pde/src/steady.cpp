@@ -2,7 +2,6 @@
 
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_band.h>
 #include <sunmatrix/sunmatrix_band.h>
 
 #include <algorithm>
@@ -10,6 +9,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "silofill/continuum/pde/band_solver.hpp"
+#include "silofill/continuum/pde/serial_vector.hpp"
 #include "silofill/continuum/sundials_check.hpp"
 
 namespace silofill::continuum::pde {
@@ -71,10 +72,10 @@ NewtonOutcome newton(const System& system, const PdeParams& d, std::vector<doubl
   const Problem& p = *system.problem;
   const sunindextype n = p.size();
   SundialsContext ctx;
-  NVectorPtr u(N_VNew_Serial(n, ctx)), u_scale(N_VNew_Serial(n, ctx)), f_scale(N_VNew_Serial(n, ctx)),
-      constraints(N_VNew_Serial(n, ctx));
+  NVectorPtr u(new_serial_vector(n, ctx)), u_scale(new_serial_vector(n, ctx)),
+      f_scale(new_serial_vector(n, ctx)), constraints(new_serial_vector(n, ctx));
   for (const auto* v : {u.get(), u_scale.get(), f_scale.get(), constraints.get()})
-    check_allocation(v, "N_VNew_Serial");
+    check_allocation(v, "new_serial_vector");
   std::copy(y.begin(), y.end(), N_VGetArrayPointer(u.get()));
   double* us = N_VGetArrayPointer(u_scale.get());
   double* fs = N_VGetArrayPointer(f_scale.get());
@@ -91,10 +92,10 @@ NewtonOutcome newton(const System& system, const PdeParams& d, std::vector<doubl
     }
   }
   fs[p.h_index(0)] = 1.0 / p.L;
-  MatrixPtr A(SUNBandMatrix(n, p.bandwidth(), p.bandwidth(), ctx));
-  check_allocation(A.get(), "SUNBandMatrix");
-  LinearSolverPtr LS(SUNLinSol_Band(u.get(), A.get(), ctx));
-  check_allocation(LS.get(), "SUNLinSol_Band");
+  MatrixPtr A(new_band_matrix(n, p.bandwidth(), p.bandwidth(), ctx));
+  check_allocation(A.get(), "new_band_matrix");
+  LinearSolverPtr LS(new_band_solver(A.get(), ctx));
+  check_allocation(LS.get(), "new_band_solver");
   SolverMemory mem(SolverKind::kinsol, KINCreate(ctx));
   void* k = mem.get();
   NewtonSystem ns{&system, y[static_cast<std::size_t>(p.h_index(0))]};

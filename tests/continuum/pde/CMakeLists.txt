@@ -6,3 +6,5 @@ silofill_add_test(pde_hard_cases_test hard_cases_test.cpp LIBS silofill::continu
 silofill_add_test(pde_convergence_test convergence_test.cpp LIBS silofill::continuum)
 silofill_add_test(pde_steady_test steady_test.cpp LIBS silofill::continuum)
 silofill_add_test(pde_matrix_test matrix_test.cpp LIBS silofill::continuum)
+silofill_add_test(pde_serial_vector_test serial_vector_test.cpp LIBS silofill::continuum)
+silofill_add_test(pde_band_solver_test band_solver_test.cpp LIBS silofill::continuum SUNDIALS::sunlinsolband_shared)

@@ -44,7 +44,11 @@ TEST(PdeMixture, ClosureAReproducesPowerLawExponent) {
   d.N = 400;
   d.closure = Closure::A;
   d.R_c = 1e-4;
-  d.rtol = 1e-8;
+  // The transient's tolerances set the path, not the steady state (the scheme's fixed point, within
+  // steady_tol): rtol 1e-6 gives r_fit = 0.298237 where rtol 1e-8 gives 0.298236, in 39 000 steps instead
+  // of 67 000 (data/scenes/continuum-closureA.toml). atol stays at its default: 1e-9 would break the mass
+  // balance tested below (3e-10).
+  d.rtol = 1e-6;
   // With gamma = 0.003 the heights relax slowly (tau ~ 1e6 steps at N = 400); a residual of 1e-5 of Q/L
   // leaves profile errors of ~1e-4, two orders below the 1% tested here.
   d.steady_tol = 1e-5;
