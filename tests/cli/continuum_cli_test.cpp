@@ -2,6 +2,7 @@
 // the Newton method, the matrix closure's stratigraphy, and errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "run_silofill.hpp"
@@ -61,6 +62,25 @@ TEST(ContinuumCli, StepBudgetEndsTheRunWithAMessage) {
     EXPECT_EQ(r.err.find("[CVODE ERROR]"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "summary.json")) << scene;
   }
+}
+
+// lambda = 2 with the grid-sequenced Newton solve: Newton stops on the finest grid (a singular Jacobian where
+// the rolling speed is cut at 0) and the transient that replaces it cannot keep R >= 0 (issue 18 item 4).
+// The user gets one line that says which step of the method failed, on which grid, and why; no SUNDIALS
+// text of its own.
+TEST(ContinuumCli, AFailedNewtonLevelIsOneLineThatNamesTheGrid) {
+  const auto dir = scratch_dir("continuum-newton-fails");
+  const auto r = run_silofill("continuum " + kMono + " --set continuum.method=newton --set theory.lambda=2 " +
+                              "--no-plot --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("Newton did not converge on the grid of N = 400 (KIN_"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the transient that replaces it failed: CVode failed: CV_CONSTR_FAIL"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.find("[CVODE ERROR]"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[KINSOL ERROR]"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
 }
 
 TEST(ContinuumCli, NewtonRefusesTheNonConservativeFormWithTheKey) {

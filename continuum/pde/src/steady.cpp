@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "silofill/continuum/pde/band_solver.hpp"
 #include "silofill/continuum/pde/serial_vector.hpp"
@@ -194,7 +195,11 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
       try {
         coarse = run(theory, d);
       } catch (const SundialsError& e) {
-        if (level + 1 == grids.size()) throw;
+        if (level + 1 == grids.size())
+          throw SundialsError(
+              "continuum.method = \"newton\": the transient that starts the Newton solve failed on "
+              "every grid, the last with N = " +
+              std::to_string(d.N) + ": " + e.what());
         rec.how = std::string("transient failed, start handed to the next grid (") + e.what() + ")";
         rec.seconds = seconds_since(level_start);
         out.levels.push_back(rec);
@@ -229,7 +234,14 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
       PdeParams fallback = params;
       fallback.N = d.N;
       fallback.dx_wall = d.dx_wall;
-      RunResult t = run(theory, fallback, {}, &y_start);
+      RunResult t;
+      try {
+        t = run(theory, fallback, {}, &y_start);
+      } catch (const SundialsError& e) {
+        throw SundialsError("continuum.method = \"newton\": Newton did not converge on the grid of N = " +
+                            std::to_string(d.N) + " (" + nw.failure +
+                            "), and the transient that replaces it failed: " + e.what());
+      }
       accumulate(r.stats, t.stats);
       rec.steps += t.stats.steps;
       rec.how = "transient-fallback (" + nw.failure + ")";
