@@ -1,10 +1,10 @@
 // The PDE from an empty silo to the detected steady state (issue 4 item 8): the one-species problem on
 // N = 400 (target 50 ms) and the two-species closure-A problem (target 200 ms), each by the two methods:
-// second argument 0 = the transient (CVODE BDF from an empty silo), 1 = grid-sequenced Newton (steady.hpp). The parameters are those of
-// data/scenes/continuum-mono.toml and data/scenes/continuum-closureA.toml, written out here so that the
-// benchmark links the continuum library only. Counters: integrator steps, RHS and Jacobian evaluations,
-// and the accuracy reached (mono: max relative error of R and theta against the closed form at the faces
-// x >= 1; closure A: the fitted exponent r against r_theory = 0.3).
+// second argument 0 = the transient (CVODE BDF from an empty silo), 1 = grid-sequenced Newton (steady.hpp).
+// The parameters are those of data/scenes/continuum-mono.toml and data/scenes/continuum-closureA.toml,
+// written out here so that the benchmark links the continuum library only. Counters: integrator steps, RHS
+// and Jacobian evaluations, and the accuracy reached (mono: max relative error of R and theta against the
+// closed form at the faces x >= 1; closure A: the fitted exponent r against r_theory = 0.3).
 //
 //   build/release/bench/continuum/continuum_bench --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
@@ -63,6 +63,39 @@ void BM_MonoSteadyState(benchmark::State& state) {
 }
 BENCHMARK(BM_MonoSteadyState)->Args({400, 0})->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MonoSteadyState)->Args({400, 1})->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// Issue 18's problem: thin flow, L = 200, Q = 0.3, v0 = 0.9, gamma = 0.05, theta_rep = 1 rad, N = 400,
+// rtol 1e-6, from an empty silo to the steady state; range(0) = 1000 lambda (0: constant v; 100: the
+// velocity-corrected lambda = 0.1). Counters: steps, the largest relative error of R and the largest error of
+// theta (rad: theta passes through 0 near x = v0/gamma) at the faces x >= 1 against the closed forms (issue
+// 18 asks <= 1e-7 in <= 25 ms for lambda = 0).
+void BM_IssueTransient(benchmark::State& state) {
+  TheoryParams t;
+  t.gamma = 0.05;
+  t.theta_rep = 1.0;
+  t.lambda = static_cast<double>(state.range(0)) / 1000.0;
+  pde::PdeParams d;
+  d.N = 400;
+  d.rtol = 1e-6;
+  d.steady_tol = 1e-7;
+  pde::RunResult r;
+  for (auto _ : state) {
+    r = pde::run(t, d);
+    benchmark::DoNotOptimize(r.y.data());
+  }
+  report(state, r);
+  const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
+  double eR = 0, eTheta = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < t.x_min) continue;
+    eR = std::max(eR, std::abs(pr.R[k] / conservative_R(pr.x[k], t.Q, t.v0, t.L, t.lambda, t.gamma) - 1));
+    eTheta = std::max(
+        eTheta, std::abs(pr.theta[k] - conservative_theta(pr.x[k], t.theta_rep, t.v0, t.lambda, t.gamma)));
+  }
+  state.counters["R_max_rel_err"] = eR;
+  state.counters["theta_max_abs_err"] = eTheta;
+}
+BENCHMARK(BM_IssueTransient)->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 // continuum-closureA.toml: two species, closure A, R_c = 1e-4, gamma = 0.003 (r = 0.3), N = 400, upwind,
 // CVODE BDF, rtol 1e-6, steady_tol 1e-5.
