@@ -547,6 +547,15 @@ std::vector<TableSpec> build_tables() {
      .description = "Absolute tolerance, relative to Q/v0 for R and to L for h.",
      .apply = [](Scene& s, const Value& v) { s.pde.atol = num(v); },
      .show = [](const Scene& s) { return show_double(s.pde.atol); }},
+    {.table = "continuum", .name = "positivity", .type = Type::choice,
+     .default_value = Value{std::string("constraint")}, .default_doc = "\"constraint\"",
+     .choices = {"constraint", "fluxes"},
+     .description = "How R >= 0 is kept: the fluxes read max(R, 0), and with \"constraint\" the integrator also "
+                    "carries the inequality R >= 0 (R within round-off of 0, but the mass balance breaks at loose "
+                    "atol); \"fluxes\" alone conserves mass to round-off at every tolerance, and R may dip below "
+                    "0 within the tolerances.",
+     .apply = [](Scene& s, const Value& v) { s.pde.positivity = *continuum::pde::positivity_from_string(str(v)); },
+     .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.positivity)); }},
     {.table = "continuum", .name = "advection", .type = Type::choice,
      .default_value = Value{std::string("conservative")}, .default_doc = "\"conservative\"",
      .choices = {"conservative", "nonconservative"},

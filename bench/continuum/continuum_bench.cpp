@@ -65,10 +65,11 @@ BENCHMARK(BM_MonoSteadyState)->Args({400, 0})->Unit(benchmark::kMillisecond)->It
 BENCHMARK(BM_MonoSteadyState)->Args({400, 1})->Unit(benchmark::kMillisecond)->Iterations(20);
 
 // Issue 18's problem: thin flow, L = 200, Q = 0.3, v0 = 0.9, gamma = 0.05, theta_rep = 1 rad, N = 400,
-// rtol 1e-6, from an empty silo to the steady state; range(0) = 1000 lambda (0: constant v; 100: the
-// velocity-corrected lambda = 0.1). Counters: steps, the largest relative error of R and the largest error of
-// theta (rad: theta passes through 0 near x = v0/gamma) at the faces x >= 1 against the closed forms (issue
-// 18 asks <= 1e-7 in <= 25 ms for lambda = 0).
+// from an empty silo to the steady state; range(0) = 1000 lambda (0: constant v; 100: the velocity-corrected
+// lambda = 0.1); range(1) = 0: rtol 1e-6 with the integrator's constraint R >= 0 (the issue's setting), 1:
+// rtol 1e-4, atol 1e-9 with continuum.positivity = "fluxes" (the mass balance stays exact). Counters: steps,
+// the largest relative error of R and the largest error of theta (rad: theta passes through 0 near x =
+// v0/gamma) at the faces x >= 1 against the closed forms (issue 18 asks <= 1e-7 in <= 25 ms for lambda = 0).
 void BM_IssueTransient(benchmark::State& state) {
   TheoryParams t;
   t.gamma = 0.05;
@@ -78,6 +79,11 @@ void BM_IssueTransient(benchmark::State& state) {
   d.N = 400;
   d.rtol = 1e-6;
   d.steady_tol = 1e-7;
+  if (state.range(1) == 1) {
+    d.rtol = 1e-4;
+    d.atol = 1e-9;
+    d.positivity = pde::Positivity::fluxes;
+  }
   pde::RunResult r;
   for (auto _ : state) {
     r = pde::run(t, d);
@@ -94,8 +100,9 @@ void BM_IssueTransient(benchmark::State& state) {
   }
   state.counters["R_max_rel_err"] = eR;
   state.counters["theta_max_abs_err"] = eTheta;
+  state.counters["mass_balance_rel_err"] = r.mass_balance_rel_err;
 }
-BENCHMARK(BM_IssueTransient)->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_IssueTransient)->ArgsProduct({{0, 100}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(5);
 
 // continuum-closureA.toml: two species, closure A, R_c = 1e-4, gamma = 0.003 (r = 0.3), N = 400, upwind,
 // CVODE BDF, rtol 1e-6, steady_tol 1e-5.

@@ -93,6 +93,20 @@ TEST(ContinuumCli, NewtonRefusesTheNonConservativeFormWithTheKey) {
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
 }
 
+TEST(ContinuumCli, PositivityIsAChoiceRecordedInTheSummary) {
+  const auto dir = scratch_dir("continuum-positivity");
+  const auto r =
+      run_silofill("continuum " + kMono + " --set continuum.N=50 --set continuum.positivity=fluxes " +
+                   "--no-plot --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = nlohmann::json::parse(read_file(dir / "summary.json"));
+  EXPECT_EQ(s["parameters"]["continuum.positivity"], "fluxes");
+  EXPECT_LT(s["mass_balance_rel_err"].get<double>(), 1e-12);
+  const auto bad = run_silofill("continuum " + kMono + " --set continuum.positivity=clip");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("\"constraint\", \"fluxes\""), std::string::npos) << bad.err;
+}
+
 TEST(ContinuumCli, UnknownMethodIsABadValue) {
   const auto r = run_silofill("continuum " + kMono + " --set continuum.method=fast");
   EXPECT_EQ(r.exit_code, 2);

@@ -77,7 +77,8 @@ class Cvode final : public TimeIntegrator {
     check_cvode(CVodeSetJacFn(m, jac_all), "CVodeSetJacFn");
     check_cvode(CVodeSetMaxNumSteps(m, steps_per_advance(d)), "CVodeSetMaxNumSteps");
     check_cvode(CVodeSetErrHandlerFn(m, record_sundials_message, nullptr), "CVodeSetErrHandlerFn");
-    check_cvode(CVodeSetConstraints(m, v_.constraints.get()), "CVodeSetConstraints");
+    if (d.positivity == Positivity::constraint)
+      check_cvode(CVodeSetConstraints(m, v_.constraints.get()), "CVodeSetConstraints");
   }
   void advance(double t_out) override {
     check_cvode(CVode(mem_.get(), t_out, v_.y.get(), &t_, CV_NORMAL), "CVode");
@@ -123,7 +124,8 @@ class ArkImex final : public TimeIntegrator {
     check_arkode(ARKStepSetJacFn(m, jac_implicit), "ARKStepSetJacFn");
     check_arkode(ARKStepSetMaxNumSteps(m, steps_per_advance(d)), "ARKStepSetMaxNumSteps");
     check_arkode(ARKStepSetErrHandlerFn(m, record_sundials_message, nullptr), "ARKStepSetErrHandlerFn");
-    check_arkode(ARKStepSetConstraints(m, v_.constraints.get()), "ARKStepSetConstraints");
+    if (d.positivity == Positivity::constraint)
+      check_arkode(ARKStepSetConstraints(m, v_.constraints.get()), "ARKStepSetConstraints");
   }
   void advance(double t_out) override {
     check_arkode(ARKStepEvolve(mem_.get(), t_out, v_.y.get(), &t_, ARK_NORMAL), "ARKStepEvolve");
@@ -167,7 +169,8 @@ class Erk final : public TimeIntegrator {
     check_arkode(ERKStepSetUserData(m, const_cast<System*>(&s)), "ERKStepSetUserData");
     check_arkode(ERKStepSetMaxNumSteps(m, steps_per_advance(d)), "ERKStepSetMaxNumSteps");
     check_arkode(ERKStepSetErrHandlerFn(m, record_sundials_message, nullptr), "ERKStepSetErrHandlerFn");
-    check_arkode(ERKStepSetConstraints(m, v_.constraints.get()), "ERKStepSetConstraints");
+    if (d.positivity == Positivity::constraint)
+      check_arkode(ERKStepSetConstraints(m, v_.constraints.get()), "ERKStepSetConstraints");
   }
   void advance(double t_out) override {
     check_arkode(ERKStepEvolve(mem_.get(), t_out, v_.y.get(), &t_, ARK_NORMAL), "ERKStepEvolve");

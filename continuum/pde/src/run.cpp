@@ -214,13 +214,15 @@ RunResult run(const TheoryParams& theory, const PdeParams& params, const RunOpti
       // A segment boundary: restart the integrator from here, in every run, and offer the state.
       accumulate(base, integrator->stats());
       // CVODE starts only from a state inside its constraints: the integrator's R may be -1e-13 within
-      // its tolerance; the restart takes max(R, 0) (the same in every run, so resuming stays exact).
+      // its tolerance; the restart takes max(R, 0) (the same in every run, so resuming stays exact). Without
+      // the constraint the state goes on as it is, which keeps the mass balance exact.
       std::vector<double> here = integrator->y();
-      for (int i = 0; i < p.N; ++i)
-        for (int k = 0; k < p.species; ++k) {
-          double& R = here[static_cast<std::size_t>(p.R_index(i, k))];
-          R = std::max(R, 0.0);
-        }
+      if (params.positivity == Positivity::constraint)
+        for (int i = 0; i < p.N; ++i)
+          for (int k = 0; k < p.species; ++k) {
+            double& R = here[static_cast<std::size_t>(p.R_index(i, k))];
+            R = std::max(R, 0.0);
+          }
       integrator = make_integrator(system, params, here, t, context);
       if (options.on_checkpoint) {
         RunCheckpoint c{t,       here,       r.samples, base,     mass0, r.mass_balance_rel_err,

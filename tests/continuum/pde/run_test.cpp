@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "silofill/continuum/monodisperse.hpp"
@@ -162,6 +163,37 @@ TEST(PdeRun, StartWithRoundOffNegativeRollingLayerIsClippedToZero) {
   b = run(t, d, {}, &clipped);
   EXPECT_TRUE(a.steady);
   EXPECT_EQ(a.y, b.y);
+}
+
+// continuum.positivity: with the integrator's constraint R >= 0, SUNDIALS's constraint handling moves the
+// state and the mass balance breaks at a loose absolute tolerance; with the fluxes alone keeping R >= 0 the
+// semi-discrete equations conserve mass to round-off, whatever the sign of R, and the steady state is the
+// same closed form. Issue 18's problem (gamma = 0.05, theta_rep = 1 rad) at N = 100, rtol 1e-4, atol 1e-9.
+TEST(PdeRun, PositivityByTheFluxesKeepsTheMassBalanceAtLooseTolerances) {
+  TheoryParams t;
+  t.gamma = 0.05;
+  t.theta_rep = 1.0;
+  PdeParams d;
+  d.N = 100;
+  d.rtol = 1e-4;
+  d.atol = 1e-9;
+  d.steady_tol = 1e-7;
+  d.positivity = Positivity::fluxes;
+  const RunResult fluxes = run(t, d);
+  ASSERT_TRUE(fluxes.steady);
+  EXPECT_LT(fluxes.mass_balance_rel_err, 1e-14);
+  const Errors e = errors(
+      fluxes, [&](double x) { return thin_flow_R(x, t.Q, t.v0, t.L); },
+      [&](double x) { return thin_flow_theta(x, t.theta_rep, t.v0, t.gamma); }, 20.0);
+  EXPECT_LT(e.R, 1e-6);  // the bound of ThinFlowConstantVelocityReachesClosedFormAtFaces below
+  // Why the choice exists (2.2e-10 on 2026-12-20): should SUNDIALS ever keep the balance under its
+  // constraint, this fails and the default can be reconsidered.
+  d.positivity = Positivity::constraint;
+  const RunResult constrained = run(t, d);
+  ASSERT_TRUE(constrained.steady);
+  EXPECT_GT(constrained.mass_balance_rel_err, 1e-12);
+  std::printf("mass balance at atol 1e-9: %.3g with the constraint, %.3g without\n",
+              constrained.mass_balance_rel_err, fluxes.mass_balance_rel_err);
 }
 
 // The non-conservative form with v(theta) does not conserve mass (physics.md §3 case 5); the run must

@@ -1,8 +1,12 @@
 // The three time integrators of the method of lines, behind one interface, every SUNDIALS call checked
 // (sundials_check.hpp): CVODE BDF with Newton on the banded analytic Jacobian (default); ARKODE ARK IMEX
 // with advection explicit and the stiff exchange implicit (banded Jacobian of the exchange only); ARKODE
-// explicit Runge-Kutta (the default adaptive order-4 pair; SUNDIALS 6.4 ships no SSP table). R >= 0 is
-// imposed as a SUNDIALS inequality constraint on the R components as well as in the fluxes.
+// explicit Runge-Kutta (the default adaptive order-4 pair; SUNDIALS 6.4 ships no SSP table). The fluxes and
+// the exchange read R as max(R, 0); with continuum.positivity = "constraint" (the default) R >= 0 is also a
+// SUNDIALS inequality constraint. That constraint keeps R within round-off of 0 on stiff grids, but
+// SUNDIALS's handling of it breaks the mass balance at loose absolute tolerances (2e-10 at atol 1e-10) and
+// stopped the lambda = 2 transient with CV_CONSTR_FAIL; "fluxes" conserves mass to round-off at every
+// tolerance (docs/continuum.md, "Positivity").
 #pragma once
 
 #include <sundials/sundials_context.h>

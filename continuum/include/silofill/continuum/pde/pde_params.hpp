@@ -30,6 +30,12 @@ enum class Advection {
   nonconservative,  // dR/dt = v(theta) dR/dx - Gamma: loses mass when v depends on theta
 };
 
+// How R >= 0 is kept. Both read R as max(R, 0) in the fluxes and the exchange.
+enum class Positivity {
+  constraint,  // and a SUNDIALS inequality constraint R >= 0 on the integrator (default)
+  fluxes,      // the fluxes alone: the state may dip below 0 within the tolerances, the mass balance is exact
+};
+
 enum class Exchange {
   dynamic,  // Gamma from theory.flow (thin or thick with the crossover) or the mixture closure
   pinned,   // Gamma = Q/L, theta = theta_rep - Q/(gamma L R): the setting of the implicit R_t equation
@@ -43,7 +49,8 @@ enum class Method {
 enum class Closure {
   A,       // thick: Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)
   B,       // thin:  Gamma_a = gamma (theta_a - theta) R_a
-  matrix,  // the general collision matrix with an active surface layer and the stratigraphy (matrix_exchange.cpp)
+  matrix,  // the general collision matrix with an active surface layer and the stratigraphy
+           // (matrix_exchange.cpp)
 };
 
 // Entries of the collision matrix, index [a][b] for rolling species a on static species b (0 = up, 1 = dn).
@@ -53,8 +60,8 @@ enum class Closure {
 struct CollisionMatrix {
   std::optional<double> gamma[2][2];
   std::optional<double> theta[2][2];
-  bool thick = true;           // rates divided by max(R, R_c), as closure A; false: as closure B
-  double active_layer = 1.0;   // thickness of the mixed surface layer whose composition the rates see
+  bool thick = true;          // rates divided by max(R, R_c), as closure A; false: as closure B
+  double active_layer = 1.0;  // thickness of the mixed surface layer whose composition the rates see
 };
 
 struct PdeParams {
@@ -67,6 +74,7 @@ struct PdeParams {
   double rtol = 1e-8;
   double atol = 1e-12;  // absolute tolerance, as a fraction of Q/v0 (R) and of L Q/v0 (h)
   Advection advection = Advection::conservative;
+  Positivity positivity = Positivity::constraint;
   Exchange exchange = Exchange::dynamic;
   double R_c = 1e-3;  // crossover of thick flow and closure A: Gamma proportional to R below R_c
   Closure closure = Closure::A;
@@ -75,7 +83,7 @@ struct PdeParams {
   std::optional<double> theta_max;  // spontaneous erosion above this angle (rad); empty = off
   double erosion_rate = 1.0;        // its rate: height per update step per radian above theta_max
   double kink_width = 1e-3;         // rad: thresholds are rounded over this width (physics.md §3 case 12)
-  double t_max = 1e8;          // give up (steady = false) after this many update steps
+  double t_max = 1e8;               // give up (steady = false) after this many update steps
   // Give up (a SundialsError naming the budget) after this many time steps of the integrator in one run,
   // so that a run that oscillates instead of settling (physics.md §3 case 3) ends; 0: no budget.
   long max_steps = 0;
@@ -87,6 +95,7 @@ std::string_view to_string(Grid);
 std::string_view to_string(Scheme);
 std::string_view to_string(Integrator);
 std::string_view to_string(Advection);
+std::string_view to_string(Positivity);
 std::string_view to_string(Exchange);
 std::string_view to_string(Closure);
 std::string_view to_string(Method);
@@ -94,6 +103,7 @@ std::optional<Grid> grid_from_string(std::string_view);
 std::optional<Scheme> scheme_from_string(std::string_view);
 std::optional<Integrator> integrator_from_string(std::string_view);
 std::optional<Advection> advection_from_string(std::string_view);
+std::optional<Positivity> positivity_from_string(std::string_view);
 std::optional<Exchange> exchange_from_string(std::string_view);
 std::optional<Closure> closure_from_string(std::string_view);
 std::optional<Method> method_from_string(std::string_view);
