@@ -36,6 +36,25 @@ void report(benchmark::State& state, const pde::RunResult& r) {
   state.counters["t_steady"] = r.t_steady;
 }
 
+struct FaceErrors {
+  double R = 0, theta = 0;
+};
+
+// The largest relative error of R and the largest error of theta (relative, or in rad) at the faces
+// x >= x_min against closed forms R_of(x) and theta_of(x).
+template <class RofX, class ThetaOfX>
+FaceErrors face_errors(const pde::PdeProfiles& pr, double x_min, RofX R_of, ThetaOfX theta_of,
+                       bool theta_relative) {
+  FaceErrors e;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.x[k] < x_min) continue;
+    e.R = std::max(e.R, std::abs(pr.R[k] / R_of(pr.x[k]) - 1));
+    const double theta = theta_of(pr.x[k]);
+    e.theta = std::max(e.theta, std::abs(theta_relative ? pr.theta[k] / theta - 1 : pr.theta[k] - theta));
+  }
+  return e;
+}
+
 // continuum-mono.toml: thin flow, constant v, N = 400, upwind, CVODE BDF, rtol 1e-6, steady_tol 1e-7.
 void BM_MonoSteadyState(benchmark::State& state) {
   TheoryParams t;  // L = 200, Q = 0.3, v0 = 0.9, gamma = 1
@@ -50,16 +69,11 @@ void BM_MonoSteadyState(benchmark::State& state) {
     benchmark::DoNotOptimize(r.y.data());
   }
   report(state, r);
-  const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
-  double eR = 0, eTheta = 0;
-  for (std::size_t k = 0; k < pr.x.size(); ++k) {
-    if (pr.x[k] < t.x_min) continue;
-    eR = std::max(eR, std::abs(pr.R[k] / thin_flow_R(pr.x[k], t.Q, t.v0, t.L) - 1));
-    eTheta =
-        std::max(eTheta, std::abs(pr.theta[k] / thin_flow_theta(pr.x[k], t.theta_rep, t.v0, t.gamma) - 1));
-  }
-  state.counters["R_max_rel_err"] = eR;
-  state.counters["theta_max_rel_err"] = eTheta;
+  const FaceErrors e = face_errors(
+      pde::profiles(r.problem, r.y), t.x_min, [&](double x) { return thin_flow_R(x, t.Q, t.v0, t.L); },
+      [&](double x) { return thin_flow_theta(x, t.theta_rep, t.v0, t.gamma); }, true);
+  state.counters["R_max_rel_err"] = e.R;
+  state.counters["theta_max_rel_err"] = e.theta;
 }
 BENCHMARK(BM_MonoSteadyState)->Args({400, 0})->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MonoSteadyState)->Args({400, 1})->Unit(benchmark::kMillisecond)->Iterations(20);
@@ -90,16 +104,12 @@ void BM_IssueTransient(benchmark::State& state) {
     benchmark::DoNotOptimize(r.y.data());
   }
   report(state, r);
-  const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
-  double eR = 0, eTheta = 0;
-  for (std::size_t k = 0; k < pr.x.size(); ++k) {
-    if (pr.x[k] < t.x_min) continue;
-    eR = std::max(eR, std::abs(pr.R[k] / conservative_R(pr.x[k], t.Q, t.v0, t.L, t.lambda, t.gamma) - 1));
-    eTheta = std::max(
-        eTheta, std::abs(pr.theta[k] - conservative_theta(pr.x[k], t.theta_rep, t.v0, t.lambda, t.gamma)));
-  }
-  state.counters["R_max_rel_err"] = eR;
-  state.counters["theta_max_abs_err"] = eTheta;
+  const FaceErrors e = face_errors(
+      pde::profiles(r.problem, r.y), t.x_min,
+      [&](double x) { return conservative_R(x, t.Q, t.v0, t.L, t.lambda, t.gamma); },
+      [&](double x) { return conservative_theta(x, t.theta_rep, t.v0, t.lambda, t.gamma); }, false);
+  state.counters["R_max_rel_err"] = e.R;
+  state.counters["theta_max_abs_err"] = e.theta;
   state.counters["mass_balance_rel_err"] = r.mass_balance_rel_err;
 }
 BENCHMARK(BM_IssueTransient)->ArgsProduct({{0, 100}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(5);
