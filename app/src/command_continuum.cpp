@@ -213,8 +213,9 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
       "approach to the steady state: rise_residual = max|dh/dt - Q/L|/(Q/L), roll_residual = "
       "max|dR/dt|/(Q/L), front_x = the toe" +
       std::string(scene->pde.method == pde::Method::newton
-                      ? fmt::format("; method newton: the transient of the coarsest grid (N = {})",
-                                    levels.empty() ? 0 : levels.front().N)
+                      ? std::string("; method newton: the samples of the transient that started it where the "
+                                    "pseudo-transient stalled (none when that started it: pseudo-time is not "
+                                    "time)")
                       : ""));
   std::vector<double> cols[8];
   for (const pde::Sample& s : r.samples) {
@@ -300,15 +301,25 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
       nlohmann::ordered_json{{"wall_seconds", r.wall_seconds}, {"resumed", options.resume}}.dump(2) + "\n");
   files.push_back((dir / "timing.json").string());
 
-  if (scene->pde.method == pde::Method::newton)
-    fmt::print(out,
-               "silofill continuum: scene '{}': {} by Newton over {} grids (coarse transient: {} steps, "
-               "{:.3f} s)\n",
-               scene->name, r.steady ? "steady" : "NOT steady", levels.size(), r.stats.steps, r.wall_seconds);
-  else
+  if (scene->pde.method == pde::Method::newton) {
+    // The grid that gave Newton its start: the first that did not hand it on.
+    const auto start = std::find_if(levels.begin(), levels.end(), [](const pde::SteadyLevel& l) {
+      return l.how.find("start handed to the next grid") == std::string::npos;
+    });
+    fmt::print(
+        out,
+        "silofill continuum: scene '{}': {} by Newton over {} grids ({:.3f} s; start on N = {}: {}, {} "
+        "steps)\n",
+        scene->name, r.steady ? "steady" : "NOT steady", levels.size(), r.wall_seconds, start->N, start->how,
+        start->steps);
+  } else
     fmt::print(out, "silofill continuum: scene '{}': {} at t = {:.6g} after {} steps ({:.3f} s)\n",
                scene->name, r.steady ? "steady" : "NOT steady", r.t, r.stats.steps, r.wall_seconds);
-  fmt::print(out, "  mass balance error {:.3g} (largest relative over the run)\n", r.mass_balance_rel_err);
+  if (scene->pde.method == pde::Method::newton)
+    fmt::print(out, "  mass balance in rate form |sum dx f| / Q = {:.3g} at the steady state\n",
+               newton.conservation_rel_err);
+  else
+    fmt::print(out, "  mass balance error {:.3g} (largest relative over the run)\n", r.mass_balance_rel_err);
   if (summary.contains("r_fit"))
     fmt::print(out, "  r_fit = {:.6g}, r_theory = {:.6g}\n", summary["r_fit"].get<double>(),
                summary["r_theory"].get<double>());
@@ -427,7 +438,8 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
   t.comments.push_back(fmt::format(
       "work-precision: wall = median of {} runs (one when a run exceeded {:g} s) from an empty silo to the "
       "steady state (steady_tol = max(10 tol, 1e-9)); tol is rtol for the transient, and for newton that of "
-      "its coarse transient; error = the profile error (profiles interpolated linearly to x = 0.05 L + 1/3 "
+      "the coarse transient it falls back on where the pseudo-transient start stalls; error = the profile "
+      "error (profiles interpolated linearly to x = 0.05 L + 1/3 "
       "+ j, vs the closed form: max of |R/R_exact - 1| and |theta - theta_exact|/theta_rep); "
       "face_error = max |R/R_exact - 1| at the faces (exact for upwind up to the solver); a series "
       "stops at the first N slower than the budget; pareto_transient / pareto_all: on the front of the "

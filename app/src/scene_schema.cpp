@@ -507,7 +507,8 @@ std::vector<TableSpec> build_tables() {
      .choices = {"transient", "newton"}, .cross_rule = "\"newton\": advection = \"conservative\"",
      .description = "\"transient\" integrates from an empty silo until the steady state is detected (writes the "
                     "approach); \"newton\" solves the steady equations by grid-sequenced Newton (KINSOL) from a "
-                    "coarse transient, and checks the same steady criterion.",
+                    "pseudo-transient start on the coarsest grid (a coarse transient where it stalls), and checks "
+                    "the same steady criterion.",
      .apply = [](Scene& s, const Value& v) { s.pde.method = *continuum::pde::method_from_string(str(v)); },
      .show = [](const Scene& s) { return std::string(continuum::pde::to_string(s.pde.method)); }},
     {.table = "continuum", .name = "N", .type = Type::integer, .bound = Bound::count,

@@ -14,6 +14,7 @@ target_sources(silofill_continuum PRIVATE
   src/integrators.cpp
   src/run.cpp
   src/profiles.cpp
+  src/pseudo_transient.cpp
   src/steady.cpp
 )
 # ARKODE for the IMEX and explicit integrators, KINSOL for the steady Newton solve; sundials_check.cpp

@@ -64,22 +64,44 @@ TEST(ContinuumCli, StepBudgetEndsTheRunWithAMessage) {
   }
 }
 
-// lambda = 2 with the grid-sequenced Newton solve: Newton stops on the finest grid (a singular Jacobian where
-// the rolling speed is cut at 0) and the transient that replaces it cannot keep R >= 0 (issue 18 item 4).
-// The user gets one line that says which step of the method failed, on which grid, and why; no SUNDIALS
+// lambda = 20 at N = 3200 with a step budget of 22: Newton stops on the grids from N = 100 on (a singular
+// Jacobian where the rolling speed is cut at 0 near the wall), the pseudo-transient that replaces it needs
+// 11-20 steps there but 24 on the finest grid, and the transient after it runs out of its 22 (issue 18 item
+// 4). The user gets one line that says which step of the method failed, on which grid, and why; no SUNDIALS
 // text of its own.
 TEST(ContinuumCli, AFailedNewtonLevelIsOneLineThatNamesTheGrid) {
   const auto dir = scratch_dir("continuum-newton-fails");
-  const auto r = run_silofill("continuum " + kMono + " --set continuum.method=newton --set theory.lambda=2 " +
-                              "--no-plot --out " + dir.string());
+  const auto r =
+      run_silofill("continuum " + kMono + " --set continuum.method=newton --set theory.lambda=20 " +
+                   "--set continuum.N=3200 --set continuum.max_steps=22 --no-plot --out " + dir.string());
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("Newton did not converge on the grid of N = 400 (KIN_"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("the transient that replaces it failed: CVode failed: CV_CONSTR_FAIL"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("Newton did not converge on the grid of N = 3200 (KIN_"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nor did the pseudo-transient (no steady state within 22 steps)"), std::string::npos)
+      << r.err;
+  EXPECT_NE(
+      r.err.find("the transient that replaces them failed: no steady state within the step budget of 22"),
+      std::string::npos)
       << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(r.err.find("[CVODE ERROR]"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("[KINSOL ERROR]"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+}
+
+// No grid gives Newton a start within a budget of 10 steps (the pseudo-transient needs 17 on N = 25): one
+// line that names the last grid and both starts' failures.
+TEST(ContinuumCli, NewtonWithoutAStartIsOneLine) {
+  const auto dir = scratch_dir("continuum-newton-no-start");
+  const auto r =
+      run_silofill("continuum " + kMono + " --set continuum.method=newton --set continuum.max_steps=10 " +
+                   "--no-plot --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("no grid gave Newton a start; on the last, N = 400, the pseudo-transient stalled (no "
+                       "steady state within 10 steps) and the transient failed: no steady state within the "
+                       "step budget of 10"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
 }
 

@@ -5,7 +5,10 @@
 //
 // Grains roll toward -x, so the face value of R is taken from the pouring side (the cell to the right of
 // the face): R_i itself (upwind), or R_i minus a minmod-limited gradient times the distance to the face
-// (MUSCL; first order in the two boundary cells). Boundary conditions: inflow flux J_{N-1/2} = Q_s at x = L
+// (MUSCL). MUSCL's pouring cell has no right neighbour and takes the one-sided gradient toward its left
+// neighbour, unlimited but the face value kept >= 0: taking R_{N-1} itself there, as until 2026-12-20, is
+// first order and made the mixture's MUSCL steady state first order (issue 18 item 3). The wall cell's
+// face carries no flux. Boundary conditions: inflow flux J_{N-1/2} = Q_s at x = L
 // (the non-conservative form instead fixes the face value R = Q_s/v0, the paper's inflow condition,
 // physics.md §3 case 8); zero flux J_{-1/2} = 0 at x = 0, so the wall cell only receives and deposits.
 // The face velocity uses the slope between the two cells of the face; v is cut at 0 (grains never roll
@@ -20,14 +23,17 @@
 namespace silofill::continuum::pde {
 namespace {
 
-// Value of R at the face x_{i-1/2}, reconstructed from cell i (the upwind side) with R_{i-1}, R_i, R_{i+1}.
+// Value of R at the face x_{i-1/2}, reconstructed from cell i (the upwind side) with R_{i-1}, R_i, R_{i+1}
+// (R_{i+1} unused in the pouring cell).
 template <class T>
 T face_R(const Problem& p, int i, const T& Rm, const T& R0, const T& Rp) {
   const T r0 = positive_part(R0);
-  if (p.scheme == Scheme::upwind || i < 1 || i > p.N - 2) return r0;
+  if (p.scheme == Scheme::upwind || i < 1) return r0;
   const T rm = positive_part(Rm);
+  const T back = (r0 - rm) / (p.xc[i] - p.xc[i - 1]);
+  if (i == p.N - 1) return positive_part(r0 - back * (p.xc[i] - p.xf[i]));
   const T rp = positive_part(Rp);
-  const T sigma = minmod((rp - r0) / (p.xc[i + 1] - p.xc[i]), (r0 - rm) / (p.xc[i] - p.xc[i - 1]));
+  const T sigma = minmod((rp - r0) / (p.xc[i + 1] - p.xc[i]), back);
   return r0 - sigma * (p.xc[i] - p.xf[i]);
 }
 

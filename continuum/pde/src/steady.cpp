@@ -11,6 +11,7 @@
 #include <string>
 
 #include "silofill/continuum/pde/band_solver.hpp"
+#include "silofill/continuum/pde/pseudo_transient.hpp"
 #include "silofill/continuum/pde/serial_vector.hpp"
 #include "silofill/continuum/sundials_check.hpp"
 
@@ -20,7 +21,14 @@ namespace {
 // The coarse transient only has to bring Newton into its basin.
 constexpr double kCoarseSteadyTol = 1e-2;
 constexpr double kCoarseRtol = 1e-5;
+constexpr long kMaxPseudoTransientSteps = 500;
 constexpr long kMaxNewtonIters = 100;
+
+// The scene's step budget (0: none) caps the pseudo-transient's steps too.
+long pseudo_transient_budget(const PdeParams& params) {
+  return params.max_steps > 0 ? std::min(kMaxPseudoTransientSteps, params.max_steps)
+                              : kMaxPseudoTransientSteps;
+}
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) {
@@ -136,6 +144,99 @@ void restore_mass(const Problem& p, std::vector<double>& y) {
 
 double residual_of(const Sample& s) { return std::max(s.rise_residual, s.roll_residual); }
 
+// Where the pseudo-transient starts: the rolling layer that carries the feed at v0, R_s = Q_s x/(v0 L)
+// at the faces each R_i carries, on a pile at the feed-weighted angle of repose (no exchange yet). Only
+// its basin matters: the height constant is restored from the mass balance at the end.
+std::vector<double> flux_balanced_guess(const Problem& p) {
+  std::vector<double> y = empty_silo(p);
+  double theta = 0;
+  for (int s = 0; s < p.species; ++s)
+    theta += p.Q_s[static_cast<std::size_t>(s)] * p.theta_s[static_cast<std::size_t>(s)];
+  theta /= p.Q;
+  const double slope = p.slope == SlopeModel::tangent ? std::tan(theta) : theta;
+  for (int i = 0; i < p.N; ++i) {
+    y[static_cast<std::size_t>(p.h_index(i))] = slope * p.xc[static_cast<std::size_t>(i)];
+    for (int s = 0; s < p.species; ++s)
+      y[static_cast<std::size_t>(p.R_index(i, s))] =
+          p.Q_s[static_cast<std::size_t>(s)] * p.xf[static_cast<std::size_t>(i)] / (p.v0 * p.L);
+  }
+  return y;
+}
+
+// The start of the solve on the coarsest grid that allows one, from an empty silo: pseudo-transient
+// continuation first, the time integration (the same scene, loose tolerances) if that stalls. Both only have
+// to bring Newton into its basin. false: the transient failed too and the next grid starts (SundialsError
+// when this is the last grid). The transient's samples, mass balance and statistics become the run's.
+bool start_level(const TheoryParams& theory, const PdeParams& d, const PdeParams& params, bool last_grid,
+                 RunResult& r, SteadyLevel& rec, std::vector<double>& y) {
+  r.problem = make_problem(theory, d);
+  y = flux_balanced_guess(r.problem);
+  const PseudoTransientOutcome pt =
+      pseudo_transient(System{&r.problem, {}}, y, kCoarseSteadyTol, pseudo_transient_budget(params));
+  rec.steps = pt.steps;
+  if (pt.reached) {
+    rec.how = "pseudo-transient";
+    return true;
+  }
+  PdeParams coarse_params = d;
+  coarse_params.steady_tol = std::max(params.steady_tol, kCoarseSteadyTol);
+  coarse_params.rtol = std::max(params.rtol, kCoarseRtol);
+  RunResult coarse;
+  try {
+    coarse = run(theory, coarse_params);
+  } catch (const SundialsError& e) {
+    if (last_grid)
+      throw SundialsError("continuum.method = \"newton\": no grid gave Newton a start; on the last, N = " +
+                          std::to_string(d.N) + ", the pseudo-transient stalled (" + pt.failure +
+                          ") and the transient failed: " + e.what());
+    rec.how = "pseudo-transient stalled (" + pt.failure +
+              "), transient failed, start handed to the next grid (" + e.what() + ")";
+    return false;
+  }
+  r.samples = coarse.samples;
+  r.finite = coarse.finite;
+  r.R_min = coarse.R_min;
+  r.mass_balance_rel_err = coarse.mass_balance_rel_err;
+  accumulate(r.stats, coarse.stats);
+  rec.steps = coarse.stats.steps;
+  rec.how = "transient (pseudo-transient stalled: " + pt.failure + ")";
+  y = coarse.y;
+  r.problem = coarse.problem;
+  return true;
+}
+
+// A grid where Newton failed, from the state it started with: pseudo-transient continuation to the steady
+// criterion, and where that stalls too the time integration.
+void finish_without_newton(const TheoryParams& theory, const PdeParams& params, const PdeParams& d,
+                           const System& system, const std::string& newton_failure, RunResult& r,
+                           SteadyLevel& rec, std::vector<double>& y) {
+  const std::vector<double> y_start = y;
+  const PseudoTransientOutcome pt =
+      pseudo_transient(system, y, 0.5 * params.steady_tol, pseudo_transient_budget(params));
+  if (pt.reached) {
+    restore_mass(*system.problem, y);
+    rec.steps += pt.steps;
+    rec.how = "pseudo-transient-fallback (" + newton_failure + ")";
+    return;
+  }
+  PdeParams fallback = params;
+  fallback.N = d.N;
+  fallback.dx_wall = d.dx_wall;
+  RunResult t;
+  try {
+    t = run(theory, fallback, {}, &y_start);
+  } catch (const SundialsError& e) {
+    throw SundialsError("continuum.method = \"newton\": Newton did not converge on the grid of N = " +
+                        std::to_string(d.N) + " (" + newton_failure + "), nor did the pseudo-transient (" +
+                        pt.failure + "), and the transient that replaces them failed: " + e.what());
+  }
+  accumulate(r.stats, t.stats);
+  rec.steps += t.stats.steps;
+  rec.how = "transient-fallback (" + newton_failure + "; pseudo-transient: " + pt.failure + ")";
+  y = t.y;
+  r.finite = r.finite && t.finite;
+}
+
 }  // namespace
 
 std::vector<double> interpolate_state(const Problem& from, const std::vector<double>& y, const Problem& to) {
@@ -145,13 +246,14 @@ std::vector<double> interpolate_state(const Problem& from, const std::vector<dou
     const auto hi = std::upper_bound(from.xc.begin(), from.xc.end(), x);
     const int j = static_cast<int>(std::clamp<long>(hi - from.xc.begin(), 1, from.N - 1));
     const double x0 = from.xc[static_cast<std::size_t>(j) - 1], x1 = from.xc[static_cast<std::size_t>(j)];
-    const double w = std::clamp((x - x0) / (x1 - x0), 0.0, 1.0);
+    const double w = (x - x0) / (x1 - x0);  // < 0 or > 1 beyond the outermost centres: extrapolated
     auto lerp = [&](int a, int b) {
       return (1 - w) * y[static_cast<std::size_t>(a)] + w * y[static_cast<std::size_t>(b)];
     };
     out[static_cast<std::size_t>(to.h_index(i))] = lerp(from.h_index(j - 1), from.h_index(j));
     for (int s = 0; s < to.species; ++s)
-      out[static_cast<std::size_t>(to.R_index(i, s))] = lerp(from.R_index(j - 1, s), from.R_index(j, s));
+      out[static_cast<std::size_t>(to.R_index(i, s))] =
+          std::max(0.0, lerp(from.R_index(j - 1, s), from.R_index(j, s)));
   }
   return out;
 }
@@ -174,11 +276,13 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
 
   SteadyResult out;
   RunResult& r = out.run;
-  r.stats.method = "grid-sequenced Newton (KINSOL line search, banded analytic Jacobian) from a coarse " +
-                   std::string(to_string(params.integrator)) + " transient";
+  r.stats.method =
+      "grid-sequenced Newton (KINSOL line search, banded analytic Jacobian) from a pseudo-transient start "
+      "(a coarse " +
+      std::string(to_string(params.integrator)) + " transient where it stalls)";
   std::vector<double> y;
   Problem previous;
-  bool started = false;  // a transient has reached Newton's basin on some grid
+  bool started = false;  // a start has reached Newton's basin on some grid
   for (std::size_t level = 0; level < grids.size(); ++level) {
     const auto level_start = Clock::now();
     PdeParams d = params;
@@ -187,41 +291,19 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
     SteadyLevel rec;
     rec.N = d.N;
     if (!started) {
-      // From an empty silo, in time, until Newton can take over. A grid too coarse for the integrator
-      // (a geometric grid of few cells has huge outer cells) hands the start to the next finer one.
-      d.steady_tol = std::max(params.steady_tol, kCoarseSteadyTol);
-      d.rtol = std::max(params.rtol, kCoarseRtol);
-      RunResult coarse;
-      try {
-        coarse = run(theory, d);
-      } catch (const SundialsError& e) {
-        if (level + 1 == grids.size())
-          throw SundialsError(
-              "continuum.method = \"newton\": the transient that starts the Newton solve failed on "
-              "every grid, the last with N = " +
-              std::to_string(d.N) + ": " + e.what());
-        rec.how = std::string("transient failed, start handed to the next grid (") + e.what() + ")";
+      started = start_level(theory, d, params, level + 1 == grids.size(), r, rec, y);
+      if (!started) {
         rec.seconds = seconds_since(level_start);
         out.levels.push_back(rec);
         continue;
       }
-      started = true;
-      r.samples = coarse.samples;
-      r.finite = coarse.finite;
-      r.R_min = coarse.R_min;
-      r.mass_balance_rel_err = coarse.mass_balance_rel_err;
-      accumulate(r.stats, coarse.stats);
-      rec.steps = coarse.stats.steps;
-      y = coarse.y;
-      r.problem = coarse.problem;
-      rec.how = "transient";
     } else {
       const Problem next = make_problem(theory, d);
       y = interpolate_state(previous, y, next);
       r.problem = next;
     }
     const System system{&r.problem, {}};
-    const std::vector<double> y_start = y;
+    const std::vector<double> y_start = y;  // what Newton starts from
     const NewtonOutcome nw = newton(system, d, y);
     r.stats.nonlinear_iters += nw.iters;
     r.stats.rhs_evals += nw.func_evals;
@@ -230,23 +312,8 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
     if (rec.how.empty()) rec.how = "newton";
     restore_mass(r.problem, y);
     if (!nw.converged) {
-      // Newton could not finish this grid: integrate it in time from the interpolated state instead.
-      PdeParams fallback = params;
-      fallback.N = d.N;
-      fallback.dx_wall = d.dx_wall;
-      RunResult t;
-      try {
-        t = run(theory, fallback, {}, &y_start);
-      } catch (const SundialsError& e) {
-        throw SundialsError("continuum.method = \"newton\": Newton did not converge on the grid of N = " +
-                            std::to_string(d.N) + " (" + nw.failure +
-                            "), and the transient that replaces it failed: " + e.what());
-      }
-      accumulate(r.stats, t.stats);
-      rec.steps += t.stats.steps;
-      rec.how = "transient-fallback (" + nw.failure + ")";
-      y = t.y;
-      r.finite = r.finite && t.finite;
+      y = y_start;
+      finish_without_newton(theory, params, d, system, nw.failure, r, rec, y);
     }
     const Sample s = measure(system, 0.0, y, 0.0);
     rec.residual = residual_of(s);

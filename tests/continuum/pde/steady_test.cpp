@@ -43,7 +43,7 @@ TEST(PdeSteady, NewtonReachesTheClosedFormOnEveryLevel) {
     const SteadyResult s = solve_steady(t, d);
     ASSERT_TRUE(s.run.steady);
     ASSERT_EQ(s.levels.size(), 5u);  // 25, 50, 100, 200, 400
-    EXPECT_EQ(s.levels.front().how, "transient");
+    EXPECT_EQ(s.levels.front().how, "pseudo-transient");
     for (std::size_t k = 1; k < s.levels.size(); ++k) {
       EXPECT_EQ(s.levels[k].how, "newton") << s.levels[k].N;
       EXPECT_LE(s.levels[k].residual, d.steady_tol);
@@ -101,6 +101,44 @@ TEST(PdeSteady, NewtonClosureAPowerLaw) {
     if (pr.x[k] < 10.0) continue;
     const MixtureFractions m = mixture_fractions(pr.x[k], t.L, 0.15, 0.15, r);
     EXPECT_NEAR(pr.R_up[k] / pr.R[k], m.f_up, 0.01) << pr.x[k];  // as in mixture_run_test.cpp
+  }
+}
+
+// Issue 18 item 3: the mixture converges at its scheme's order. Closure A's steady state against the
+// closed form f_up(x) of Eqs. 4-7, the largest error of R_up/R on x >= 0.1 L (the inner zone is left out),
+// N = 100, 200, 400. The upwind scheme is first order here (measured 0.99, 0.99): for one species its
+// steady state is exact at the faces, as the flux balance v R_i = Q x_{i-1/2}/L telescopes, so only the
+// interpolation between faces is left and the error looks like dx^2; the composition has no such identity.
+// MUSCL is second order (measured 1.88, 1.90): until 2026-12-20 its pouring cell passed its own value on as
+// the face value, an O(dx) error in that cell that made MUSCL first order in this norm (1.00, 1.00).
+TEST(PdeSteady, MixtureConvergesAtTheSchemesOrder) {
+  TheoryParams t;
+  t.gamma = 0.003;
+  t.mixture = MixtureParams{0.15, 0.15, 57.0 * M_PI / 180.0, 57.0 * M_PI / 180.0 - 0.15, std::nullopt};
+  t.Q = 0.3;
+  const double r = closure_a_exponent(t.gamma, 0.15, t.L, t.Q);
+  for (Scheme scheme : {Scheme::upwind, Scheme::muscl}) {
+    double e[3];
+    for (int k = 0; k < 3; ++k) {
+      PdeParams d;
+      d.N = 100 << k;
+      d.scheme = scheme;
+      d.closure = Closure::A;
+      d.R_c = 1e-4;
+      d.steady_tol = 1e-10;
+      const SteadyResult s = solve_steady(t, d);
+      ASSERT_TRUE(s.run.steady);
+      const PdeProfiles pr = profiles(s.run.problem, s.run.y);
+      e[k] = 0;
+      for (std::size_t j = 0; j < pr.x.size(); ++j)
+        if (pr.x[j] >= 0.1 * t.L)
+          e[k] = std::max(
+              e[k], std::abs(pr.R_up[j] / pr.R[j] - mixture_fractions(pr.x[j], t.L, 0.15, 0.15, r).f_up));
+    }
+    const double order[2] = {std::log2(e[0] / e[1]), std::log2(e[1] / e[2])};
+    std::printf("%s: max |f_up - f_up*| %.3e %.3e %.3e, orders %.3f %.3f\n", to_string(scheme).data(), e[0],
+                e[1], e[2], order[0], order[1]);
+    for (double o : order) EXPECT_GE(o, scheme == Scheme::upwind ? 0.9 : 1.8) << to_string(scheme);
   }
 }
 
@@ -223,23 +261,49 @@ TEST(PdeSteady, NonConservativeFormIsRefusedWithTheKey) {
   }
 }
 
-// Carrying a state between grids is exact for profiles linear in x (inside the outermost centres).
+// Carrying a state between grids is exact for profiles linear in x, beyond the outermost centres too
+// (extrapolated), except that R is clipped at 0.
 TEST(PdeSteady, InterpolationIsExactForLinearProfiles) {
   TheoryParams t = mono_silo();
   PdeParams coarse, fine;
   coarse.N = 25;
   fine.N = 100;
   const Problem a = make_problem(t, coarse), b = make_problem(t, fine);
+  ASSERT_LT(b.xc.front(), a.xc.front());
+  ASSERT_GT(b.xc.back(), a.xc.back());
+  const double x_zero = 3.0;  // R = 0.01 (x - x_zero): negative in the first fine cell (x = 1)
   std::vector<double> y(static_cast<std::size_t>(a.size()));
   for (int i = 0; i < a.N; ++i) {
     y[static_cast<std::size_t>(a.h_index(i))] = 3.0 - 0.5 * a.xc[static_cast<std::size_t>(i)];
-    y[static_cast<std::size_t>(a.R_index(i, 0))] = 0.01 * a.xc[static_cast<std::size_t>(i)];
+    y[static_cast<std::size_t>(a.R_index(i, 0))] = 0.01 * (a.xc[static_cast<std::size_t>(i)] - x_zero);
   }
   const std::vector<double> z = interpolate_state(a, y, b);
   for (int i = 0; i < b.N; ++i) {
-    const double x = std::clamp(b.xc[static_cast<std::size_t>(i)], a.xc.front(), a.xc.back());
-    EXPECT_NEAR(z[static_cast<std::size_t>(b.h_index(i))], 3.0 - 0.5 * x, 1e-12);
-    EXPECT_NEAR(z[static_cast<std::size_t>(b.R_index(i, 0))], 0.01 * x, 1e-14);
+    const double x = b.xc[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(z[static_cast<std::size_t>(b.h_index(i))], 3.0 - 0.5 * x, 1e-12) << x;
+    EXPECT_NEAR(z[static_cast<std::size_t>(b.R_index(i, 0))], std::max(0.0, 0.01 * (x - x_zero)), 1e-14) << x;
+  }
+}
+
+// The level fallback: with lambda > 0 Newton's Jacobian can be singular at the interpolated start on the
+// finer grids (the rolling speed is cut at 0 near the wall, where v = v0 gamma x/(gamma x + lambda) is
+// small), and each such grid is finished by the pseudo-transient. gamma = 0.01 with lambda = 2 (an inner zone
+// of half the silo) fails from N = 50 on, lambda = 20 from N = 100 on. Both still reach the closed form.
+TEST(PdeSteady, LevelsWhereNewtonFailsAreFinishedByThePseudoTransient) {
+  struct Case {
+    double gamma, lambda;
+  };
+  for (const Case& c : {Case{0.01, 2.0}, Case{1.0, 20.0}}) {
+    TheoryParams t = mono_silo(c.lambda);
+    t.gamma = c.gamma;
+    PdeParams d;
+    d.N = 200;
+    d.steady_tol = 1e-10;
+    const SteadyResult s = solve_steady(t, d);
+    ASSERT_TRUE(s.run.steady) << c.lambda;
+    EXPECT_EQ(s.levels.front().how, "pseudo-transient");
+    EXPECT_EQ(s.levels.back().how.rfind("pseudo-transient-fallback (KIN_", 0), 0u) << s.levels.back().how;
+    EXPECT_LT(max_rel_R_error(profiles(s.run.problem, s.run.y), t), 1e-8) << c.lambda;
   }
 }
 
