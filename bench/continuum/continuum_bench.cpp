@@ -81,8 +81,10 @@ BENCHMARK(BM_MonoSteadyState)->Args({400, 1})->Unit(benchmark::kMillisecond)->It
 // Issue 18's problem: thin flow, L = 200, Q = 0.3, v0 = 0.9, gamma = 0.05, theta_rep = 1 rad, N = 400,
 // from an empty silo to the steady state; range(0) = 1000 lambda (0: constant v; 100: the velocity-corrected
 // lambda = 0.1); range(1) = 0: rtol 1e-6 with the integrator's constraint R >= 0 (the issue's setting), 1:
-// rtol 1e-4, atol 1e-9 with continuum.positivity = "fluxes" (the mass balance stays exact). Counters: steps,
-// the largest relative error of R and the largest error of theta (rad: theta passes through 0 near x =
+// rtol 1e-4, atol 1e-10 with continuum.positivity = "fluxes" (the mass balance stays exact) and steady_tol
+// 1e-9 (the path needs little accuracy, the end point much; the last decades of steady_tol cost a few steps,
+// as BDF's steps are long there: 746 steps at 1e-9 against 745 at 1e-8, docs/performance.md). Counters:
+// steps, the largest relative error of R and the largest error of theta (rad: theta passes through 0 near x =
 // v0/gamma) at the faces x >= 1 against the closed forms (issue 18 asks <= 1e-7 in <= 25 ms for lambda = 0).
 void BM_IssueTransient(benchmark::State& state) {
   TheoryParams t;
@@ -95,8 +97,9 @@ void BM_IssueTransient(benchmark::State& state) {
   d.steady_tol = 1e-7;
   if (state.range(1) == 1) {
     d.rtol = 1e-4;
-    d.atol = 1e-9;
+    d.atol = 1e-10;
     d.positivity = pde::Positivity::fluxes;
+    d.steady_tol = 1e-9;
   }
   pde::RunResult r;
   for (auto _ : state) {

@@ -100,8 +100,8 @@ sunindextype band_factor(SUNMatrix A, std::vector<sunindextype>& pivots) {
   return column(A, n - 1)[0] == 0.0 ? n : 0;
 }
 
-// b = A^{-1} b with A factored by band_factor.
-void band_solve(SUNMatrix A, const std::vector<sunindextype>& pivots, double* b) {
+// b = A^{-1} b with A factored by band_factor: the loops of SUNDIALS's bandGBTRS.
+void band_solve_generic(SUNMatrix A, const std::vector<sunindextype>& pivots, double* b) {
   const sunindextype n = SM_COLUMNS_B(A), smu = SM_SUBAND_B(A), ml = SM_LBAND_B(A);
   for (sunindextype k = 0; k + 1 < n; ++k) {  // L y = P b
     const sunindextype l = pivots[static_cast<std::size_t>(k)];
@@ -121,6 +121,84 @@ void band_solve(SUNMatrix A, const std::vector<sunindextype>& pivots, double* b)
     const double mult = -b[k];
     for (sunindextype i = first_row; i < k; ++i) b[i] += mult * ck[i - k];
   }
+}
+
+// The same solve with the bandwidths known at compile time and the rows a column updates held in a window
+// of locals, which the compiler keeps in registers: each row's value then passes from one column's update to
+// the next without a store and a reload, whose latency bounded the generic loops. Every row receives the same
+// operations in the same order, so the results are the same to the bit. Only the columns whose window lies
+// inside the matrix go through the window; the first and last few use the generic loops' arithmetic.
+template <int ML, int SMU>
+void band_solve_fixed(SUNMatrix A, const std::vector<sunindextype>& pivots, double* b) {
+  const sunindextype n = SM_COLUMNS_B(A);
+  // L y = P b: the window holds rows k ... k + ML.
+  double w[ML + 1];
+  for (int i = 0; i <= ML; ++i) w[i] = b[i];
+  sunindextype k = 0;
+  for (; k + ML + 1 < n; ++k) {
+    const auto d = static_cast<int>(pivots[static_cast<std::size_t>(k)] - k);
+    if (d != 0)
+      for (int i = 1; i <= ML; ++i)
+        if (i == d) std::swap(w[0], w[i]);
+    const double mult = w[0];
+    const double* ck = column(A, k);
+    for (int i = 1; i <= ML; ++i) w[i] += mult * ck[i];
+    b[k] = w[0];
+    for (int i = 0; i < ML; ++i) w[i] = w[i + 1];
+    w[ML] = b[k + ML + 1];
+  }
+  for (int i = 0; i <= ML; ++i) b[k + i] = w[i];
+  for (; k + 1 < n; ++k) {
+    const sunindextype l = pivots[static_cast<std::size_t>(k)];
+    const double mult = b[l];
+    if (l != k) {
+      b[l] = b[k];
+      b[k] = mult;
+    }
+    const double* ck = column(A, k);
+    for (sunindextype i = k + 1; i < n; ++i) b[i] += mult * ck[i - k];
+  }
+  // U x = y: the window holds rows k - SMU ... k.
+  double u[SMU + 1];
+  for (int j = 0; j <= SMU; ++j) u[j] = b[n - 1 - SMU + j];
+  k = n - 1;
+  for (; k - SMU - 1 >= 0; --k) {
+    const double* ck = column(A, k);
+    u[SMU] /= ck[0];
+    const double mult = -u[SMU];
+    for (int j = 0; j < SMU; ++j) u[j] += mult * ck[j - SMU];
+    b[k] = u[SMU];
+    for (int j = SMU; j > 0; --j) u[j] = u[j - 1];
+    u[0] = b[k - SMU - 1];
+  }
+  for (int j = 0; j <= SMU; ++j) b[k - SMU + j] = u[j];
+  for (; k >= 0; --k) {
+    const double* ck = column(A, k);
+    b[k] /= ck[0];
+    const double mult = -b[k];
+    for (sunindextype i = std::max<sunindextype>(0, k - SMU); i < k; ++i) b[i] += mult * ck[i - k];
+  }
+}
+
+// The bandwidths of the continuum's systems (Problem::bandwidth, mu = ml: one species 4 or 6, two 6 or 9,
+// the matrix closure 15 or 20) get the windowed solve; any other shape, or a matrix too small for its
+// window, the generic one.
+void band_solve(SUNMatrix A, const std::vector<sunindextype>& pivots, double* b) {
+  const sunindextype n = SM_COLUMNS_B(A), smu = SM_SUBAND_B(A), ml = SM_LBAND_B(A);
+  using Solve = void (*)(SUNMatrix, const std::vector<sunindextype>&, double*);
+  struct Shape {
+    sunindextype ml, smu;
+    Solve solve;
+  };
+  static constexpr Shape kShapes[] = {{4, 8, band_solve_fixed<4, 8>},
+                                      {6, 12, band_solve_fixed<6, 12>},
+                                      {9, 18, band_solve_fixed<9, 18>},
+                                      {15, 30, band_solve_fixed<15, 30>},
+                                      {20, 40, band_solve_fixed<20, 40>}};
+  if (n > 2 * (smu + ml + 2))
+    for (const Shape& s : kShapes)
+      if (s.ml == ml && s.smu == smu) return s.solve(A, pivots, b);
+  band_solve_generic(A, pivots, b);
 }
 
 // ---- the solver ----

@@ -111,7 +111,11 @@ TEST_P(BandSolver, MatrixOperationsAsSundialsAndACloneKeepsThem) {
 INSTANTIATE_TEST_SUITE_P(Shapes, BandSolver,
                          ::testing::Values(Shape{1, 0, 0}, Shape{2, 1, 1}, Shape{5, 0, 2}, Shape{5, 2, 0},
                                            Shape{50, 1, 3}, Shape{50, 3, 1}, Shape{50, 5, 5},
-                                           Shape{803, 4, 4}, Shape{803, 6, 6}));
+                                           Shape{803, 4, 4}, Shape{803, 6, 6},
+                                           // the windowed solves (band_solve_fixed): the smallest matrix
+                                           // that takes one, and every other shape of the dispatch table
+                                           Shape{29, 4, 4}, Shape{803, 9, 9}, Shape{300, 15, 15},
+                                           Shape{300, 20, 20}));
 
 }  // namespace
 }  // namespace silofill::continuum::pde

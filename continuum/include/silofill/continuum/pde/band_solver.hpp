@@ -4,7 +4,9 @@
 // Debian 12 builds SUNDIALS 6.4.1 without optimisation (serial_vector.hpp). Its band solver took 20 us per
 // solve of the 800 unknowns of continuum-mono.toml and reference LAPACK's dgbtrs (one BLAS call per column)
 // 7.7 us; this one, SUNDIALS's algorithm compiled with silofill's flags, takes 12 us with the same divisions
-// (the back substitution is a chain of them) and the same results (docs/performance.md).
+// (the back substitution is a chain of them) and the same results, and 7.6 us for the shapes of the
+// continuum's systems, whose rows it carries from column to column in registers (band_solve_bench,
+// docs/performance.md).
 // Its factors and solutions equal SUNDIALS's to the bit (tests/continuum/pde/band_solver_test.cpp). The
 // matrix keeps SUNDIALS's band storage (column j holds rows j - mu - ml ... j + ml, the top ml rows being
 // room for the fill-in of the pivoting); a clone is again such a matrix.
