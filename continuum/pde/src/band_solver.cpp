@@ -100,10 +100,11 @@ sunindextype band_factor(SUNMatrix A, std::vector<sunindextype>& pivots) {
   return column(A, n - 1)[0] == 0.0 ? n : 0;
 }
 
-// b = A^{-1} b with A factored by band_factor: the loops of SUNDIALS's bandGBTRS.
-void band_solve_generic(SUNMatrix A, const std::vector<sunindextype>& pivots, double* b) {
-  const sunindextype n = SM_COLUMNS_B(A), smu = SM_SUBAND_B(A), ml = SM_LBAND_B(A);
-  for (sunindextype k = 0; k + 1 < n; ++k) {  // L y = P b
+// The loops of SUNDIALS's bandGBTRS, on b with A factored by band_factor: L y = P b from column k on, and
+// U x = y from column k down.
+void forward_from(SUNMatrix A, const std::vector<sunindextype>& pivots, double* b, sunindextype k) {
+  const sunindextype n = SM_COLUMNS_B(A), ml = SM_LBAND_B(A);
+  for (; k + 1 < n; ++k) {
     const sunindextype l = pivots[static_cast<std::size_t>(k)];
     const double mult = b[l];
     if (l != k) {
@@ -114,13 +115,23 @@ void band_solve_generic(SUNMatrix A, const std::vector<sunindextype>& pivots, do
     const sunindextype last_row = std::min(n - 1, k + ml);
     for (sunindextype i = k + 1; i <= last_row; ++i) b[i] += mult * ck[i - k];
   }
-  for (sunindextype k = n - 1; k >= 0; --k) {  // U x = y
+}
+
+void backward_from(SUNMatrix A, double* b, sunindextype k) {
+  const sunindextype smu = SM_SUBAND_B(A);
+  for (; k >= 0; --k) {
     const double* ck = column(A, k);
     const sunindextype first_row = std::max<sunindextype>(0, k - smu);
     b[k] /= ck[0];
     const double mult = -b[k];
     for (sunindextype i = first_row; i < k; ++i) b[i] += mult * ck[i - k];
   }
+}
+
+// b = A^{-1} b.
+void band_solve_generic(SUNMatrix A, const std::vector<sunindextype>& pivots, double* b) {
+  forward_from(A, pivots, b, 0);
+  backward_from(A, b, SM_COLUMNS_B(A) - 1);
 }
 
 // The same solve with the bandwidths known at compile time and the rows a column updates held in a window
@@ -148,16 +159,7 @@ void band_solve_fixed(SUNMatrix A, const std::vector<sunindextype>& pivots, doub
     w[ML] = b[k + ML + 1];
   }
   for (int i = 0; i <= ML; ++i) b[k + i] = w[i];
-  for (; k + 1 < n; ++k) {
-    const sunindextype l = pivots[static_cast<std::size_t>(k)];
-    const double mult = b[l];
-    if (l != k) {
-      b[l] = b[k];
-      b[k] = mult;
-    }
-    const double* ck = column(A, k);
-    for (sunindextype i = k + 1; i < n; ++i) b[i] += mult * ck[i - k];
-  }
+  forward_from(A, pivots, b, k);
   // U x = y: the window holds rows k - SMU ... k.
   double u[SMU + 1];
   for (int j = 0; j <= SMU; ++j) u[j] = b[n - 1 - SMU + j];
@@ -172,12 +174,7 @@ void band_solve_fixed(SUNMatrix A, const std::vector<sunindextype>& pivots, doub
     u[0] = b[k - SMU - 1];
   }
   for (int j = 0; j <= SMU; ++j) b[k - SMU + j] = u[j];
-  for (; k >= 0; --k) {
-    const double* ck = column(A, k);
-    b[k] /= ck[0];
-    const double mult = -b[k];
-    for (sunindextype i = std::max<sunindextype>(0, k - SMU); i < k; ++i) b[i] += mult * ck[i - k];
-  }
+  backward_from(A, b, k);
 }
 
 // The bandwidths of the continuum's systems (Problem::bandwidth, mu = ml: one species 4 or 6, two 6 or 9,
