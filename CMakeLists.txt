@@ -34,14 +34,7 @@ if(SILOFILL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Version and git commit, recorded in every output.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
-                OUTPUT_VARIABLE SILOFILL_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT SILOFILL_GIT_DESCRIBE)
-  set(SILOFILL_GIT_DESCRIBE "unknown")
-endif()
+# Version and git commit, recorded in every output: app/CMakeLists.txt records the commit at every build.
 
 add_subdirectory(lattice)
 add_subdirectory(continuum)

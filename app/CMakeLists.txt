@@ -10,7 +10,16 @@ configure_file(src/run_defaults.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/run_defaults
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/data/scenes/mixture-small.toml"
              "${PROJECT_SOURCE_DIR}/data/reference/paper-values.toml" "${PROJECT_SOURCE_DIR}/data/scenes/mono.toml"
              "${PROJECT_SOURCE_DIR}/data/scenes/mixture-A.toml" "${PROJECT_SOURCE_DIR}/data/scenes/mixture-B.toml")
-configure_file(src/build_info.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp" @ONLY)
+# build_info.cpp is written by the build, not by the configuration (cmake/SilofillBuildInfo.cmake): the
+# commit in every output is that of the build.
+add_custom_target(silofill_build_info
+  COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp.in
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp -DPROJECT_VERSION=${PROJECT_VERSION}
+          -P "${PROJECT_SOURCE_DIR}/cmake/SilofillBuildInfo.cmake"
+  BYPRODUCTS "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp"
+  COMMENT "Recording the git commit of the build"
+  VERBATIM)
 
 # The scene format and the checkpoint files: what the fuzz bodies need, without the commands (so that the
 # fuzz build compiles these alone).
@@ -28,6 +37,7 @@ add_library(silofill_app_files STATIC
   src/continuum_checkpoint.cpp
 )
 target_include_directories(silofill_app_files PUBLIC include PRIVATE src)
+add_dependencies(silofill_app_files silofill_build_info)
 target_link_libraries(silofill_app_files
   PUBLIC silofill::compare
   PRIVATE silofill_warnings tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
