@@ -19,17 +19,19 @@
 // is added as its value at the cell centres (the midpoint rule: second order for cell averages), and the
 // state starts from the exact values at the centres. After one transit time (T = L/v0: the inflow
 // boundary's error has swept the whole silo) the error at the centres is measured in the discrete L1 norm
-// on 0.2 L <= x <= 0.9 L, away from the wall, and for MUSCL also on 0.6 L <= x <= L, the pouring cell
-// included. The time integration (CVODE BDF, rtol 1e-10) contributes ~1e-9, far below the space error at
+// on 0.2 L <= x <= 0.9 L, away from the wall, and for MUSCL also in the largest error on 0.6 L <= x <= L,
+// the pouring cell included. The time integration (CVODE BDF, rtol 1e-10) contributes ~1e-9, far below the space error at
 // the finest grid.
 //
-// MUSCL's pouring cell (issue 18 item 3). Until 2026-12-20 MUSCL took the pouring cell's own value as its
-// outflow face value, first order there. That error, carried downstream, dominated the window and converged
-// at order 2.07-2.15 in L1 (errors at N = 50, 100, 200: R 5.4e-4, 1.3e-4, 2.9e-5). With the one-sided
-// gradient in that cell the errors are R 1.3e-4, 3.6e-5, 1.1e-5 and h 4.5e-5, 1.1e-5, 2.9e-6 (9x smaller),
-// in 613 instead of 3984 steps at N = 50. What is left of R converges at 1.99 on 0.6-1.0 L, but at
-// 1.76-1.81 on the whole window and 1.46-1.52 on 0.2-0.4 L (N = 100 ... 1600), where R* ~ xi^3 is small:
-// the minmod limiter's, not yet explained. So R's order is asserted on the pouring side, h's on both.
+// MUSCL's pouring cell (issue 18 item 3). Until 2026-12-20 that cell had two first-order pieces: it passed
+// its own value R_{N-1} on as its outflow face value, and its exchange took the slope of its left face, not
+// of its centre. The first made R converge at 2.07-2.15 in L1 here (R 5.4e-4, 1.3e-4, 2.9e-5 at N = 50, 100,
+// 200: that cell's error carried down the pile), and first order in the largest error on the pouring side
+// (0.98, 0.99). With the one-sided gradient for the face value R was at 1.85, 1.79 (1.46-1.52 on 0.2-0.4 L,
+// which first looked like the limiter's) and 1.27, 1.18 in the largest error; with the slope extrapolated
+// to the centre as well (cell_angle.hpp): L1 2.03, 2.01, largest 2.10, 2.04 on the window, 1.83, 1.84 on
+// the pouring side, errors R 1.1e-4, 2.8e-5, 6.9e-6 and h 2.7e-5, 6.7e-6, 1.7e-6, in 541-904 steps instead
+// of 3984-11 352.
 //
 // What this does not cover: the wall cell. It deposits whatever flux reaches it, so the scheme's absolute
 // error in R near the wall (~1e-2 at N = 50, carried there from upstream, while R* ~ 1e-6) becomes an
@@ -189,19 +191,16 @@ TEST(PdeConvergence, UpwindIsFirstOrderOnManufacturedSolution) {
   }
 }
 
-// The issue's bound for the limited second-order scheme, on both pairs of N = 50, 100, 200, in L1: h on the
-// whole window (measured 1.99), R and h on the pouring side, its boundary cell included (R measured 2.01,
-// 1.99; 1.85 and 1.79 on the whole window, see the top of the file). In the largest error R's order on the
-// pouring side is 1.27, 1.18 (0.98, 0.99 before the one-sided gradient): that cell is still the worst, an
-// open finding. The mixture's steady state, where the old first-order cell showed, is second order in the
-// largest error too (PdeSteady.MixtureConvergesAtTheSchemesOrder).
+// The issue's bound for the limited second-order scheme, on both pairs of N = 50, 100, 200: R and h in L1 on
+// the window (measured 2.03, 2.01 and 2.00, 2.00), and the largest error of R on the pouring side, its
+// boundary cell included (measured 1.83, 1.84; 0.98, 0.99 before the fixes at the top of the file).
 TEST(PdeConvergence, LimitedMusclIsSecondOrderOnManufacturedSolution) {
   const Orders whole = orders(Scheme::muscl, 50);
   const Orders pouring_side = orders(Scheme::muscl, 50, Window{0.6, 1.0});
   for (int k = 0; k < 2; ++k) {
+    EXPECT_GE(whole.R[k], 1.8) << k;
     EXPECT_GE(whole.h[k], 1.8) << k;
-    EXPECT_GE(pouring_side.R[k], 1.8) << k;
-    EXPECT_GE(pouring_side.h[k], 1.8) << k;
+    EXPECT_GE(pouring_side.R_max[k], 1.8) << k;
   }
 }
 

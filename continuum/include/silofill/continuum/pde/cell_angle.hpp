@@ -30,10 +30,15 @@ template <class T>
 T cell_slope(const Problem& p, int i, const T* h) {
   if (i == 0) return face_slope(p, 1, h[2], h[3]);  // the wall cell (non-conservative v) takes cell 1's
   const T s0 = face_slope(p, i, h[1], h[2]);
-  if (p.scheme == Scheme::upwind || i < 2 || i > p.N - 2) return s0;
-  const T sm = face_slope(p, i - 1, h[0], h[1]);
-  const T sp = face_slope(p, i + 1, h[2], h[3]);
+  if (p.scheme == Scheme::upwind || i < 2) return s0;
   auto mid = [&](int j) { return 0.5 * (p.xc[j - 1] + p.xc[j]); };  // where face slope j is centred
+  const T sm = face_slope(p, i - 1, h[0], h[1]);
+  // MUSCL's pouring cell: the slopes of its two faces on the left, extrapolated to its centre. s0 alone is
+  // the slope at its left face, an O(dx) error in theta there that the rolling layer carries down the whole
+  // pile (issue 18 item 3: R's order 1.8 instead of 2 on the manufactured solution, 1.2 in the largest
+  // error near the pouring wall).
+  if (i == p.N - 1) return s0 + (s0 - sm) / (mid(i) - mid(i - 1)) * (p.xc[i] - mid(i));
+  const T sp = face_slope(p, i + 1, h[2], h[3]);
   const T d = minmod((sp - s0) / (mid(i + 1) - mid(i)), (s0 - sm) / (mid(i) - mid(i - 1)));
   return s0 + d * (p.xc[i] - mid(i));
 }
