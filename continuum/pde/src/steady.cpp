@@ -163,8 +163,9 @@ std::vector<double> flux_balanced_guess(const Problem& p) {
   return y;
 }
 
-// The start of the solve on the coarsest grid that allows one, from an empty silo: pseudo-transient
-// continuation first, the time integration (the same scene, loose tolerances) if that stalls. Both only have
+// The start of the solve on the coarsest grid that allows one: pseudo-transient continuation from the
+// flux-balanced state first, the time integration from an empty silo (the same scene, loose tolerances)
+// if that stalls. Both only have
 // to bring Newton into its basin. false: the transient failed too and the next grid starts (SundialsError
 // when this is the last grid). The transient's samples, mass balance and statistics become the run's.
 bool start_level(const TheoryParams& theory, const PdeParams& d, const PdeParams& params, bool last_grid,
