@@ -22,6 +22,16 @@ TheoryParams mono_silo(double lambda = 0) {
   return t;
 }
 
+// Two species at theta_up = 57 deg and theta_dn = theta_up - 0.15 rad, fed half and half at Q = 0.3: closure
+// A's power law with r = gamma psi L / Q = 1000 gamma.
+TheoryParams closure_a_silo(double gamma) {
+  TheoryParams t;
+  t.gamma = gamma;
+  t.mixture = MixtureParams{0.15, 0.15, 57.0 * M_PI / 180.0, 57.0 * M_PI / 180.0 - 0.15, std::nullopt};
+  t.Q = 0.3;
+  return t;
+}
+
 double max_rel_R_error(const PdeProfiles& pr, const TheoryParams& t) {
   double e = 0;
   for (std::size_t k = 0; k < pr.x.size(); ++k) {
@@ -84,10 +94,7 @@ TEST(PdeSteady, NewtonAgreesWithTheTransient) {
 // Two species, closure A: the power law's exponent r = gamma psi L / Q from the Newton state (the 1% of
 // the issue; the transient test in mixture_run_test.cpp checks the same from an empty silo).
 TEST(PdeSteady, NewtonClosureAPowerLaw) {
-  TheoryParams t;
-  t.gamma = 0.003;
-  t.mixture = MixtureParams{0.15, 0.15, 57.0 * M_PI / 180.0, 57.0 * M_PI / 180.0 - 0.15, std::nullopt};
-  t.Q = 0.3;
+  const TheoryParams t = closure_a_silo(0.003);
   PdeParams d;
   d.N = 400;
   d.closure = Closure::A;
@@ -112,10 +119,7 @@ TEST(PdeSteady, NewtonClosureAPowerLaw) {
 // MUSCL is second order (measured 1.88, 1.90): until 2026-12-20 its pouring cell passed its own value on as
 // the face value, an O(dx) error in that cell that made MUSCL first order in this norm (1.00, 1.00).
 TEST(PdeSteady, MixtureConvergesAtTheSchemesOrder) {
-  TheoryParams t;
-  t.gamma = 0.003;
-  t.mixture = MixtureParams{0.15, 0.15, 57.0 * M_PI / 180.0, 57.0 * M_PI / 180.0 - 0.15, std::nullopt};
-  t.Q = 0.3;
+  const TheoryParams t = closure_a_silo(0.003);
   const double r = closure_a_exponent(t.gamma, 0.15, t.L, t.Q);
   for (Scheme scheme : {Scheme::upwind, Scheme::muscl}) {
     double e[3];
@@ -146,10 +150,7 @@ TEST(PdeSteady, MixtureConvergesAtTheSchemesOrder) {
 // there: Phi_dn = (1 - r f)(1 - f) < 0 for f > 1/3 (Eqs. 6-7). The PDE stays stable and reproduces it, the
 // sign included.
 TEST(PdeSteady, ClosureAWithRAboveOneErodesDnNearThePouringWall) {
-  TheoryParams t;
-  t.gamma = 0.03;  // r = gamma psi L / Q = 0.03 * 0.15 * 200 / 0.3 = 3
-  t.mixture = MixtureParams{0.15, 0.15, 57.0 * M_PI / 180.0, 57.0 * M_PI / 180.0 - 0.15, std::nullopt};
-  t.Q = 0.3;
+  const TheoryParams t = closure_a_silo(0.03);  // r = gamma psi L / Q = 0.03 * 0.15 * 200 / 0.3 = 3
   PdeParams d;
   d.N = 400;
   d.closure = Closure::A;
