@@ -22,7 +22,9 @@ PdeProfiles profiles(const Problem& p, const std::vector<double>& y) {
   const double h_L = h(last) + face_slope(p, last, h(last - 1), h(last)) * (p.L - p.xc.back());
   std::vector<double> rates(static_cast<std::size_t>(p.N * p.species));
   exchange_rates(p, y.data(), rates.data());
-  for (int i = 1; i < p.N; ++i) {
+  // MUSCL's cell 1 reconstructs at first order (its left neighbour is the wall cell, and its exchange takes
+  // its left face's slope): its values belong to its face x_{1/2}, not its centre, so it is left out.
+  for (int i = faces ? 1 : 2; i < p.N; ++i) {
     const auto iz = static_cast<std::size_t>(i);
     out.x.push_back(faces ? p.xf[iz] : p.xc[iz]);
     out.h.push_back((faces ? 0.5 * (h(i - 1) + h(i)) : h(i)) - h_L);

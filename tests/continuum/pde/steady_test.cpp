@@ -111,6 +111,31 @@ TEST(PdeSteady, NewtonClosureAPowerLaw) {
   }
 }
 
+// One species with MUSCL: the steady state equals the closed forms at every centre profiles() lists (R
+// and theta, measured 3e-14), as with upwind at the faces. Cell 1, whose reconstruction is first order and
+// whose values are those of its left face (R 1/3 low and theta 0.6 rad off at its centre), is not listed.
+TEST(PdeSteady, MusclProfilesAreExactAtEveryListedCentre) {
+  const TheoryParams t = mono_silo();
+  PdeParams d;
+  d.N = 400;
+  d.scheme = Scheme::muscl;
+  d.steady_tol = 1e-11;
+  const SteadyResult s = solve_steady(t, d);
+  ASSERT_TRUE(s.run.steady);
+  const PdeProfiles pr = profiles(s.run.problem, s.run.y);
+  ASSERT_EQ(pr.located, "centres");
+  ASSERT_EQ(pr.x.front(), s.run.problem.xc[2]);
+  double eR = 0, etheta = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    eR = std::max(eR, std::abs(pr.R[k] / conservative_R(pr.x[k], t.Q, t.v0, t.L, 0.0, t.gamma) - 1));
+    etheta = std::max(etheta,
+                      std::abs(pr.theta[k] - conservative_theta(pr.x[k], t.theta_rep, t.v0, 0.0, t.gamma)));
+  }
+  std::printf("MUSCL at the centres: max rel. error of R %.3g, of theta %.3g rad\n", eR, etheta);
+  EXPECT_LT(eR, 1e-10);
+  EXPECT_LT(etheta, 1e-10);
+}
+
 // Issue 18 item 3: the mixture converges at its scheme's order. Closure A's steady state against the
 // closed form f_up(x) of Eqs. 4-7, the largest error of R_up/R on x >= 0.1 L (the inner zone is left out),
 // N = 100, 200, 400. The upwind scheme is first order here (measured 0.99, 0.99): for one species its

@@ -1,7 +1,9 @@
 // Profiles of a PDE state, on the points where the scheme's values live (physics.md §3 case 18): with the
 // upwind scheme R_i and the exchange slope of cell i belong to the face x_{i-1/2}, so the rows are the
 // interior faces x_{1/2} ... x_{N-3/2}; with MUSCL they are cell averages and the rows are the centres
-// x_1 ... x_{N-1}. The wall cell is left out (it only receives and deposits). h is measured from the
+// x_2 ... x_{N-1}. The wall cell is left out (it only receives and deposits), and with MUSCL cell 1 too: its
+// reconstruction is first order, so its values are those of its face x_{1/2} (one species: R and theta
+// there exactly, 1/3 and 0.6 rad off the closed form at its centre for continuum-mono.toml at N = 400). h is measured from the
 // pouring wall, h(L) = 0 (docs/conventions.md), extrapolated with the last cell's slope.
 #pragma once
 
