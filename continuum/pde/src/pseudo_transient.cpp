@@ -19,10 +19,12 @@ constexpr double kMinGrowth = 2.0;      // dtau grows at least this much per ste
 constexpr double kMaxGrowth = 10.0;     // and at most this much
 constexpr int kMaxRejectsInARow = 20;
 
+// f in units of Q/L. max: the steady criterion's, max(rise, roll residual) (the matrix closure, whose rows
+// it would weigh differently, never reaches the Newton solve). rms: weighted by the cell widths, the step
+// control's.
 struct Residual {
-  double max = 0;  // the steady criterion's: max(rise, roll residual), in units of Q/L
-  double rms =
-      0;  // the root mean square of f in units of Q/L, weighted by the cell widths: the step control's
+  double max = 0;
+  double rms = 0;
 };
 
 Residual residual_of(const System& system, const std::vector<double>& y, std::vector<double>& f) {

@@ -206,12 +206,13 @@ bool start_level(const TheoryParams& theory, const PdeParams& d, const PdeParams
   return true;
 }
 
-// A grid where Newton failed, from the state it started with: pseudo-transient continuation to the steady
-// criterion, and where that stalls too the time integration.
+// A grid where Newton failed, from the state it started with (y is overwritten): pseudo-transient
+// continuation to the steady criterion, and where that stalls too the time integration.
 void finish_without_newton(const TheoryParams& theory, const PdeParams& params, const PdeParams& d,
-                           const System& system, const std::string& newton_failure, RunResult& r,
-                           SteadyLevel& rec, std::vector<double>& y) {
-  const std::vector<double> y_start = y;
+                           const System& system, const std::string& newton_failure,
+                           const std::vector<double>& y_start, RunResult& r, SteadyLevel& rec,
+                           std::vector<double>& y) {
+  y = y_start;
   const PseudoTransientOutcome pt =
       pseudo_transient(system, y, 0.5 * params.steady_tol, pseudo_transient_budget(params));
   if (pt.reached) {
@@ -311,11 +312,10 @@ SteadyResult solve_steady(const TheoryParams& theory, const PdeParams& params) {
     r.stats.jacobian_evals += nw.jac_evals;
     rec.newton_iters = nw.iters;
     if (rec.how.empty()) rec.how = "newton";
-    restore_mass(r.problem, y);
-    if (!nw.converged) {
-      y = y_start;
-      finish_without_newton(theory, params, d, system, nw.failure, r, rec, y);
-    }
+    if (nw.converged)
+      restore_mass(r.problem, y);
+    else
+      finish_without_newton(theory, params, d, system, nw.failure, y_start, r, rec, y);
     const Sample s = measure(system, 0.0, y, 0.0);
     rec.residual = residual_of(s);
     rec.seconds = seconds_since(level_start);
