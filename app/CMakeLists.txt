@@ -1,6 +1,3 @@
-file(READ "${PROJECT_SOURCE_DIR}/data/scenes/default.toml" SILOFILL_DEFAULT_SCENE_TEXT)
-configure_file(src/default_scene.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp" @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/data/scenes/default.toml")
 file(READ "${PROJECT_SOURCE_DIR}/data/scenes/mixture-small.toml" SILOFILL_RUN_DEFAULT_SCENE_TEXT)
 file(READ "${PROJECT_SOURCE_DIR}/data/reference/paper-values.toml" SILOFILL_PAPER_VALUES_TEXT)
 file(READ "${PROJECT_SOURCE_DIR}/data/scenes/mono.toml" SILOFILL_SCENE_MONO_TEXT)
@@ -21,17 +18,10 @@ add_custom_target(silofill_build_info
   COMMENT "Recording the git commit of the build"
   VERBATIM)
 
-# The scene format and the checkpoint files: what the fuzz bodies need, without the commands (so that the
-# fuzz build compiles these alone).
+# The output header and the checkpoint files: what the fuzz bodies need beside the scene format, without
+# the commands (so that the fuzz build compiles these alone).
 add_library(silofill_app_files STATIC
-  "${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp"
-  src/scene_schema.cpp
-  src/scene_key_use.cpp
-  src/scene_loader.cpp
-  src/scene_overrides.cpp
-  src/scene_reference.cpp
-  src/diagnostic.cpp
   src/output_header.cpp
   src/lattice_checkpoint.cpp
   src/continuum_checkpoint.cpp
@@ -39,7 +29,7 @@ add_library(silofill_app_files STATIC
 target_include_directories(silofill_app_files PUBLIC include PRIVATE src)
 add_dependencies(silofill_app_files silofill_build_info)
 target_link_libraries(silofill_app_files
-  PUBLIC silofill::compare
+  PUBLIC silofill::scene silofill::compare
   PRIVATE silofill_warnings tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
 
 add_library(silofill_app_core
@@ -64,7 +54,7 @@ add_library(silofill_app_core
   src/command_continuum.cpp
   src/command_lattice.cpp
   src/command_calibrate.cpp
-  src/lattice_setup.cpp
+  src/run_support.cpp
   src/pile_exchange_law.cpp
   src/command_support.cpp
   src/output_directory.cpp

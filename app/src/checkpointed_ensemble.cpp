@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
+#include "run_support.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/processes.hpp"
 #include "silofill/lattice/member_io.hpp"

@@ -19,9 +19,12 @@
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/processes.hpp"
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
+
+using scene::scene_reference_markdown;
+
 namespace {
 
 std::string joined_command_line(int argc, const char* const* argv) {

@@ -11,9 +11,8 @@
 #include <thread>
 
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
 #include "output_directory.hpp"
-#include "scene_overrides.hpp"
+#include "run_support.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
@@ -21,8 +20,15 @@
 #include "silofill/compare/error_time.hpp"
 #include "silofill/compare/plot_profiles.hpp"
 #include "silofill/compare/profile_table.hpp"
+#include "silofill/scene/lattice_checks.hpp"
+#include "silofill/scene/overrides.hpp"
 
 namespace silofill::app {
+
+using scene::lattice_params_of;
+using scene::layered_overrides;
+using scene::Scene;
+
 namespace {
 
 namespace fs = std::filesystem;

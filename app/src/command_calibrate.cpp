@@ -9,17 +9,22 @@
 #include <numbers>
 
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
 #include "output_directory.hpp"
 #include "pile_exchange_law.hpp"
+#include "run_support.hpp"
 #include "silofill/app/command_lattice.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/compare/curve_root.hpp"
 #include "silofill/compare/plot_profiles.hpp"
 #include "silofill/compare/profile_table.hpp"
 #include "silofill/lattice/ensemble.hpp"
+#include "silofill/scene/lattice_checks.hpp"
 
 namespace silofill::app {
+
+using scene::lattice_params_of;
+using scene::Scene;
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -4,11 +4,18 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
-#include "lattice_setup.hpp"
+#include "run_support.hpp"
 #include "silofill/app/commands.hpp"
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/lattice_checks.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
+
+using scene::Diagnostic;
+using scene::lattice_problems;
+using scene::load_scene_file;
+using scene::LoadResult;
+using scene::resolved_parameters;
 
 int check_command(const CheckOptions& options, std::ostream& out, std::ostream& err) {
   int status = kExitOk;

@@ -13,13 +13,12 @@
 #include <numbers>
 
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
 #include "output_directory.hpp"
+#include "run_support.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/continuum_checkpoint.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
-#include "silofill/app/scene.hpp"
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/plot_profiles.hpp"
 #include "silofill/compare/profile_table.hpp"
@@ -28,8 +27,12 @@
 #include "silofill/continuum/pde/profiles.hpp"
 #include "silofill/continuum/pde/run.hpp"
 #include "silofill/continuum/pde/steady.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
+
+using scene::Scene;
+
 namespace {
 
 namespace fs = std::filesystem;

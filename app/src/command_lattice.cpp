@@ -15,10 +15,10 @@
 
 #include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
 #include "output_directory.hpp"
 #include "pile_exchange_law.hpp"
 #include "run_events.hpp"
+#include "run_support.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
@@ -29,8 +29,13 @@
 #include "silofill/compare/species_snapshot.hpp"
 #include "silofill/lattice/ensemble.hpp"
 #include "silofill/lattice/geometry.hpp"
+#include "silofill/scene/lattice_checks.hpp"
 
 namespace silofill::app {
+
+using scene::lattice_params_of;
+using scene::Scene;
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -13,13 +13,18 @@
 
 #include "command_run.hpp"
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
 #include "output_directory.hpp"
+#include "run_support.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/compare/atomic_file.hpp"
+#include "silofill/scene/lattice_checks.hpp"
 
 namespace silofill::app {
+
+using scene::lattice_params_of;
+using scene::Scene;
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -13,8 +13,8 @@
 
 #include "command_run.hpp"
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
 #include "output_directory.hpp"
+#include "run_support.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"

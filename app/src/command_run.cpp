@@ -16,12 +16,12 @@
 
 #include "checkpointed_ensemble.hpp"
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
 #include "output_directory.hpp"
 #include "pile_exchange_law.hpp"
 #include "run_constancy.hpp"
 #include "run_events.hpp"
 #include "run_figures.hpp"
+#include "run_support.hpp"
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
@@ -30,9 +30,19 @@
 #include "silofill/compare/figure_files.hpp"
 #include "silofill/compare/study.hpp"
 #include "silofill/lattice/ensemble.hpp"
+#include "silofill/scene/lattice_checks.hpp"
 #include "target_ensemble.hpp"
 
 namespace silofill::app {
+
+using scene::Diagnostic;
+using scene::lattice_params_of;
+using scene::load_scene_file;
+using scene::load_scene_text;
+using scene::LoadResult;
+using scene::resolved_parameters;
+using scene::Scene;
+
 namespace {
 
 namespace fs = std::filesystem;

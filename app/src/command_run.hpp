@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "silofill/app/commands.hpp"
-#include "silofill/app/scene.hpp"
 #include "silofill/compare/nonlinear_fit.hpp"
 #include "silofill/lattice/ensemble.hpp"
+#include "silofill/scene/scene.hpp"
 #include "target_ensemble.hpp"
 
 namespace silofill::app {
@@ -60,15 +60,15 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
 // --members and --seed; messages on err), its output directory, its --target list (a message on err for a
 // bad one), and the standard errors the run would report for the targets on an ensemble (the comparison
 // with `bootstrap` resamples, no continuum).
-std::optional<Scene> run_scene(const RunOptions& options, std::ostream& err);
-std::filesystem::path run_dir(const RunOptions& options, const Scene& scene);
+std::optional<scene::Scene> run_scene(const RunOptions& options, std::ostream& err);
+std::filesystem::path run_dir(const RunOptions& options, const scene::Scene& scene);
 std::optional<std::vector<Target>> run_targets(const std::vector<std::string>& texts, std::ostream& err);
-std::vector<double> target_errors(const lattice::EnsembleProfiles& ensemble, const Scene& scene,
+std::vector<double> target_errors(const lattice::EnsembleProfiles& ensemble, const scene::Scene& scene,
                                   int bootstrap, const std::vector<Target>& targets);
 // The same comparison's headline numbers by name (summary.json's names, e.g. "r", "theta_rep_deg", "v0"):
 // value and reported error (bootstrap when there is one). NaN where the ensemble does not define one.
 std::vector<compare::Measurement> headline_measurements(const lattice::EnsembleProfiles& ensemble,
-                                                        const Scene& scene, int bootstrap,
+                                                        const scene::Scene& scene, int bootstrap,
                                                         const std::vector<std::string>& names);
 
 // `silofill plan [SCENE] --target NAME_err=VALUE [--pilot N] [--out DIR]` (command_plan.cpp): runs a pilot

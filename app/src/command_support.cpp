@@ -10,6 +10,13 @@
 
 namespace silofill::app {
 
+using scene::Diagnostic;
+using scene::load_default_scene;
+using scene::load_scene_file;
+using scene::LoadResult;
+using scene::resolved_parameters;
+using scene::Scene;
+
 std::optional<Scene> load_selected_scene(const SceneSelection& selection, std::ostream& err) {
   const LoadResult result = selection.file ? load_scene_file(*selection.file, selection.overrides)
                                            : load_default_scene(selection.overrides);

@@ -8,15 +8,15 @@
 #include <ostream>
 
 #include "silofill/app/commands.hpp"
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
 
 // Loads the selected scene (or the built-in default) with its overrides; prints each problem to err.
-std::optional<Scene> load_selected_scene(const SceneSelection& selection, std::ostream& err);
+std::optional<scene::Scene> load_selected_scene(const SceneSelection& selection, std::ostream& err);
 
 // Every resolved parameter as a JSON object (key -> value text), in schema order.
-nlohmann::ordered_json resolved_parameters_json(const Scene& scene);
+nlohmann::ordered_json resolved_parameters_json(const scene::Scene& scene);
 
 // A JSON file silofill wrote (summary.json, plan.json, status.json, ...); empty when it is missing or does
 // not parse.

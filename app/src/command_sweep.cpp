@@ -15,16 +15,24 @@
 
 #include "command_run.hpp"
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
 #include "output_directory.hpp"
+#include "run_support.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/app/processes.hpp"
 #include "silofill/compare/atomic_file.hpp"
+#include "silofill/scene/lattice_checks.hpp"
 #include "sweep_results.hpp"
 #include "sweep_spec.hpp"
 
 namespace silofill::app {
+
+using scene::Diagnostic;
+using scene::lattice_params_of;
+using scene::load_scene_file;
+using scene::load_scene_text;
+using scene::LoadResult;
+
 namespace {
 
 namespace fs = std::filesystem;

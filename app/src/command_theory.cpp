@@ -10,13 +10,16 @@
 #include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/app/output_header.hpp"
-#include "silofill/app/scene.hpp"
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/profile_table.hpp"
 #include "silofill/compare/theory_figure.hpp"
 #include "silofill/continuum/theory_profiles.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
+
+using scene::Scene;
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -14,6 +14,10 @@
 #include "silofill/lattice/member_io.hpp"
 
 namespace silofill::app {
+
+using scene::resolved_parameters;
+using scene::Scene;
+
 namespace {
 
 std::atomic<bool> g_stop{false};  // lock-free: safe to set from a signal handler

@@ -8,6 +8,9 @@
 
 namespace silofill::app {
 
+using scene::resolved_parameters;
+using scene::Scene;
+
 std::vector<std::string> provenance_lines(std::string_view command_line) {
   return {fmt::format("silofill {} (git {})", version(), git_describe()),
           fmt::format("command: {}", command_line)};

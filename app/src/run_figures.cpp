@@ -15,6 +15,9 @@
 #include "silofill/lattice/snapshot.hpp"
 
 namespace silofill::app {
+
+using scene::Scene;
+
 namespace {
 
 namespace fs = std::filesystem;

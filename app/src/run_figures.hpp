@@ -9,14 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
 #include "silofill/compare/study.hpp"
 #include "silofill/lattice/ensemble.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
 
 // Writes them into dir; returns every file written. Throws OutputError when gnuplot fails.
-std::vector<std::filesystem::path> write_run_figures(const std::filesystem::path& dir, const Scene& scene,
+std::vector<std::filesystem::path> write_run_figures(const std::filesystem::path& dir,
+                                                     const scene::Scene& scene,
                                                      const lattice::EnsembleProfiles& ensemble,
                                                      const compare::Study& study,
                                                      const std::vector<std::string>& provenance, int columns,

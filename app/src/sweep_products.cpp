@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "command_support.hpp"
-#include "lattice_setup.hpp"
+#include "run_support.hpp"
 #include "silofill/app/output_header.hpp"
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/plot_profiles.hpp"

@@ -13,6 +13,9 @@
 #include <sstream>
 
 namespace silofill::app {
+
+using scene::Diagnostic;
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
 
@@ -68,7 +68,8 @@ struct SweepPoint {
 };
 
 // Reads and checks a sweep file; every problem as a Diagnostic (FILE:LINE:COL: key: what, expected).
-std::optional<SweepSpec> load_sweep(const std::filesystem::path& file, std::vector<Diagnostic>& problems);
+std::optional<SweepSpec> load_sweep(const std::filesystem::path& file,
+                                    std::vector<scene::Diagnostic>& problems);
 
 std::vector<SweepPoint> sweep_points(const SweepSpec& spec);
 

@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using silofill::app::LoadResult;
-using silofill::app::Scene;
+using silofill::scene::LoadResult;
+using silofill::scene::Scene;
 
 const fs::path kSource(SILOFILL_SOURCE_DIR);
 
@@ -40,17 +40,17 @@ std::vector<fs::path> shipped_scenes() {
 }
 
 Scene load_shipped(const std::string& name) {
-  auto r = silofill::app::load_scene_file(kSource / "data/scenes" / name);
+  auto r = silofill::scene::load_scene_file(kSource / "data/scenes" / name);
   EXPECT_TRUE(r.scene) << dump(r);
   return r.scene.value_or(Scene{});
 }
 
 TEST(scene_files, DefaultSceneTextEqualsTheFile) {
-  EXPECT_EQ(silofill::app::default_scene_text(), read(kSource / "data/scenes/default.toml"));
+  EXPECT_EQ(silofill::scene::default_scene_text(), read(kSource / "data/scenes/default.toml"));
 }
 
 TEST(scene_files, DefaultSceneLoads) {
-  auto r = silofill::app::load_default_scene();
+  auto r = silofill::scene::load_default_scene();
   ASSERT_TRUE(r.scene) << dump(r);
   EXPECT_EQ(r.scene->name, "default");
   EXPECT_EQ(r.scene->source, "<built-in default>");
@@ -60,7 +60,7 @@ TEST(scene_files, DefaultSceneLoads) {
 }
 
 TEST(scene_files, DefaultSceneOverrideProblemsNameTheOverride) {
-  auto r = silofill::app::load_default_scene({"silo.L=0"});
+  auto r = silofill::scene::load_default_scene({"silo.L=0"});
   ASSERT_EQ(r.problems.size(), 1u) << dump(r);
   EXPECT_EQ(r.problems[0].format(), "--set:1:8: silo.L: 0 is out of range (expected L > 0)");
 }
@@ -69,7 +69,7 @@ TEST(scene_files, EveryShippedSceneLoadsWithoutProblems) {
   const auto files = shipped_scenes();
   EXPECT_GE(files.size(), 4u);
   for (const auto& f : files) {
-    auto r = silofill::app::load_scene_file(f);
+    auto r = silofill::scene::load_scene_file(f);
     EXPECT_TRUE(r.scene) << f << ":\n" << dump(r);
     // Each file names itself, so outputs say which scene they came from even when copied elsewhere.
     if (r.scene) {
@@ -103,7 +103,7 @@ TEST(scene_files, LatticeMixtureScenes) {
     ASSERT_TRUE(s.is_mixture()) << name;
     EXPECT_EQ(s.lattice.mu_up, 0.25) << name;
     EXPECT_EQ(s.theory.mixture->Q_up, s.theory.mixture->Q_dn) << name;
-    const auto params = silofill::app::resolved_parameters(s);
+    const auto params = silofill::scene::resolved_parameters(s);
     auto value = [&](const std::string& key) {
       for (const auto& [k, v] : params)
         if (k == key) return v;
@@ -120,7 +120,7 @@ TEST(scene_files, LatticeMixtureScenes) {
     EXPECT_GE(s->lattice.members, 20);
   }
   // A one-species scene has no species frictions.
-  for (const auto& [k, v] : silofill::app::resolved_parameters(load_shipped("mono.toml")))
+  for (const auto& [k, v] : silofill::scene::resolved_parameters(load_shipped("mono.toml")))
     if (k.rfind("lattice.mu_up", 0) == 0 || k.rfind("lattice.mu_dn", 0) == 0) {
       EXPECT_EQ(v, "none") << k;
     }
@@ -134,7 +134,7 @@ TEST(scene_files, ThickFlowScene) {
 }
 
 TEST(scene_files, ReferenceListsEveryShippedSceneWithItsDescription) {
-  const std::string md = silofill::app::scene_reference_markdown();
+  const std::string md = silofill::scene::scene_reference_markdown();
   std::size_t rows = 0;
   for (const auto& f : shipped_scenes()) {
     const Scene s = load_shipped(f.filename().string());
@@ -152,7 +152,7 @@ TEST(scene_files, ReferenceListsEveryShippedSceneWithItsDescription) {
 
 TEST(scene_files, DocsMatchGeneratedText) {
   const fs::path docs = kSource / "docs/scenes.md";
-  const std::string generated = silofill::app::scene_reference_markdown();
+  const std::string generated = silofill::scene::scene_reference_markdown();
   // Regenerate with: SILOFILL_UPDATE_DOCS=1 ctest --test-dir BUILD -R scene_files.DocsMatchGeneratedText
   if (const char* update = std::getenv("SILOFILL_UPDATE_DOCS"); update && std::string(update) == "1") {
     std::ofstream(docs, std::ios::binary) << generated;
@@ -162,8 +162,9 @@ TEST(scene_files, DocsMatchGeneratedText) {
 }
 
 TEST(scene_files, ReferenceDocumentsEveryKey) {
-  const std::string md = silofill::app::scene_reference_markdown();
-  for (const auto& [key, value] : silofill::app::resolved_parameters(load_shipped("paper-mixture-B.toml"))) {
+  const std::string md = silofill::scene::scene_reference_markdown();
+  for (const auto& [key, value] :
+       silofill::scene::resolved_parameters(load_shipped("paper-mixture-B.toml"))) {
     if (key == "scene.source") continue;  // not a key of the file
     const std::string name = key.substr(key.find('.') + 1);
     EXPECT_NE(md.find("| `" + name + "`"), std::string::npos) << key;
@@ -179,9 +180,9 @@ std::vector<std::string> keys_of(const std::vector<std::pair<std::string, std::s
 }
 
 TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
-  auto r = silofill::app::load_default_scene();
+  auto r = silofill::scene::load_default_scene();
   ASSERT_TRUE(r.scene) << dump(r);
-  const auto params = silofill::app::resolved_parameters(*r.scene);
+  const auto params = silofill::scene::resolved_parameters(*r.scene);
   const std::vector<std::string> want = {"scene.name",
                                          "scene.description",
                                          "scene.source",
@@ -259,7 +260,7 @@ TEST(scene_files, ResolvedParametersContainEveryKeyInSchemaOrder) {
 }
 
 TEST(scene_files, ResolvedParametersOfAMixture) {
-  const auto params = silofill::app::resolved_parameters(load_shipped("paper-mixture-B.toml"));
+  const auto params = silofill::scene::resolved_parameters(load_shipped("paper-mixture-B.toml"));
   const auto keys = keys_of(params);
   const std::vector<std::string> mixture(keys.begin() + 15, keys.begin() + 20);
   EXPECT_EQ(mixture, (std::vector<std::string>{"mixture.Q_up", "mixture.Q_dn", "mixture.theta_up",
@@ -267,10 +268,10 @@ TEST(scene_files, ResolvedParametersOfAMixture) {
   EXPECT_EQ(params.at(19).second, "0.51000000000000001");
   EXPECT_EQ(params.at(4).second, "0.29999999999999999");  // silo.Q = Q_up + Q_dn
 
-  auto r = silofill::app::load_scene_text(
+  auto r = silofill::scene::load_scene_text(
       "[silo]\nL = 200\n[mixture]\nQ_up = 0.1\nQ_dn = 0.1\ntheta_up = 1\ntheta_dn = 0.5\n", "auto.toml");
   ASSERT_TRUE(r.scene) << dump(r);
-  EXPECT_EQ(silofill::app::resolved_parameters(*r.scene).at(19).second, "auto");
+  EXPECT_EQ(silofill::scene::resolved_parameters(*r.scene).at(19).second, "auto");
 }
 
 }  // namespace

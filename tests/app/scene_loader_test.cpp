@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace {
 
-using silofill::app::Diagnostic;
-using silofill::app::load_scene_file;
-using silofill::app::load_scene_text;
-using silofill::app::LoadResult;
+using silofill::scene::Diagnostic;
+using silofill::scene::load_scene_file;
+using silofill::scene::load_scene_text;
+using silofill::scene::LoadResult;
 
 const std::filesystem::path kData = std::filesystem::path(SILOFILL_SOURCE_DIR) / "tests/app/data";
 

@@ -1,19 +1,18 @@
 // `--set table.key=value` overrides: typed replacement, additions, and problems reported at
 // "--set:INDEX:COLUMN".
-#include "scene_overrides.hpp"
-
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/overrides.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace {
 
-using silofill::app::load_default_scene;
-using silofill::app::load_scene_text;
-using silofill::app::LoadResult;
+using silofill::scene::load_default_scene;
+using silofill::scene::load_scene_text;
+using silofill::scene::LoadResult;
 
 std::string dump(const LoadResult& r) {
   std::string out;
@@ -51,9 +50,10 @@ TEST(scene_overrides, OneKeyInTwoOverridesIsAnError) {
 }
 
 TEST(scene_overrides, LayeredOverridesReplaceTheSameKeyOfTheBase) {
-  EXPECT_EQ(silofill::app::layered_overrides({"silo.L=300", "lattice.mu=0.2", "silo.Q=0.1"}, {"silo.L=400"}),
-            (std::vector<std::string>{"lattice.mu=0.2", "silo.Q=0.1", "silo.L=400"}));
-  auto r = with(silofill::app::layered_overrides({"silo.L=300"}, {"silo.L=400"}));
+  EXPECT_EQ(
+      silofill::scene::layered_overrides({"silo.L=300", "lattice.mu=0.2", "silo.Q=0.1"}, {"silo.L=400"}),
+      (std::vector<std::string>{"lattice.mu=0.2", "silo.Q=0.1", "silo.L=400"}));
+  auto r = with(silofill::scene::layered_overrides({"silo.L=300"}, {"silo.L=400"}));
   ASSERT_TRUE(r.scene) << dump(r);
   EXPECT_EQ(r.scene->theory.L, 400.0);
 }

@@ -6,14 +6,14 @@
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace {
 
-using silofill::app::load_scene_file;
-using silofill::app::load_scene_text;
-using silofill::app::Scene;
 using silofill::lattice::LatticeParams;
+using silofill::scene::load_scene_file;
+using silofill::scene::load_scene_text;
+using silofill::scene::Scene;
 
 constexpr std::string_view kSilo = "[silo]\nL = 100\nQ = 0.3\n";
 
@@ -26,7 +26,7 @@ Scene load(std::string text, const std::vector<std::string>& sets = {}) {
 // The [lattice] part of the resolved parameters: what every output records.
 std::vector<std::pair<std::string, std::string>> lattice_keys(const Scene& s) {
   std::vector<std::pair<std::string, std::string>> out;
-  for (auto& kv : silofill::app::resolved_parameters(s))
+  for (auto& kv : silofill::scene::resolved_parameters(s))
     if (kv.first.rfind("lattice.", 0) == 0 && kv.first != "lattice.rules") out.push_back(kv);
   return out;
 }

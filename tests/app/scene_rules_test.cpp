@@ -7,16 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
 #include "silofill/continuum/theory_params.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace {
 
-using silofill::app::Diagnostic;
-using silofill::app::load_scene_text;
-using silofill::app::LoadResult;
 using silofill::continuum::ParamProblem;
 using silofill::continuum::TheoryParams;
+using silofill::scene::Diagnostic;
+using silofill::scene::load_scene_text;
+using silofill::scene::LoadResult;
 
 std::string dump(const LoadResult& r) {
   std::string out;
@@ -35,8 +35,8 @@ std::vector<std::string> keys_of(const std::vector<ParamProblem>& problems) {
 constexpr std::string_view kSilo = "[silo]\nL = 200.0\nQ = 0.3\n";
 
 TEST(scene_rules, FileBreakingThreeRules) {
-  auto r = silofill::app::load_scene_file(std::filesystem::path(SILOFILL_SOURCE_DIR) /
-                                          "tests/app/data/cross_rules.toml");
+  auto r = silofill::scene::load_scene_file(std::filesystem::path(SILOFILL_SOURCE_DIR) /
+                                            "tests/app/data/cross_rules.toml");
   ASSERT_EQ(r.problems.size(), 3u) << dump(r);
   EXPECT_EQ(r.problems[0].key, "theory.theta_n");  // absent: at the [theory] header
   EXPECT_EQ(r.problems[0].line, 9);

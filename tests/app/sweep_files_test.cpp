@@ -7,13 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 #include "sweep_spec.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace silofill::app;
+using silofill::scene::Diagnostic;
+using silofill::scene::load_scene_file;
+using silofill::scene::LoadResult;
 
 TEST(SweepFiles, EveryShippedSweepAndEveryPointOfItLoads) {
   std::vector<fs::path> files;

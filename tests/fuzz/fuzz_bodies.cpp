@@ -13,9 +13,9 @@
 
 #include "silofill/app/continuum_checkpoint.hpp"
 #include "silofill/app/lattice_checkpoint.hpp"
-#include "silofill/app/scene.hpp"
 #include "silofill/compare/profile_table.hpp"
 #include "silofill/lattice/member_io.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::fuzz {
 
@@ -33,16 +33,16 @@ std::string scene_loader(std::string_view data) {
     }
   }
   try {
-    const app::LoadResult r = app::load_scene_text(text, "fuzz.toml", overrides);
+    const scene::LoadResult r = scene::load_scene_text(text, "fuzz.toml", overrides);
     if (r.scene.has_value() == !r.problems.empty()) return "a scene and problems together, or neither";
-    for (const app::Diagnostic& d : r.problems) {
+    for (const scene::Diagnostic& d : r.problems) {
       if (d.message.empty()) return "a diagnostic without a message";
       if (d.line < 1 || d.column < 1) return "a diagnostic without a position: " + d.format();
       if (d.file.empty()) return "a diagnostic without a file: " + d.format();
     }
     if (r.scene) {
       // Every resolved parameter has a key (a text value such as scene.description may be empty).
-      for (const auto& [key, value] : app::resolved_parameters(*r.scene))
+      for (const auto& [key, value] : scene::resolved_parameters(*r.scene))
         if (key.empty()) return "a resolved parameter without a key";
     }
   } catch (const std::exception& e) {

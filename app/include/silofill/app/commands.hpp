@@ -24,8 +24,8 @@ struct SceneSelection {
 struct CheckOptions {
   std::vector<std::filesystem::path> files;
   std::vector<std::string> overrides;
-  // "auto": also what the lattice needs (lattice_setup.hpp) when the scene has a [lattice] table;
-  // "lattice": always; "theory": the schema alone.
+  // "auto": also what the lattice needs (silofill/scene/lattice_checks.hpp) when the scene has a [lattice]
+  // table; "lattice": always; "theory": the schema alone.
   std::string purpose = "auto";
 };
 int check_command(const CheckOptions& options, std::ostream& out, std::ostream& err);

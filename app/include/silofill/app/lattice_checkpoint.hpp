@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
 #include "silofill/lattice/observables.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
 
@@ -49,7 +49,7 @@ std::optional<ResumeCommand> read_resume_file(const std::filesystem::path& out_d
 ResumeCommand parse_resume_file(std::string_view text);
 // What binds members.bin to the run that wrote it: a digest of every resolved parameter of the scene
 // (the seed, the member count, the rules and every variant; not the file's path), "scene <16 hex digits>".
-std::string checkpoint_binding(const Scene& scene);
+std::string checkpoint_binding(const scene::Scene& scene);
 void write_member_checkpoint(const std::filesystem::path& out_dir,
                              const std::vector<std::optional<lattice::MemberProfiles>>& members, int columns,
                              const std::string& binding);

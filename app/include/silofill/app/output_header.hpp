@@ -6,12 +6,12 @@
 #include <string_view>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
 namespace silofill::app {
 
 std::vector<std::string> provenance_lines(std::string_view command_line);
-std::vector<std::string> scene_header_lines(const Scene& scene, std::string_view command_line);
+std::vector<std::string> scene_header_lines(const scene::Scene& scene, std::string_view command_line);
 
 // One argument as a POSIX shell word: as it is when it is plain, else in single quotes, and as $'...'
 // with \n, \t, \xHH escapes when it holds a control character — so that the recorded command line stays

@@ -2,7 +2,7 @@
 // variant here; the names are what scenes say and what outputs record (variants.cpp holds the name tables).
 // The member initializers are the first calibration, the *old model* (no erosion, the drop feed, specular
 // reflection, g = 0.15: 57.0 and 47.9 deg at mu = 0.25 and 0.152, but only at L = 200). Scenes default to
-// the runners rules instead (lattice.rules, app/src/scene_schema.cpp; docs/calibration.md "The defaults"),
+// the runners rules instead (lattice.rules, scene/src/schema.cpp; docs/calibration.md "The defaults"),
 // so these initializers are what library code and the lattice's own tests get, not what a user runs.
 #pragma once
 

@@ -2,10 +2,10 @@
 // header) and the scene-format reference docs/scenes.md. Both walk the schema in its order.
 #include <fmt/format.h>
 
-#include "scene_schema.hpp"
-#include "silofill/app/scene.hpp"
+#include "schema.hpp"
+#include "silofill/scene/scene.hpp"
 
-namespace silofill::app {
+namespace silofill::scene {
 namespace {
 
 using schema::KeySpec;
@@ -172,7 +172,7 @@ std::string scene_reference_markdown() {
   std::string md;
   md += "# Scene files\n\n";
   md +=
-      "<!-- Generated from the scene schema by scene_reference_markdown() (app/src/scene_reference.cpp).\n"
+      "<!-- Generated from the scene schema by scene_reference_markdown() (scene/src/reference.cpp).\n"
       "     Do not edit by hand: the test scene_files.DocsMatchGeneratedText fails when this file differs\n"
       "     from the generated text, and rewrites it when run with SILOFILL_UPDATE_DOCS=1. -->\n\n";
   md +=
@@ -227,4 +227,4 @@ std::string scene_reference_markdown() {
   return md;
 }
 
-}  // namespace silofill::app
+}  // namespace silofill::scene

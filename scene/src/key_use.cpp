@@ -1,8 +1,8 @@
-#include "scene_key_use.hpp"
+#include "key_use.hpp"
 
 #include <array>
 
-namespace silofill::app {
+namespace silofill::scene {
 namespace {
 
 bool one_of(std::string_view key, std::initializer_list<std::string_view> keys) {
@@ -46,4 +46,4 @@ std::optional<UnusedKey> unused_key_reason(std::string_view dotted, const Scene&
   return std::nullopt;
 }
 
-}  // namespace silofill::app
+}  // namespace silofill::scene

@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
-namespace silofill::app {
+namespace silofill::scene {
 
 struct Override {
   int index = 0;         // 1-based position among the --set options: the diagnostic's "line"
@@ -43,4 +43,4 @@ std::vector<std::string> layered_overrides(const std::vector<std::string>& base,
 inline constexpr int kMaxNesting = 512;
 std::optional<std::pair<int, int>> find_excessive_nesting(std::string_view text);
 
-}  // namespace silofill::app
+}  // namespace silofill::scene

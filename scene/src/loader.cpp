@@ -10,13 +10,13 @@
 #include <set>
 #include <tuple>
 
-#include "scene_key_use.hpp"
-#include "scene_overrides.hpp"
-#include "scene_schema.hpp"
-#include "silofill/app/scene.hpp"
+#include "key_use.hpp"
+#include "schema.hpp"
 #include "silofill/compare/bounded_read.hpp"
+#include "silofill/scene/overrides.hpp"
+#include "silofill/scene/scene.hpp"
 
-namespace silofill::app {
+namespace silofill::scene {
 namespace {
 
 using schema::KeySpec;
@@ -373,4 +373,4 @@ LoadResult load_default_scene(const std::vector<std::string>& overrides) {
   return load_guarded(default_scene_text(), std::string(kBuiltinSource), "default", overrides);
 }
 
-}  // namespace silofill::app
+}  // namespace silofill::scene

@@ -6,9 +6,9 @@
 #include <string>
 #include <string_view>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
-namespace silofill::app {
+namespace silofill::scene {
 
 struct UnusedKey {
   std::string message, expected;
@@ -17,4 +17,4 @@ struct UnusedKey {
 // Why the scene does not use the given key `dotted` ("lattice.mu"), or nothing if it does.
 std::optional<UnusedKey> unused_key_reason(std::string_view dotted, const Scene& scene);
 
-}  // namespace silofill::app
+}  // namespace silofill::scene

@@ -11,9 +11,9 @@
 #include <variant>
 #include <vector>
 
-#include "silofill/app/scene.hpp"
+#include "silofill/scene/scene.hpp"
 
-namespace silofill::app::schema {
+namespace silofill::scene::schema {
 
 enum class Type {
   floating,  // integers are accepted too: "L = 200" should not be an error
@@ -115,4 +115,4 @@ std::optional<std::string_view> nearest_name(std::string_view word,
 ValueProblem unknown_name(std::string_view what, std::string_view word,
                           const std::vector<std::string_view>& candidates);
 
-}  // namespace silofill::app::schema
+}  // namespace silofill::scene::schema

@@ -1,6 +1,6 @@
 // The scene schema: every table and key with its type, unit, default and accepted range, and the
 // value checks that apply them. Order here is the order of docs/scenes.md and of resolved_parameters.
-#include "scene_schema.hpp"
+#include "schema.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <limits>
 #include <numbers>
 
-namespace silofill::app::schema {
+namespace silofill::scene::schema {
 namespace {
 
 using continuum::FlowModel;
@@ -917,4 +917,4 @@ std::variant<Value, ValueProblem> check_value(const KeySpec& spec, bool degrees,
   return wrong_type(spec, degrees, node);
 }
 
-}  // namespace silofill::app::schema
+}  // namespace silofill::scene::schema

@@ -1,16 +1,16 @@
 // `--set table.key=value`: split, read the value as TOML (or as a plain string, so that
 // `--set theory.rt_form=minus` needs no shell quoting), and report malformed overrides. Whether the key
 // exists and the value fits is decided by the loader, with the same checks as for the file.
-#include "scene_overrides.hpp"
+#include "silofill/scene/overrides.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cctype>
 
-#include "scene_schema.hpp"
+#include "schema.hpp"
 
-namespace silofill::app {
+namespace silofill::scene {
 namespace {
 
 constexpr std::string_view kExample = "table.key=value, e.g. silo.L=300";
@@ -209,4 +209,4 @@ std::vector<std::string> layered_overrides(const std::vector<std::string>& base,
   return out;
 }
 
-}  // namespace silofill::app
+}  // namespace silofill::scene

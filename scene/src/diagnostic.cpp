@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cctype>
 
-#include "scene_schema.hpp"
-#include "silofill/app/scene.hpp"
+#include "schema.hpp"
+#include "silofill/scene/scene.hpp"
 
-namespace silofill::app {
+namespace silofill::scene {
 
 std::string Diagnostic::format() const {
   // A syntax error or an unreadable file concerns no key; "FILE:1:1: : ..." would read like a bug.
@@ -94,4 +94,4 @@ ValueProblem unknown_name(std::string_view what, std::string_view word,
 }
 
 }  // namespace schema
-}  // namespace silofill::app
+}  // namespace silofill::scene

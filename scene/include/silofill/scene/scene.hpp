@@ -1,5 +1,5 @@
 // A scene: one TOML file (data/scenes/*.toml) that fixes every parameter of a run.
-// Loading validates the file against the schema (app/src/scene_schema.cpp) and reports each problem as
+// Loading validates the file against the schema (scene/src/schema.cpp) and reports each problem as
 // `FILE:LINE:COL: key: what is wrong (expected ...)`. Command-line `--set key=value` overrides pass through
 // the same validation. docs/scenes.md is generated from the same schema.
 #pragma once
@@ -17,7 +17,7 @@
 #include "silofill/continuum/theory_params.hpp"
 #include "silofill/lattice/lattice_params.hpp"
 
-namespace silofill::app {
+namespace silofill::scene {
 
 struct Scene {
   std::string name;
@@ -31,7 +31,7 @@ struct Scene {
   std::string lattice_rules = "runners";
 
   // Where each key the user gave was written (dotted key, e.g. "silo.Q" -> position), and the tables the
-  // file or the overrides hold: what later checks (the lattice's, lattice_setup.hpp) report against.
+  // file or the overrides hold: what later checks (the lattice's, lattice_checks.hpp) report against.
   struct Position {
     std::string file;  // the scene file, or "--set"
     int line = 1, column = 1;
@@ -76,4 +76,4 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
 // The scene-format reference (docs/scenes.md), generated from the schema.
 std::string scene_reference_markdown();
 
-}  // namespace silofill::app
+}  // namespace silofill::scene
