@@ -48,6 +48,10 @@ add_library(silofill_app_core
   src/run_constancy.cpp
   src/run_events.cpp
   src/run_figures.cpp
+  src/run_headlines.cpp
+  src/run_references.cpp
+  src/run_report.cpp
+  src/run_summary.cpp
   src/command_rt.cpp
   src/command_version.cpp
   src/target_ensemble.cpp
