@@ -190,21 +190,16 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   const lattice::EnsembleProfiles& e = *ensemble;
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::int64_t injected = 0, present = 0, lost = 0, blocked = 0, steady_members = 0, samples = 0;
-  std::int64_t injected_up = 0, present_up = 0, lost_up = 0, blocked_up = 0;
+  lattice::Counters total;
+  std::int64_t present = 0, present_up = 0, steady_members = 0, samples = 0;
   double rolling_mean = 0.0, rolling_cv = 0.0;
   std::int64_t quiet_steps = 0, window_steps = 0;
   std::vector<std::int64_t> quiet_runs;
   std::uint32_t window_start = 0, window_end = 0;
   for (const lattice::MemberProfiles& m : e.members) {
-    injected += m.counters.injected;
+    total += m.counters;
     present += m.present;
-    lost += m.counters.lost;
-    blocked += m.counters.injection_blocked;
-    injected_up += m.counters.injected_up;
     present_up += m.present_up;
-    lost_up += m.counters.lost_up;
-    blocked_up += m.counters.injection_blocked_up;
     steady_members += m.steady;
     samples += m.samples;
     rolling_mean += m.rolling_mean / static_cast<double>(e.members.size());
@@ -222,20 +217,21 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", command_line}};
   summary["seed"] = scene->lattice.seed;
   summary["members"] = scene->lattice.members;
+  const std::int64_t injected = total.injected, lost = total.lost, blocked = total.injection_blocked;
   summary["particles_injected"] = injected;
   summary["particles_present"] = present;
   summary["particles_lost"] = lost;
   summary["injection_blocked"] = blocked;
   if (e.two_species) {
     // Each species is conserved like the total: injected = present + lost, checked in every member.
-    summary["particles_injected_up"] = injected_up;
-    summary["particles_injected_dn"] = injected - injected_up;
+    summary["particles_injected_up"] = total.injected_up;
+    summary["particles_injected_dn"] = injected - total.injected_up;
     summary["particles_present_up"] = present_up;
     summary["particles_present_dn"] = present - present_up;
-    summary["particles_lost_up"] = lost_up;
-    summary["particles_lost_dn"] = lost - lost_up;
-    summary["injection_blocked_up"] = blocked_up;
-    summary["injection_blocked_dn"] = blocked - blocked_up;
+    summary["particles_lost_up"] = total.lost_up;
+    summary["particles_lost_dn"] = lost - total.lost_up;
+    summary["injection_blocked_up"] = total.injection_blocked_up;
+    summary["injection_blocked_dn"] = blocked - total.injection_blocked_up;
     const lattice::FrictionMatrix mu = lattice::friction_matrix(*params);
     summary["friction_matrix"] = {{"up_on_up", mu[lattice::kUp][lattice::kUp]},
                                   {"up_on_dn", mu[lattice::kUp][lattice::kDn]},

@@ -281,8 +281,9 @@ std::vector<std::string> run_outputs(const fs::path& dir, const std::vector<fs::
 // members run since are in the time, so the rate is not comparable.
 ordered_json run_timing_json(const RunRecord& run, const RunEnsemble& ens, int threads, bool resumed,
                              double total) {
-  std::int64_t moves = 0;
-  for (const lattice::MemberProfiles& m : run.ensemble.members) moves += m.counters.moves;
+  lattice::Counters events;
+  for (const lattice::MemberProfiles& m : run.ensemble.members) events += m.counters;
+  const std::int64_t moves = events.moves;
   const compare::Study& st = run.study;
   ordered_json timing = {
       {"lattice_seconds", ens.seconds},

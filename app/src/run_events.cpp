@@ -12,10 +12,7 @@ using Json = nlohmann::ordered_json;
 
 lattice::Counters sum(const lattice::EnsembleProfiles& e, bool window) {
   lattice::Counters t;
-  for (const lattice::MemberProfiles& m : e.members) {
-    const lattice::Counters& c = window ? m.window_counters : m.counters;
-    for (auto field : lattice::Counters::kFields) t.*field += c.*field;
-  }
+  for (const lattice::MemberProfiles& m : e.members) t += window ? m.window_counters : m.counters;
   return t;
 }
 

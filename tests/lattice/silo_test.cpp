@@ -49,6 +49,26 @@ TEST(Silo, WindowCountersAreTheEventsOfTheSteadyWindow) {
   for (auto field : Counters::kFields) EXPECT_EQ(u.window_counters.*field, 0);
 }
 
+// Counters add field by field: two members' events, each field distinct so that a field added into another
+// or left out shows.
+TEST(Silo, CountersAddEveryField) {
+  Counters a, b;
+  std::int64_t k = 1;
+  for (auto field : Counters::kFields) {
+    a.*field = k;
+    b.*field = 1000 * k;
+    ++k;
+  }
+  Counters sum = a;
+  sum += b;
+  k = 1;
+  for (auto field : Counters::kFields) {
+    EXPECT_EQ(sum.*field, 1001 * k);
+    EXPECT_EQ((sum - b).*field, a.*field);
+    ++k;
+  }
+}
+
 TEST(Silo, ConservesParticlesForEveryEffectCombination) {
   for (int effects = 0; effects < 8; ++effects) {
     LatticeParams p = small();

@@ -53,6 +53,11 @@ struct Counters {
   std::int64_t unsupported = 0;  // bulk nodes that left the bulk because a loosened node supported them
   std::int64_t runner_stops = 0;  // runners (ErosionRelease::run) stopped at the first obstacle they met
 
+  // The events of two runs together (an ensemble's, member by member).
+  Counters& operator+=(const Counters& other) {
+    for (auto field : kFields) this->*field += other.*field;
+    return *this;
+  }
   // The events between two readings of one member's counters (later minus earlier), e.g. the steady window's.
   friend Counters operator-(const Counters& later, const Counters& earlier) {
     Counters d;
