@@ -243,15 +243,19 @@ MixtureStudy mixture_part(const Setup& s, const Inputs& in, const lattice::Ensem
   return m;
 }
 
-// The constancy's numbers that the bootstrap resamples: each segment's r, then the relative spread.
-std::vector<double> constancy_values(const ExponentConstancy& c) {
-  std::vector<double> v(static_cast<std::size_t>(ConstancyOptions{}.segments) + 1, kNaN);
-  for (std::size_t k = 0; k < c.segments.size() && k + 1 < v.size(); ++k) v[k] = c.segments[k].r.value;
-  if (c.ok()) v.back() = c.relative_spread;
-  return v;
-}
+// What one bootstrap resample estimates, by name: the headline numbers (headline_names(), in that order,
+// which BootstrapResult::estimates keeps), then for a mixture the exponent of each constancy segment
+// ("r_segment_0", ...) and their relative spread ("r_relative_spread").
+struct NamedEstimates {
+  std::vector<std::string> names;
+  std::vector<double> values;
+  void add(std::string name, double value) {
+    names.push_back(std::move(name));
+    values.push_back(value);
+  }
+};
 
-std::vector<double> headline(const OneSpeciesStudy& o, const MixtureStudy* m) {
+NamedEstimates resample_estimates(const OneSpeciesStudy& o, const MixtureStudy* m) {
   std::vector<double> h(headline_names().size(), kNaN);
   h[0] = o.outer.fit.points > 0 ? o.outer.theta_rep.value : kNaN;
   h[1] = o.gamma.value > 0 ? o.gamma.value : kNaN;
@@ -262,11 +266,28 @@ std::vector<double> headline(const OneSpeciesStudy& o, const MixtureStudy* m) {
   for (std::size_t f = 0; f < o.rt.size() && f < 3; ++f)
     if (o.rt[f].usable()) h[4 + f] = o.rt[f].lambda.value;
   if (m && m->ok) h[7] = m->exponent.r.value;
-  if (m) {
-    const std::vector<double> c = constancy_values(m->constancy);
-    h.insert(h.end(), c.begin(), c.end());
+  NamedEstimates named;
+  for (std::size_t k = 0; k < h.size(); ++k) named.add(headline_names()[k], h[k]);
+  if (!m) return named;
+  const ExponentConstancy& c = m->constancy;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(ConstancyOptions{}.segments); ++k)
+    named.add(fmt::format("r_segment_{}", k), k < c.segments.size() ? c.segments[k].r.value : kNaN);
+  named.add("r_relative_spread", c.ok() ? c.relative_spread : kNaN);
+  return named;
+}
+
+// The bootstrap errors of the constancy's estimates go to the mixture study; the headline numbers' stay.
+void take_constancy_errors(BootstrapResult& b, const std::vector<std::string>& names, MixtureStudy& mix) {
+  std::vector<BootstrapEstimate> headline;
+  for (std::size_t k = 0; k < names.size() && k < b.estimates.size(); ++k) {
+    if (names[k].rfind("r_segment_", 0) == 0)
+      mix.constancy_r_boot.push_back(b.estimates[k].standard_error);
+    else if (names[k] == "r_relative_spread")
+      mix.relative_spread_boot = b.estimates[k].standard_error;
+    else
+      headline.push_back(b.estimates[k]);
   }
-  return h;
+  b.estimates = std::move(headline);
 }
 
 struct MeanError {
@@ -551,18 +572,13 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
           }
           rs.err = {&err.theta, &err.R, &err.v, &err.R_up, &err.R_dn, &err.J};
           const OneSpeciesStudy o = one_species(rs, in);
-          if (!e.two_species) return headline(o, nullptr);
+          if (!e.two_species) return resample_estimates(o, nullptr).values;
           const MixtureStudy m = mixture_part(rs, in, e, false);
-          return headline(o, &m);
+          return resample_estimates(o, &m).values;
         },
         bo);
-    const std::size_t nh = headline_names().size();
-    if (e.two_species && st.bootstrap.estimates.size() > nh) {
-      for (std::size_t k = nh; k + 1 < st.bootstrap.estimates.size(); ++k)
-        st.mix.constancy_r_boot.push_back(st.bootstrap.estimates[k].standard_error);
-      st.mix.relative_spread_boot = st.bootstrap.estimates.back().standard_error;
-      st.bootstrap.estimates.resize(nh);
-    }
+    take_constancy_errors(st.bootstrap, resample_estimates(st.one, e.two_species ? &st.mix : nullptr).names,
+                          st.mix);
   }
   if (options.run_continuum) {
     st.overlay = overlay(st, theory, pde);
