@@ -339,7 +339,8 @@ int run_cli(int argc, const char* const* argv) {
           "rule variant)")
       ->type_name("NAME:KEY=VALUE,...");
   bench_lattice_cmd->add_flag("--quick", lattice_bench.quick,
-                              "16 / 4 / 4 members and run lengths 1, 2 x (for tests)");
+                              "Run lengths 1, 2 x, and 16 / 4 / 4 members where the counts are not given "
+                              "(for tests)");
 
   SweepOptions sweep;
   sweep.command_line = command_line;

@@ -165,21 +165,31 @@ ordered_json law_json(const ErrorLaw& law) {
           {"coefficient", number(law.coefficient)}};
 }
 
+// The member counts of the three series: the user's where given, else the defaults or --quick's.
+struct BenchCounts {
+  int max_members, length_members, systematic_members;
+};
+
+BenchCounts bench_counts(const LatticeBenchOptions& o) {
+  return {o.max_members.value_or(o.quick ? 16 : 64), o.length_members.value_or(o.quick ? 4 : 8),
+          o.systematic_members.value_or(o.quick ? 4 : 16)};
+}
+
 }  // namespace
 
 int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out, std::ostream& err) {
   for (const auto& [name, value] : {std::pair{"--max-members", options.max_members},
                                     {"--length-members", options.length_members},
                                     {"--systematic-members", options.systematic_members}})
-    if (value < 2) {
-      fmt::print(err, "silofill bench lattice: {} {}: expected at least 2 members\n", name, value);
+    if (value && *value < 2) {
+      fmt::print(err, "silofill bench lattice: {} {}: expected at least 2 members\n", name, *value);
       return kExitBadInput;
     }
-  LatticeBenchOptions o = options;
-  if (o.quick) o.max_members = 16, o.length_members = 4, o.systematic_members = 4;
-  if (o.systematic_members > o.max_members) {
+  const BenchCounts counts = bench_counts(options);
+  const LatticeBenchOptions& o = options;
+  if (counts.systematic_members > counts.max_members) {
     fmt::print(err, "silofill bench lattice: --systematic-members {}: expected at most --max-members ({})\n",
-               o.systematic_members, o.max_members);
+               counts.systematic_members, counts.max_members);
     return kExitBadInput;
   }
   const std::optional<Scene> scene = run_scene(o.run, err);
@@ -221,21 +231,21 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
   try {
     lattice::EnsembleControl growing;
     growing.stop = &stop.flag();
-    for (int n = std::min(4, o.max_members);; n = std::min(2 * n, o.max_members)) {
+    for (int n = std::min(4, counts.max_members);; n = std::min(2 * n, counts.max_members)) {
       by_members.push_back(
           bench.run(*scene, n, "members", growing, by_members.empty() ? 0.0 : by_members.back().seconds));
-      if (n == o.max_members) break;
+      if (n == counts.max_members) break;
     }
     // The base of the shifts has as many members as each variant: the estimates themselves may depend on
     // the member count (the automatic fit ranges do), and that is not the variant's doing.
     const auto same = std::find_if(by_members.begin(), by_members.end(),
-                                   [&](const Point& p) { return p.members == o.systematic_members; });
+                                   [&](const Point& p) { return p.members == counts.systematic_members; });
     if (same != by_members.end()) {
       base = *same;
     } else {
       lattice::EnsembleControl first;
-      first.finished.assign(growing.finished.begin(), growing.finished.begin() + o.systematic_members);
-      base = bench.run(*scene, o.systematic_members, "base", first);
+      first.finished.assign(growing.finished.begin(), growing.finished.begin() + counts.systematic_members);
+      base = bench.run(*scene, counts.systematic_members, "base", first);
       base.seconds = kNaN;  // not timed: its members were run in the growing ensemble
     }
     for (double f : lengths) {
@@ -244,12 +254,12 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
           std::max<std::int64_t>(1, std::llround(f * static_cast<double>(scene->lattice.particles)));
       lattice::EnsembleControl fresh;
       fresh.stop = &stop.flag();
-      by_length.push_back(bench.run(s, o.length_members, "length", fresh));
+      by_length.push_back(bench.run(s, counts.length_members, "length", fresh));
     }
     for (std::size_t k = 0; k < variants.size(); ++k) {
       lattice::EnsembleControl fresh;
       fresh.stop = &stop.flag();
-      shifted.push_back(bench.run(variants[k], o.systematic_members, systematics[k].name, fresh));
+      shifted.push_back(bench.run(variants[k], counts.systematic_members, systematics[k].name, fresh));
     }
   } catch (const lattice::Interrupted& stopped) {
     fmt::print(err, "silofill bench lattice: {}; nothing written\n", stopped.what());
@@ -290,7 +300,7 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
       "'length' = {} members at {} x lattice.particles, otherwise a systematic variant on {} members; "
       "seconds = lattice wall time on {} threads; *_err = the error silofill run reports ({} bootstrap "
       "resamples)",
-      o.max_members, o.length_members, fmt::join(lengths, ", "), o.systematic_members, threads,
+      counts.max_members, counts.length_members, fmt::join(lengths, ", "), counts.systematic_members, threads,
       o.run.bootstrap));
   std::vector<std::string> axis;
   std::vector<double> members, particles;
@@ -315,7 +325,7 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
       "systematic shifts: variant ({} members) - base ({} members); resolved when |shift| > 2 shift_err; "
       "size = |shift|, or |shift| + 2 shift_err when not resolved (an upper bound); takeover_seconds = the "
       "time at which the ensemble-size law c/sqrt(t) reaches size (a lower bound when not resolved)",
-      o.systematic_members, base.members));
+      counts.systematic_members, base.members));
   std::vector<std::string> s_name, s_set, s_quantity;
   std::vector<double> s_base, s_base_err, s_variant, s_variant_err, s_shift, s_shift_err, s_resolved, s_size,
       s_takeover;
@@ -355,10 +365,10 @@ int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out,
     compare::Panel panel{names[k], "lattice wall time (s)", names[k] + " standard error", {}};
     panel.log_x = panel.log_y = true;
     panel.key = "bottom left";
-    compare::Series m{"ensemble size (4 ... " + std::to_string(o.max_members) + " members)",
+    compare::Series m{"ensemble size (4 ... " + std::to_string(counts.max_members) + " members)",
                       seconds_of(by_members), column(by_members, k, true), "linespoints pt 7 lw 2"};
-    compare::Series l{"run length (" + std::to_string(o.length_members) + " members)", seconds_of(by_length),
-                      column(by_length, k, true), "linespoints pt 5 lw 2"};
+    compare::Series l{"run length (" + std::to_string(counts.length_members) + " members)",
+                      seconds_of(by_length), column(by_length, k, true), "linespoints pt 5 lw 2"};
     panel.series = {m, l};
     double t_hi = by_members.back().seconds;
     for (const auto& row : shifts)

@@ -15,6 +15,7 @@
 // between runs; values and errors do not.
 #pragma once
 
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -25,12 +26,11 @@ namespace silofill::app {
 
 struct LatticeBenchOptions {
   RunOptions run;  // scene, --set, --out (default out/bench-lattice), --threads, --bootstrap, --seed
-  int max_members = 64;
-  int length_members = 8;
-  int systematic_members = 16;
+  // The member counts the user gave; each one not given is 64 / 8 / 16, or with --quick 16 / 4 / 4.
+  std::optional<int> max_members, length_members, systematic_members;
   // "NAME:table.key=value,table.key=value" (repeatable); empty: the three defaults above.
   std::vector<std::string> systematics;
-  bool quick = false;  // 16 / 4 / 4 members, run lengths 1 and 2 x (for tests)
+  bool quick = false;  // run lengths 1 and 2 x, and smaller member counts where none is given (for tests)
 };
 
 int lattice_bench_command(const LatticeBenchOptions& options, std::ostream& out, std::ostream& err);

@@ -62,6 +62,20 @@ TEST(BenchLatticeCli, WritesTheCurvesTheLawsAndTheSystematicShifts) {
   fs::remove_all(dir);
 }
 
+// --quick makes the counts the user did not give smaller; the ones given stay (issue 19 item 6).
+TEST(BenchLatticeCli, QuickKeepsTheMemberCountsTheUserGave) {
+  const fs::path dir = scratch_dir("bench-lattice-counts");
+  const auto r = run_silofill("bench lattice --quick --max-members 8 --systematic-members 2" + kSmall +
+                              " --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "bench-lattice.json"));
+  EXPECT_EQ(j["quantities"]["v0"]["ensemble_size_law"]["points"], 2);  // 4 and 8 members, not up to 16
+  const std::string csv = read_file(dir / "bench-lattice.csv");
+  EXPECT_EQ(count_of(csv, ",members\n"), 2) << csv;
+  EXPECT_EQ(count_of(csv, ",length\n"), 2) << csv;  // --quick's run lengths 1 and 2 x
+  fs::remove_all(dir);
+}
+
 TEST(BenchLatticeCli, BadInputIsAClearErrorAndWritesNothing) {
   const fs::path dir = scratch_dir("bench-lattice-bad");
   struct Case {
