@@ -39,6 +39,9 @@ add_library(silofill_app_core
   src/command_theory.cpp
   src/command_plan.cpp
   src/command_bench_lattice.cpp
+  src/bench_lattice_figure.cpp
+  src/bench_lattice_outputs.cpp
+  src/bench_lattice_results.cpp
   src/command_sweep.cpp
   src/sweep_spec.cpp
   src/sweep_results.cpp
