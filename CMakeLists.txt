@@ -3,8 +3,8 @@ project(silofill VERSION 0.1.0 LANGUAGES CXX)
 
 # silofill: theory-versus-simulation of granular silo filling.
 # Modules: lattice (GMLG engine), continuum (closed forms, R_t solver, SUNDIALS PDEs),
-# compare (fits, plots, reports), scene (the scene format), app (the `silofill` command).
-# app -> scene -> compare -> {lattice, continuum}.
+# compare (fits, plots, reports), scene (the scene format), study (the pipelines of the commands), app (the
+# `silofill` command line). app -> study -> scene -> compare -> {lattice, continuum}.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -41,6 +41,7 @@ add_subdirectory(lattice)
 add_subdirectory(continuum)
 add_subdirectory(compare)
 add_subdirectory(scene)
+add_subdirectory(study)
 add_subdirectory(app)
 
 if(SILOFILL_BUILD_TESTS)

@@ -9,19 +9,45 @@
 #include <cstdint>
 #include <iostream>
 
-#include "command_bench_lattice.hpp"
-#include "command_run.hpp"
-#include "command_sweep.hpp"
-#include "output_directory.hpp"
-#include "silofill/app/command_continuum.hpp"
-#include "silofill/app/command_lattice.hpp"
 #include "silofill/app/commands.hpp"
-#include "silofill/app/lattice_checkpoint.hpp"
-#include "silofill/app/output_header.hpp"
-#include "silofill/app/processes.hpp"
 #include "silofill/scene/scene.hpp"
+#include "silofill/study/bench_lattice.hpp"
+#include "silofill/study/continuum_run.hpp"
+#include "silofill/study/lattice_checkpoint.hpp"
+#include "silofill/study/lattice_run.hpp"
+#include "silofill/study/output_directory.hpp"
+#include "silofill/study/output_header.hpp"
+#include "silofill/study/processes.hpp"
+#include "silofill/study/run.hpp"
+#include "silofill/study/sweep.hpp"
 
 namespace silofill::app {
+
+using study::calibrate_command;
+using study::CalibrateOptions;
+using study::continuum_bench_command;
+using study::continuum_command;
+using study::ContinuumBenchOptions;
+using study::ContinuumOptions;
+using study::kReproduceMembers;
+using study::lattice_bench_command;
+using study::lattice_command;
+using study::LatticeBenchOptions;
+using study::LatticeOptions;
+using study::plan_command;
+using study::PlanOptions;
+using study::Processes;
+using study::processes;
+using study::read_resume_file;
+using study::reproduce_command;
+using study::ReproduceOptions;
+using study::ResumeCommand;
+using study::run_pipeline_command;
+using study::RunOptions;
+using study::set_replace_outputs;
+using study::shell_word;
+using study::sweep_command;
+using study::SweepOptions;
 
 using scene::scene_reference_markdown;
 

@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
-#include "run_support.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/scene/lattice_checks.hpp"
 #include "silofill/scene/scene.hpp"

@@ -8,10 +8,12 @@
 #include <string>
 
 #include "silofill/app/commands.hpp"
-#include "silofill/app/output_header.hpp"
 #include "silofill/continuum/rt_equation.hpp"
+#include "silofill/study/output_header.hpp"
 
 namespace silofill::app {
+
+using study::provenance_lines;
 namespace {
 
 constexpr double kMaxValidatedKappa = 1e3;

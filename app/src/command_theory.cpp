@@ -5,18 +5,22 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "command_support.hpp"
-#include "output_directory.hpp"
-#include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
-#include "silofill/app/output_header.hpp"
 #include "silofill/compare/atomic_file.hpp"
 #include "silofill/compare/profile_table.hpp"
 #include "silofill/compare/theory_figure.hpp"
 #include "silofill/continuum/theory_profiles.hpp"
 #include "silofill/scene/scene.hpp"
+#include "silofill/study/build_info.hpp"
+#include "silofill/study/output_directory.hpp"
+#include "silofill/study/output_header.hpp"
+#include "silofill/study/support.hpp"
 
 namespace silofill::app {
+
+using study::claim_output_directory;
+using study::ClaimMode;
+using study::scene_header_lines;
 
 using scene::Scene;
 

@@ -10,10 +10,13 @@
 #include <boost/version.hpp>
 #include <nlohmann/json.hpp>
 
-#include "silofill/app/build_info.hpp"
 #include "silofill/app/commands.hpp"
+#include "silofill/study/build_info.hpp"
 
 namespace silofill::app {
+
+using study::git_describe;
+using study::version;
 
 int version_command(std::ostream& out) {
   fmt::print(out, "silofill {} (git {})\n", version(), git_describe());

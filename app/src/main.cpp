@@ -4,11 +4,11 @@
 
 #include "silofill/app/cli.hpp"
 #include "silofill/app/commands.hpp"
-#include "silofill/app/processes.hpp"
+#include "silofill/study/processes.hpp"
 
 int main(int argc, char** argv) {
   try {
-    const silofill::app::ProcessSession session(argc, argv);
+    const silofill::study::ProcessSession session(argc, argv);
     return silofill::app::run_cli(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "silofill: error: " << e.what() << "\n";

@@ -1,5 +1,5 @@
 // The exchange-law angle of an ensemble as `lattice` and `calibrate` report it
-// (app/src/pile_exchange_law.hpp): member errors when there are usable ones, the scatter otherwise, and no
+// (study/src/pile_exchange_law.hpp): member errors when there are usable ones, the scatter otherwise, and no
 // angle for a pile the law does not describe.
 #include "pile_exchange_law.hpp"
 
@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-namespace silofill::app {
+namespace silofill::study {
 namespace {
 
 constexpr double kThetaRep = 0.9, kK = 0.002;  // radians; L = 100, Q = 0.3: u = 0.003, gamma = 1.5
@@ -72,4 +72,4 @@ TEST(PileExchangeLaw, SaysSoWhenNoMemberReachedTheSteadyState) {
 }
 
 }  // namespace
-}  // namespace silofill::app
+}  // namespace silofill::study

@@ -13,7 +13,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using namespace silofill::app;
+using namespace silofill::study;
 using silofill::scene::Diagnostic;
 using silofill::scene::load_scene_file;
 using silofill::scene::LoadResult;

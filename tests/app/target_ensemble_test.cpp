@@ -1,11 +1,11 @@
-// The rules of a targeted run (app/src/target_ensemble.hpp): parsing --target, and the next round's size.
+// The rules of a targeted run (study/src/target_ensemble.hpp): parsing --target, and the next round's size.
 #include "target_ensemble.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace silofill::app {
+namespace silofill::study {
 namespace {
 
 const std::vector<std::string> kKnown{"r", "theta_rep_deg", "v0"};
@@ -39,4 +39,4 @@ TEST(Target, NextRoundFollowsTheInverseSquareRootLaw) {
 }
 
 }  // namespace
-}  // namespace silofill::app
+}  // namespace silofill::study

@@ -1,6 +1,6 @@
-// One output directory, one run (issue 17 items 8 and 9; app/src/output_directory.hpp): what a command
-// writes into --out is never mixed with another run's outputs, and a directory that is not silofill's is
-// never written into or cleared.
+// One output directory, one run (issue 17 items 8 and 9; silofill/study/output_directory.hpp): what a
+// command writes into --out is never mixed with another run's outputs, and a directory that is not
+// silofill's is never written into or cleared.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>

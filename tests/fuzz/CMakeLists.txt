@@ -3,7 +3,7 @@
 # (SILOFILL_FUZZ=ON); scripts/fuzz-ci builds and runs them.
 add_library(silofill_fuzz_bodies STATIC fuzz_bodies.cpp)
 target_include_directories(silofill_fuzz_bodies PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(silofill_fuzz_bodies PUBLIC silofill_app_files silofill::compare PRIVATE silofill_warnings)
+target_link_libraries(silofill_fuzz_bodies PUBLIC silofill_study_files silofill::compare PRIVATE silofill_warnings)
 # The command line as a whole links every command (and so the lattice and the continuum): a library of its own,
 # so that the other targets build without them.
 add_library(silofill_fuzz_command_line STATIC fuzz_command_line_body.cpp)

@@ -11,11 +11,11 @@
 #include <utility>
 #include <vector>
 
-#include "silofill/app/continuum_checkpoint.hpp"
-#include "silofill/app/lattice_checkpoint.hpp"
 #include "silofill/compare/profile_table.hpp"
 #include "silofill/lattice/member_io.hpp"
 #include "silofill/scene/scene.hpp"
+#include "silofill/study/continuum_checkpoint.hpp"
+#include "silofill/study/lattice_checkpoint.hpp"
 
 namespace silofill::fuzz {
 
@@ -70,7 +70,7 @@ std::string csv_reader(std::string_view data) {
 
 std::string resume_file(std::string_view data) {
   try {
-    const app::ResumeCommand c = app::parse_resume_file(data);
+    const study::ResumeCommand c = study::parse_resume_file(data);
     // The commands `silofill resume` continues (README): lattice, continuum, run and reproduce.
     const std::string_view first = c.args.empty() ? std::string_view() : std::string_view(c.args.front());
     if (first != "lattice" && first != "continuum" && first != "run" && first != "reproduce")
@@ -99,12 +99,12 @@ std::string member_checkpoint(std::string_view data) {
 
 std::string continuum_checkpoint(std::string_view data) {
   try {
-    const continuum::pde::RunCheckpoint c = app::decode_continuum_checkpoint(data);
+    const continuum::pde::RunCheckpoint c = study::decode_continuum_checkpoint(data);
     if (c.samples.empty() || c.samples.back().t != c.t)
       return "accepted a checkpoint whose last sample is not at t";
     // What it accepts it writes back unchanged in meaning: a second round trip is the identity.
-    if (app::encode_continuum_checkpoint(app::decode_continuum_checkpoint(
-            app::encode_continuum_checkpoint(c))) != app::encode_continuum_checkpoint(c))
+    if (study::encode_continuum_checkpoint(study::decode_continuum_checkpoint(
+            study::encode_continuum_checkpoint(c))) != study::encode_continuum_checkpoint(c))
       return "the checkpoint does not round-trip";
   } catch (const std::exception&) {
   }
@@ -138,17 +138,17 @@ void write_bytes(const std::filesystem::path& p, std::string_view bytes) {
 std::string checkpoint_directory(std::string_view data) {
   const std::size_t nul = data.find('\0');
   const ScratchDir dir;
-  const std::filesystem::path cp = app::checkpoint_dir(dir.path);
+  const std::filesystem::path cp = study::checkpoint_dir(dir.path);
   std::filesystem::create_directories(cp);
   write_bytes(cp / "resume.json", data.substr(0, nul));
   if (nul != std::string_view::npos) write_bytes(cp / "members.bin", data.substr(nul + 1));
   try {
     std::ostringstream err;
-    const std::optional<app::ResumeCommand> c = app::read_resume_file(dir.path, err);
+    const std::optional<study::ResumeCommand> c = study::read_resume_file(dir.path, err);
     if (!c && err.str().find((cp / "resume.json").string()) == std::string::npos)
       return "a refused resume.json without its file name: " + err.str();
     if (c && c->args.empty()) return "accepted a resume.json without a command";
-    const auto members = app::read_member_checkpoint(dir.path, 3, 30, "");
+    const auto members = study::read_member_checkpoint(dir.path, 3, 30, "");
     if (members.size() != 3) return "read a different number of members";
     for (const auto& m : members)
       if (m && m->h.size() != 30) return "accepted a profile of the wrong length";

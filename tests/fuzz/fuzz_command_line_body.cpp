@@ -12,7 +12,7 @@
 
 #include "fuzz_bodies.hpp"
 #include "silofill/app/cli.hpp"
-#include "silofill/app/processes.hpp"
+#include "silofill/study/processes.hpp"
 
 namespace silofill::fuzz {
 namespace {
@@ -51,7 +51,7 @@ std::vector<std::string> lines_of(std::string_view text) {
 std::string command_line(std::string_view data) {
   // One process (processes.hpp). Naming processes() here also makes the linker take the serial processes
   // before the commands that need them (the static libraries depend on each other).
-  if (data.empty() || !app::processes().root()) return {};
+  if (data.empty() || !study::processes().root()) return {};
   constexpr std::array<const char*, 3> kCommands{"check", "rt", "theory"};
   const std::string command = kCommands[static_cast<unsigned char>(data[0]) % kCommands.size()];
   data.remove_prefix(1);

@@ -70,7 +70,7 @@ TEST(MemberIo, RoundTripIsExactAndResumedEnsembleEqualsUninterrupted) {
     expect_same(*resumed.finished[static_cast<std::size_t>(m)], *all.finished[static_cast<std::size_t>(m)]);
 }
 
-// What MPI ranks do (app/include/silofill/app/processes.hpp): each runs its share, the shares travel in
+// What MPI ranks do (study/include/silofill/study/processes.hpp): each runs its share, the shares travel in
 // the checkpoint encoding, and the merged ensemble equals one process's bit for bit.
 TEST(MemberIo, SharesOfAnEnsembleMergeIntoTheWholeEnsemble) {
   LatticeParams p = small_mixture();

@@ -9,17 +9,15 @@
 #include <vector>
 
 #include "silofill/continuum/theory_params.hpp"
+#include "silofill/study/exit_codes.hpp"
+#include "silofill/study/scene_selection.hpp"
 
 namespace silofill::app {
 
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitBadInput = 2;
-
-struct SceneSelection {
-  std::optional<std::filesystem::path> file;  // empty: the built-in default scene
-  std::vector<std::string> overrides;         // --set key=value
-};
+using study::kExitBadInput;
+using study::kExitFailure;
+using study::kExitOk;
+using study::SceneSelection;
 
 struct CheckOptions {
   std::vector<std::filesystem::path> files;

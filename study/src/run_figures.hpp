@@ -1,0 +1,26 @@
+// Internal: the figures of `silofill run` (docs/compare.md): the snapshots (fig2a, fig2b), the profiles
+// against the continuum overlay (fig3a, fig3b), the mixture's R_alpha and Phi (fig4a, fig4b), the continuum's
+// work-precision (continuum-cost) and the local r(x) with the constancy segments (fig5), each as .png with
+// its .csv and .gp where it is a profile figure (figure_files.hpp).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "silofill/compare/study.hpp"
+#include "silofill/lattice/ensemble.hpp"
+#include "silofill/scene/scene.hpp"
+
+namespace silofill::study {
+
+// Writes them into dir; returns every file written. Throws OutputError when gnuplot fails.
+std::vector<std::filesystem::path> write_run_figures(const std::filesystem::path& dir,
+                                                     const scene::Scene& scene,
+                                                     const lattice::EnsembleProfiles& ensemble,
+                                                     const compare::Study& study,
+                                                     const std::vector<std::string>& provenance, int columns,
+                                                     std::int64_t particles);
+
+}  // namespace silofill::study
