@@ -164,6 +164,161 @@ compare::Figure profiles_figure(const lattice::EnsembleProfiles& e, const std::s
   return f;
 }
 
+// What the members give together: their events, the particles present, the steady windows and the
+// intermittency of the rolling layer.
+struct EnsembleTotals {
+  lattice::Counters events;
+  std::int64_t present = 0, present_up = 0, steady_members = 0, samples = 0;
+  double rolling_mean = 0.0, rolling_cv = 0.0;  // member averages
+  std::int64_t quiet_steps = 0, window_steps = 0;
+  std::vector<std::int64_t> quiet_runs;
+  std::uint32_t window_start = 0, window_end = 0;  // the latest over the members
+};
+
+EnsembleTotals ensemble_totals(const lattice::EnsembleProfiles& e) {
+  EnsembleTotals t;
+  for (const lattice::MemberProfiles& m : e.members) {
+    t.events += m.counters;
+    t.present += m.present;
+    t.present_up += m.present_up;
+    t.steady_members += m.steady;
+    t.samples += m.samples;
+    t.rolling_mean += m.rolling_mean / static_cast<double>(e.members.size());
+    t.rolling_cv += m.rolling_cv / static_cast<double>(e.members.size());
+    t.quiet_steps += m.quiet_steps;
+    t.window_steps += m.window_steps;
+    t.quiet_runs.resize(std::max(t.quiet_runs.size(), m.quiet_runs.size()), 0);
+    for (std::size_t k = 0; k < m.quiet_runs.size(); ++k) t.quiet_runs[k] += m.quiet_runs[k];
+    t.window_start = std::max(t.window_start, m.steady_step);
+    t.window_end = std::max(t.window_end, m.end_step);
+  }
+  return t;
+}
+
+// Each species is conserved like the total: injected = present + lost, checked in every member.
+void add_species(ordered_json& summary, const lattice::EnsembleProfiles& e,
+                 const lattice::LatticeParams& params, const EnsembleTotals& t) {
+  const lattice::Counters& c = t.events;
+  summary["particles_injected_up"] = c.injected_up;
+  summary["particles_injected_dn"] = c.injected - c.injected_up;
+  summary["particles_present_up"] = t.present_up;
+  summary["particles_present_dn"] = t.present - t.present_up;
+  summary["particles_lost_up"] = c.lost_up;
+  summary["particles_lost_dn"] = c.lost - c.lost_up;
+  summary["injection_blocked_up"] = c.injection_blocked_up;
+  summary["injection_blocked_dn"] = c.injection_blocked - c.injection_blocked_up;
+  const lattice::FrictionMatrix mu = lattice::friction_matrix(params);
+  summary["friction_matrix"] = {{"up_on_up", mu[lattice::kUp][lattice::kUp]},
+                                {"up_on_dn", mu[lattice::kUp][lattice::kDn]},
+                                {"dn_on_up", mu[lattice::kDn][lattice::kUp]},
+                                {"dn_on_dn", mu[lattice::kDn][lattice::kDn]},
+                                {"meaning", "mover species on obstacle species (physics.md 1.1)"}};
+  const lattice::SpeciesProfiles& sp = e.species;
+  summary["segregation"] = {
+      {"phi_dn_far", sp.phi_dn_far.mean},
+      {"phi_dn_far_err", sp.phi_dn_far.err},
+      {"phi_dn_near", sp.phi_dn_near.mean},
+      {"phi_dn_near_err", sp.phi_dn_near.err},
+      {"phi_dn_rise", sp.phi_dn_rise.mean},
+      {"phi_dn_rise_err", sp.phi_dn_rise.err},
+      {"far_columns", {0, sp.far_last}},
+      {"near_columns", {sp.near_first, params.columns}},
+      {"meaning",
+       "fraction of dn among the grains that became bulk during the window, pooled over the columns next "
+       "to the far wall (far) and next to the pouring wall (near), per member; rise = far - near per "
+       "member; mean and standard error over the members"}};
+}
+
+// The pile's angle, its exchange law, the steady window and the rolling layer.
+void add_pile(ordered_json& summary, const Scene& scene, const lattice::EnsembleProfiles& e,
+              const PileExchangeLaw& law, const EnsembleTotals& t) {
+  summary["theta_rep_deg"] = degrees(e.theta_rep);
+  summary["theta_rep_deg_err"] = degrees(e.theta_rep_err);
+  summary["outer_region_columns"] = {e.outer_first, e.outer_last};
+  summary["exchange_law"] = exchange_law_json(law);
+  summary["steady_window"] = {{"members_steady", t.steady_members},
+                              {"latest_start_step", t.window_start},
+                              {"latest_end_step", t.window_end},
+                              {"height_samples", t.samples},
+                              {"rule", steady_rule(scene.lattice)}};
+  summary["rolling_particles"] = {{"mean", t.rolling_mean},
+                                  {"cv", t.rolling_cv},
+                                  {"meaning",
+                                   "all non-bulk particles per step of the window, member average; a "
+                                   "large coefficient of variation is intermittent (avalanche) growth"}};
+  summary["rolling_layer"] =
+      scene.lattice.flight_rows > 0
+          ? fmt::format(
+                "R counts the non-bulk particles at most {} rows above their column's top; those "
+                "higher are in free flight (F in profiles.csv)",
+                scene.lattice.flight_rows)
+          : std::string(
+                "R counts every non-bulk particle of the column (no free-flight class: lattice.flight_rows = "
+                "0)");
+  summary["intermittency"] = intermittency_json(t.quiet_steps, t.window_steps, t.quiet_runs);
+}
+
+ordered_json lattice_summary_json(const Scene& scene, const lattice::LatticeParams& params,
+                                  const lattice::EnsembleProfiles& e, const EnsembleTotals& t,
+                                  const PileExchangeLaw& law, const std::string& command_line) {
+  ordered_json summary;
+  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", command_line}};
+  summary["seed"] = scene.lattice.seed;
+  summary["members"] = scene.lattice.members;
+  summary["particles_injected"] = t.events.injected;
+  summary["particles_present"] = t.present;
+  summary["particles_lost"] = t.events.lost;
+  summary["injection_blocked"] = t.events.injection_blocked;
+  if (e.two_species) add_species(summary, e, params, t);
+  add_pile(summary, scene, e, law, t);
+  summary["events"] = event_counts_json(e);
+  summary["scene"] = {
+      {"name", scene.name}, {"source", scene.source}, {"parameters", resolved_parameters_json(scene)}};
+  return summary;
+}
+
+std::vector<fs::path> write_lattice_figures(const fs::path& dir, const Scene& scene,
+                                            const lattice::LatticeParams& params,
+                                            const lattice::EnsembleProfiles& e) {
+  const std::string title = fmt::format("{}: member 0 after {} particles", scene.name, params.particles);
+  if (e.two_species)
+    compare::plot_png(dir / "snapshot.png", compare::species_snapshot_figure(
+                                                e.members.front().species_snapshot, params.columns, title));
+  else
+    compare::plot_snapshot(dir / "snapshot.png", e.members.front().snapshot, params.columns, title);
+  compare::plot_png(dir / "profiles.png",
+                    profiles_figure(e, fmt::format("silofill lattice: {}", scene.name)));
+  return {dir / "snapshot.png", dir / "profiles.png"};
+}
+
+void print_lattice(std::ostream& out, const Scene& scene, const lattice::LatticeParams& params,
+                   const lattice::EnsembleProfiles& e, const EnsembleTotals& t, const PileExchangeLaw& law,
+                   double wall_seconds, const std::vector<fs::path>& written) {
+  fmt::print(out, "silofill lattice: scene '{}' ({}), {} members x {} particles, seed {}\n", scene.name,
+             scene.source, scene.lattice.members, params.particles, scene.lattice.seed);
+  fmt::print(out, "  theta_rep = {:.2f} +- {:.2f} deg (outer region), {} of {} members steady, {} lost\n",
+             degrees(e.theta_rep), degrees(e.theta_rep_err), t.steady_members, e.members.size(),
+             t.events.lost);
+  if (law.fit)
+    fmt::print(
+        out,
+        "  exchange law theta = theta_rep - K/R over [{:.4g}, {:.4g}]: theta_rep = {:.2f} +- {:.2f} deg, "
+        "gamma = {:.3g} +- {:.2g}, {}\n",
+        law.fit->x_lo, law.fit->x_hi, degrees(law.fit->theta_rep.value), degrees(law.fit->theta_rep.error),
+        law.fit->gamma.value, law.fit->gamma.error,
+        law.errors_from_scatter ? std::string("errors from the scatter about the law")
+                                : fmt::format("chi2/dof {:.2f}", law.fit->chi2_per_dof()));
+  else
+    fmt::print(out, "  no exchange-law angle: {}\n", law.why_not);
+  if (e.two_species)
+    fmt::print(
+        out, "  Phi_dn = {:.3f} +- {:.3f} next to the far wall, {:.3f} +- {:.3f} next to the pouring wall\n",
+        e.species.phi_dn_far.mean, e.species.phi_dn_far.err, e.species.phi_dn_near.mean,
+        e.species.phi_dn_near.err);
+  fmt::print(out, "  {:.2f} s wall\n", wall_seconds);
+  for (const fs::path& f : written) fmt::print(out, "  wrote {}\n", f.string());
+}
+
 }  // namespace
 
 int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostream& err) {
@@ -190,99 +345,12 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
   const lattice::EnsembleProfiles& e = *ensemble;
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  lattice::Counters total;
-  std::int64_t present = 0, present_up = 0, steady_members = 0, samples = 0;
-  double rolling_mean = 0.0, rolling_cv = 0.0;
-  std::int64_t quiet_steps = 0, window_steps = 0;
-  std::vector<std::int64_t> quiet_runs;
-  std::uint32_t window_start = 0, window_end = 0;
-  for (const lattice::MemberProfiles& m : e.members) {
-    total += m.counters;
-    present += m.present;
-    present_up += m.present_up;
-    steady_members += m.steady;
-    samples += m.samples;
-    rolling_mean += m.rolling_mean / static_cast<double>(e.members.size());
-    rolling_cv += m.rolling_cv / static_cast<double>(e.members.size());
-    quiet_steps += m.quiet_steps;
-    window_steps += m.window_steps;
-    quiet_runs.resize(std::max(quiet_runs.size(), m.quiet_runs.size()), 0);
-    for (std::size_t k = 0; k < m.quiet_runs.size(); ++k) quiet_runs[k] += m.quiet_runs[k];
-    window_start = std::max(window_start, m.steady_step);
-    window_end = std::max(window_end, m.end_step);
-  }
+  const EnsembleTotals totals = ensemble_totals(e);
   compare::write_csv(dir / "profiles.csv", profiles_table(*scene, e, command_line));
-
-  ordered_json summary;
-  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", command_line}};
-  summary["seed"] = scene->lattice.seed;
-  summary["members"] = scene->lattice.members;
-  const std::int64_t injected = total.injected, lost = total.lost, blocked = total.injection_blocked;
-  summary["particles_injected"] = injected;
-  summary["particles_present"] = present;
-  summary["particles_lost"] = lost;
-  summary["injection_blocked"] = blocked;
-  if (e.two_species) {
-    // Each species is conserved like the total: injected = present + lost, checked in every member.
-    summary["particles_injected_up"] = total.injected_up;
-    summary["particles_injected_dn"] = injected - total.injected_up;
-    summary["particles_present_up"] = present_up;
-    summary["particles_present_dn"] = present - present_up;
-    summary["particles_lost_up"] = total.lost_up;
-    summary["particles_lost_dn"] = lost - total.lost_up;
-    summary["injection_blocked_up"] = total.injection_blocked_up;
-    summary["injection_blocked_dn"] = blocked - total.injection_blocked_up;
-    const lattice::FrictionMatrix mu = lattice::friction_matrix(*params);
-    summary["friction_matrix"] = {{"up_on_up", mu[lattice::kUp][lattice::kUp]},
-                                  {"up_on_dn", mu[lattice::kUp][lattice::kDn]},
-                                  {"dn_on_up", mu[lattice::kDn][lattice::kUp]},
-                                  {"dn_on_dn", mu[lattice::kDn][lattice::kDn]},
-                                  {"meaning", "mover species on obstacle species (physics.md 1.1)"}};
-    const lattice::SpeciesProfiles& sp = e.species;
-    summary["segregation"] = {
-        {"phi_dn_far", sp.phi_dn_far.mean},
-        {"phi_dn_far_err", sp.phi_dn_far.err},
-        {"phi_dn_near", sp.phi_dn_near.mean},
-        {"phi_dn_near_err", sp.phi_dn_near.err},
-        {"phi_dn_rise", sp.phi_dn_rise.mean},
-        {"phi_dn_rise_err", sp.phi_dn_rise.err},
-        {"far_columns", {0, sp.far_last}},
-        {"near_columns", {sp.near_first, params->columns}},
-        {"meaning",
-         "fraction of dn among the grains that became bulk during the window, pooled over the columns next "
-         "to the far wall (far) and next to the pouring wall (near), per member; rise = far - near per "
-         "member; mean and standard error over the members"}};
-  }
-  summary["theta_rep_deg"] = degrees(e.theta_rep);
-  summary["theta_rep_deg_err"] = degrees(e.theta_rep_err);
-  summary["outer_region_columns"] = {e.outer_first, e.outer_last};
   const PileExchangeLaw law = pile_exchange_law(e, *params);
-  summary["exchange_law"] = exchange_law_json(law);
-  summary["steady_window"] = {{"members_steady", steady_members},
-                              {"latest_start_step", window_start},
-                              {"latest_end_step", window_end},
-                              {"height_samples", samples},
-                              {"rule", steady_rule(scene->lattice)}};
-  summary["rolling_particles"] = {{"mean", rolling_mean},
-                                  {"cv", rolling_cv},
-                                  {"meaning",
-                                   "all non-bulk particles per step of the window, member average; a "
-                                   "large coefficient of variation is intermittent (avalanche) growth"}};
-  summary["rolling_layer"] =
-      scene->lattice.flight_rows > 0
-          ? fmt::format(
-                "R counts the non-bulk particles at most {} rows above their column's top; those "
-                "higher are in free flight (F in profiles.csv)",
-                scene->lattice.flight_rows)
-          : std::string(
-                "R counts every non-bulk particle of the column (no free-flight class: lattice.flight_rows = "
-                "0)");
-  summary["intermittency"] = intermittency_json(quiet_steps, window_steps, quiet_runs);
-  summary["events"] = event_counts_json(e);
-  summary["scene"] = {
-      {"name", scene->name}, {"source", scene->source}, {"parameters", resolved_parameters_json(*scene)}};
-  compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
-
+  compare::write_file_atomically(
+      dir / "summary.json",
+      lattice_summary_json(*scene, *params, e, totals, law, command_line).dump(2) + "\n");
   // The one output that differs between identical runs: kept out of summary.json so that the same seed
   // gives byte-identical outputs (issue 8).
   compare::write_file_atomically(dir / "timing.json", ordered_json{{"wall_seconds", wall_seconds},
@@ -291,48 +359,15 @@ int lattice_command(const LatticeOptions& options, std::ostream& out, std::ostre
                                                               .dump(2) +
                                                           "\n");
   std::vector<fs::path> written{dir / "profiles.csv", dir / "summary.json", dir / "timing.json"};
-  if (options.plot) {
-    const std::string title = fmt::format("{}: member 0 after {} particles", scene->name, params->particles);
-    if (e.two_species)
-      compare::plot_png(
-          dir / "snapshot.png",
-          compare::species_snapshot_figure(e.members.front().species_snapshot, params->columns, title));
-    else
-      compare::plot_snapshot(dir / "snapshot.png", e.members.front().snapshot, params->columns, title);
-    compare::plot_png(dir / "profiles.png",
-                      profiles_figure(e, fmt::format("silofill lattice: {}", scene->name)));
-    written.push_back(dir / "snapshot.png");
-    written.push_back(dir / "profiles.png");
-  }
-
-  fmt::print(out, "silofill lattice: scene '{}' ({}), {} members x {} particles, seed {}\n", scene->name,
-             scene->source, scene->lattice.members, params->particles, scene->lattice.seed);
-  fmt::print(out, "  theta_rep = {:.2f} +- {:.2f} deg (outer region), {} of {} members steady, {} lost\n",
-             degrees(e.theta_rep), degrees(e.theta_rep_err), steady_members, e.members.size(), lost);
-  if (law.fit)
-    fmt::print(
-        out,
-        "  exchange law theta = theta_rep - K/R over [{:.4g}, {:.4g}]: theta_rep = {:.2f} +- {:.2f} deg, "
-        "gamma = {:.3g} +- {:.2g}, {}\n",
-        law.fit->x_lo, law.fit->x_hi, degrees(law.fit->theta_rep.value), degrees(law.fit->theta_rep.error),
-        law.fit->gamma.value, law.fit->gamma.error,
-        law.errors_from_scatter ? std::string("errors from the scatter about the law")
-                                : fmt::format("chi2/dof {:.2f}", law.fit->chi2_per_dof()));
-  else
-    fmt::print(out, "  no exchange-law angle: {}\n", law.why_not);
-  if (e.two_species)
-    fmt::print(
-        out, "  Phi_dn = {:.3f} +- {:.3f} next to the far wall, {:.3f} +- {:.3f} next to the pouring wall\n",
-        e.species.phi_dn_far.mean, e.species.phi_dn_far.err, e.species.phi_dn_near.mean,
-        e.species.phi_dn_near.err);
-  fmt::print(out, "  {:.2f} s wall\n", wall_seconds);
-  for (const fs::path& f : written) fmt::print(out, "  wrote {}\n", f.string());
+  if (options.plot)
+    for (const fs::path& f : write_lattice_figures(dir, *scene, *params, e)) written.push_back(f);
+  print_lattice(out, *scene, *params, e, totals, law, wall_seconds, written);
   remove_checkpoint(dir);  // complete: nothing left to resume
-  if (steady_members < static_cast<std::int64_t>(e.members.size()))
+  if (totals.steady_members < static_cast<std::int64_t>(e.members.size()))
     fmt::print(err,
                "silofill lattice: warning: {} members never reached the steady state; feed more particles "
                "(lattice.particles)\n",
-               e.members.size() - static_cast<std::size_t>(steady_members));
+               e.members.size() - static_cast<std::size_t>(totals.steady_members));
   return kExitOk;
 }
 
