@@ -126,6 +126,214 @@ nlohmann::ordered_json levels_json(const std::vector<pde::SteadyLevel>& levels) 
   return out;
 }
 
+// The steady state: by Newton, or by the transient, in segments of checkpoint_every samples when asked
+// (issue 8). kExitOk, or the exit code with a message on err.
+int run_transient(const ContinuumOptions& options, const Scene& scene, const fs::path& dir,
+                  const StopSignal& stop, pde::RunResult& r, std::ostream& err) {
+  pde::RunOptions o;
+  o.stop = &stop.flag();
+  o.checkpoint_every = options.checkpoint_every;
+  std::optional<pde::RunCheckpoint> from;
+  if (options.resume) {
+    try {
+      from = read_continuum_checkpoint(dir);
+    } catch (const std::exception& e) {
+      fmt::print(err, "silofill continuum: cannot resume: {}\n", e.what());
+      return kExitBadInput;
+    }
+    o.resume = &*from;
+  }
+  if (options.checkpoint_every > 0) {
+    write_resume_file(dir, options.args);
+    o.on_checkpoint = [&](const pde::RunCheckpoint& c) { write_continuum_checkpoint(dir, c); };
+  }
+  r = pde::run(scene.theory, scene.pde, o);
+  if (!r.interrupted) return kExitOk;
+  if (options.checkpoint_every > 0)
+    fmt::print(err, "silofill continuum: interrupted at t = {:.6g}; continue with `silofill resume {}`\n",
+               r.t, dir.string());
+  else
+    fmt::print(err, "silofill continuum: interrupted at t = {:.6g}; no checkpoint (use --checkpoint-every)\n",
+               r.t);
+  return kExitInterrupted;
+}
+
+int integrate(const ContinuumOptions& options, const Scene& scene, const fs::path& dir,
+              const StopSignal& stop, pde::RunResult& r, pde::SteadyResult& newton, std::ostream& err) {
+  try {
+    if (scene.pde.method != pde::Method::newton) return run_transient(options, scene, dir, stop, r, err);
+    if (options.checkpoint_every > 0 || options.resume)
+      throw std::invalid_argument(
+          "--checkpoint-every: the Newton method has no time to checkpoint (it takes "
+          "milliseconds); use it without");
+    r = solve(scene, &newton);
+    return kExitOk;
+  } catch (const std::invalid_argument& e) {
+    fmt::print(err, "silofill continuum: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(err, "silofill continuum: the integration failed: {}\n", e.what());
+    return kExitFailure;
+  }
+}
+
+compare::ProfileTable profiles_table(const Scene& scene, const pde::RunResult& r, const pde::PdeProfiles& pr,
+                                     const std::vector<std::string>& header) {
+  compare::ProfileTable table;
+  table.comments = header;
+  table.comments.push_back(
+      fmt::format("PDE state at t = {:.17g} ({}); rows at the cell {} where the scheme's R and slope live",
+                  r.t, r.steady ? "steady" : "NOT steady", pr.located));
+  table.comments.push_back(
+      "columns: x, h (h(L) = 0, co-moving), theta (radians), R, v" +
+      std::string(scene.is_mixture() ? ", R_up, R_dn, phi_up, phi_dn (Gamma_s/sum Gamma)" : ""));
+  table.add_column("x", pr.x);
+  table.add_column("h", pr.h);
+  table.add_column("theta", pr.theta);
+  table.add_column("R", pr.R);
+  table.add_column("v", pr.v);
+  if (scene.is_mixture()) {
+    table.add_column("R_up", pr.R_up);
+    table.add_column("R_dn", pr.R_dn);
+    table.add_column("phi_up", pr.phi_up);
+    table.add_column("phi_dn", pr.phi_dn);
+  }
+  return table;
+}
+
+// One sample quantity of every sample: 0 t, 1 mass_rel_err, 2 rise_residual, 3 roll_residual, 4 R_min,
+// 5 front_x, 6 R_at_L, 7 steps.
+std::vector<double> sample_column(const std::vector<pde::Sample>& samples, int k) {
+  std::vector<double> c;
+  for (const pde::Sample& s : samples) {
+    const double v[8] = {s.t,     s.mass_rel_err, s.rise_residual, s.roll_residual,
+                         s.R_min, s.front_x,      s.R_at_L,        static_cast<double>(s.steps)};
+    c.push_back(v[k]);
+  }
+  return c;
+}
+
+compare::ProfileTable approach_table(const Scene& scene, const pde::RunResult& r,
+                                     const std::vector<std::string>& header) {
+  compare::ProfileTable approach;
+  approach.comments = header;
+  approach.comments.push_back(
+      "approach to the steady state: rise_residual = max|dh/dt - Q/L|/(Q/L), roll_residual = "
+      "max|dR/dt|/(Q/L), front_x = the toe" +
+      std::string(scene.pde.method == pde::Method::newton
+                      ? std::string("; method newton: the samples of the transient that started it where the "
+                                    "pseudo-transient stalled (none when that started it: pseudo-time is not "
+                                    "time)")
+                      : ""));
+  const char* names[8] = {"t",     "mass_rel_err", "rise_residual", "roll_residual",
+                          "R_min", "front_x",      "R_at_L",        "steps"};
+  for (int k = 0; k < 8; ++k) approach.add_column(names[k], sample_column(r.samples, k));
+  return approach;
+}
+
+// The stratigraphy: every layer of every cell, bottom to top, heights absolute at the end of the run.
+compare::ProfileTable stratigraphy_table(const pde::RunResult& r, const std::vector<std::string>& header) {
+  compare::ProfileTable strata;
+  strata.comments = header;
+  strata.comments.push_back(fmt::format(
+      "stratigraphy Phi(x, height) at t = {:.17g}: layers below the active layer (thickness {:g}; heights "
+      "offset by it), bottom = top of the layer below",
+      r.t, r.problem.active_layer));
+  std::vector<double> sx, sb, st, sp;
+  for (int i = 0; i < r.problem.N; ++i) {
+    double bottom = 0;
+    for (const pde::Layer& l : r.stratigraphy.cells()[static_cast<std::size_t>(i)]) {
+      sx.push_back(r.problem.xc[static_cast<std::size_t>(i)]);
+      sb.push_back(bottom);
+      st.push_back(l.top);
+      sp.push_back(l.phi_up);
+      bottom = l.top;
+    }
+  }
+  strata.add_column("x", sx);
+  strata.add_column("z_bottom", sb);
+  strata.add_column("z_top", st);
+  strata.add_column("phi_up", sp);
+  return strata;
+}
+
+// summary.json without its list of outputs.
+nlohmann::ordered_json continuum_summary_json(const Scene& scene, const pde::RunResult& r,
+                                              const pde::SteadyResult& newton, const pde::PdeProfiles& pr,
+                                              const std::string& command_line) {
+  nlohmann::ordered_json summary;
+  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", command_line}};
+  summary["scene"] = {{"name", scene.name}, {"source", scene.source}};
+  summary["parameters"] = resolved_parameters_json(scene);
+  summary["steady"] = r.steady;
+  summary["t_final"] = r.t;
+  summary["t_steady"] = r.t_steady;
+  summary["mass_balance_rel_err"] = r.mass_balance_rel_err;
+  if (r.problem.matrix) summary["species_balance_rel_err"] = r.species_balance_rel_err;
+  summary["R_min"] = r.R_min;
+  summary["finite"] = r.finite;
+  summary["solver"] = stats_json(r.stats);
+  if (scene.pde.method == pde::Method::newton) {
+    summary["newton_levels"] = levels_json(newton.levels);
+    summary["conservation_rel_err"] = newton.conservation_rel_err;
+  }
+  const double e = closed_form_error(scene, r);
+  if (std::isfinite(e)) summary["closed_form_R_max_rel_err"] = e;
+  if (scene.is_mixture() && (scene.pde.closure == pde::Closure::A ||
+                             (scene.pde.closure == pde::Closure::matrix && scene.pde.matrix.thick))) {
+    const auto& m = *scene.theory.mixture;
+    summary["r_fit"] = fit_r(pr, scene.theory.L);
+    summary["r_theory"] = continuum::closure_a_exponent(scene.theory.gamma, m.theta_up - m.theta_dn,
+                                                        scene.theory.L, scene.theory.Q);
+  }
+  return summary;
+}
+
+compare::Figure continuum_figure(const Scene& scene, const pde::RunResult& r, const pde::PdeProfiles& pr) {
+  compare::Figure fig;
+  fig.title = fmt::format("silofill continuum: {}", scene.name);
+  std::vector<double> theta_deg;
+  for (double th : pr.theta) theta_deg.push_back(degrees(th));
+  fig.panels.push_back({"rolling layer", "x", "R", {{"R (PDE)", pr.x, pr.R}}});
+  fig.panels.push_back({"angle", "x", "theta (deg)", {{"theta (PDE)", pr.x, theta_deg}}});
+  fig.panels.push_back({"height", "x", "h", {{"h (PDE)", pr.x, pr.h}}});
+  fig.panels.push_back(
+      {"approach",
+       "t",
+       "rise residual",
+       {{"max|dh/dt - Q/L|/(Q/L)", sample_column(r.samples, 0), sample_column(r.samples, 2)}}});
+  return fig;
+}
+
+void print_continuum(std::ostream& out, const Scene& scene, const pde::RunResult& r,
+                     const pde::SteadyResult& newton, const nlohmann::ordered_json& summary,
+                     const std::vector<std::string>& files) {
+  const std::vector<pde::SteadyLevel>& levels = newton.levels;
+  if (scene.pde.method == pde::Method::newton) {
+    // The grid that gave Newton its start: the first that did not hand it on.
+    const auto start = std::find_if(levels.begin(), levels.end(), [](const pde::SteadyLevel& l) {
+      return l.how.find("start handed to the next grid") == std::string::npos;
+    });
+    fmt::print(
+        out,
+        "silofill continuum: scene '{}': {} by Newton over {} grids ({:.3f} s; start on N = {}: {}, {} "
+        "steps)\n",
+        scene.name, r.steady ? "steady" : "NOT steady", levels.size(), r.wall_seconds, start->N, start->how,
+        start->steps);
+  } else
+    fmt::print(out, "silofill continuum: scene '{}': {} at t = {:.6g} after {} steps ({:.3f} s)\n",
+               scene.name, r.steady ? "steady" : "NOT steady", r.t, r.stats.steps, r.wall_seconds);
+  if (scene.pde.method == pde::Method::newton)
+    fmt::print(out, "  mass balance in rate form |sum dx f| / Q = {:.3g} at the steady state\n",
+               newton.conservation_rel_err);
+  else
+    fmt::print(out, "  mass balance error {:.3g} (largest relative over the run)\n", r.mass_balance_rel_err);
+  if (summary.contains("r_fit"))
+    fmt::print(out, "  r_fit = {:.6g}, r_theory = {:.6g}\n", summary["r_fit"].get<double>(),
+               summary["r_theory"].get<double>());
+  for (const std::string& f : files) fmt::print(out, "  wrote {}\n", f);
+}
+
 }  // namespace
 
 int continuum_command(const ContinuumOptions& options, std::ostream& out, std::ostream& err) {
@@ -137,162 +345,21 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
   if (!claim) return kExitBadInput;
   pde::RunResult r;
   pde::SteadyResult newton;
-  const std::vector<pde::SteadyLevel>& levels = newton.levels;
   const StopSignal stop;
-  try {
-    if (scene->pde.method == pde::Method::newton) {
-      if (options.checkpoint_every > 0 || options.resume)
-        throw std::invalid_argument(
-            "--checkpoint-every: the Newton method has no time to checkpoint (it takes "
-            "milliseconds); use it without");
-      r = solve(*scene, &newton);
-    } else {
-      // The transient, in segments of checkpoint_every samples when asked (issue 8).
-      pde::RunOptions o;
-      o.stop = &stop.flag();
-      o.checkpoint_every = options.checkpoint_every;
-      std::optional<pde::RunCheckpoint> from;
-      if (options.resume) {
-        try {
-          from = read_continuum_checkpoint(dir);
-        } catch (const std::exception& e) {
-          fmt::print(err, "silofill continuum: cannot resume: {}\n", e.what());
-          return kExitBadInput;
-        }
-        o.resume = &*from;
-      }
-      if (options.checkpoint_every > 0) {
-        write_resume_file(dir, options.args);
-        o.on_checkpoint = [&](const pde::RunCheckpoint& c) { write_continuum_checkpoint(dir, c); };
-      }
-      r = pde::run(scene->theory, scene->pde, o);
-      if (r.interrupted) {
-        if (options.checkpoint_every > 0)
-          fmt::print(err,
-                     "silofill continuum: interrupted at t = {:.6g}; continue with `silofill resume {}`\n",
-                     r.t, dir.string());
-        else
-          fmt::print(
-              err, "silofill continuum: interrupted at t = {:.6g}; no checkpoint (use --checkpoint-every)\n",
-              r.t);
-        return kExitInterrupted;
-      }
-    }
-  } catch (const std::invalid_argument& e) {
-    fmt::print(err, "silofill continuum: {}\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    fmt::print(err, "silofill continuum: the integration failed: {}\n", e.what());
-    return kExitFailure;
-  }
+  if (const int code = integrate(options, *scene, dir, stop, r, newton, err); code != kExitOk) return code;
   const pde::PdeProfiles pr = pde::profiles(r.problem, r.y);
   const std::string command_line = result_relevant_command_line(options.command_line);
   const std::vector<std::string> header = scene_header_lines(*scene, command_line);
-
-  compare::ProfileTable table;
-  table.comments = header;
-  table.comments.push_back(
-      fmt::format("PDE state at t = {:.17g} ({}); rows at the cell {} where the scheme's R and slope live",
-                  r.t, r.steady ? "steady" : "NOT steady", pr.located));
-  table.comments.push_back(
-      "columns: x, h (h(L) = 0, co-moving), theta (radians), R, v" +
-      std::string(scene->is_mixture() ? ", R_up, R_dn, phi_up, phi_dn (Gamma_s/sum Gamma)" : ""));
-  table.add_column("x", pr.x);
-  table.add_column("h", pr.h);
-  table.add_column("theta", pr.theta);
-  table.add_column("R", pr.R);
-  table.add_column("v", pr.v);
-  if (scene->is_mixture()) {
-    table.add_column("R_up", pr.R_up);
-    table.add_column("R_dn", pr.R_dn);
-    table.add_column("phi_up", pr.phi_up);
-    table.add_column("phi_dn", pr.phi_dn);
-  }
-  compare::write_csv(dir / "profiles.csv", table);
-
-  compare::ProfileTable approach;
-  approach.comments = header;
-  approach.comments.push_back(
-      "approach to the steady state: rise_residual = max|dh/dt - Q/L|/(Q/L), roll_residual = "
-      "max|dR/dt|/(Q/L), front_x = the toe" +
-      std::string(scene->pde.method == pde::Method::newton
-                      ? std::string("; method newton: the samples of the transient that started it where the "
-                                    "pseudo-transient stalled (none when that started it: pseudo-time is not "
-                                    "time)")
-                      : ""));
-  std::vector<double> cols[8];
-  for (const pde::Sample& s : r.samples) {
-    const double v[8] = {s.t,     s.mass_rel_err, s.rise_residual, s.roll_residual,
-                         s.R_min, s.front_x,      s.R_at_L,        static_cast<double>(s.steps)};
-    for (int k = 0; k < 8; ++k) cols[k].push_back(v[k]);
-  }
-  const char* names[8] = {"t",     "mass_rel_err", "rise_residual", "roll_residual",
-                          "R_min", "front_x",      "R_at_L",        "steps"};
-  for (int k = 0; k < 8; ++k) approach.add_column(names[k], cols[k]);
-  compare::write_csv(dir / "approach.csv", approach);
+  compare::write_csv(dir / "profiles.csv", profiles_table(*scene, r, pr, header));
+  compare::write_csv(dir / "approach.csv", approach_table(*scene, r, header));
   std::vector<std::string> files = {(dir / "profiles.csv").string(), (dir / "approach.csv").string()};
   if (r.problem.matrix) {
-    // The stratigraphy: every layer of every cell, bottom to top, heights absolute at the end of the run.
-    compare::ProfileTable strata;
-    strata.comments = header;
-    strata.comments.push_back(fmt::format(
-        "stratigraphy Phi(x, height) at t = {:.17g}: layers below the active layer (thickness {:g}; heights "
-        "offset by it), bottom = top of the layer below",
-        r.t, r.problem.active_layer));
-    std::vector<double> sx, sb, st, sp;
-    for (int i = 0; i < r.problem.N; ++i) {
-      double bottom = 0;
-      for (const pde::Layer& l : r.stratigraphy.cells()[static_cast<std::size_t>(i)]) {
-        sx.push_back(r.problem.xc[static_cast<std::size_t>(i)]);
-        sb.push_back(bottom);
-        st.push_back(l.top);
-        sp.push_back(l.phi_up);
-        bottom = l.top;
-      }
-    }
-    strata.add_column("x", sx);
-    strata.add_column("z_bottom", sb);
-    strata.add_column("z_top", st);
-    strata.add_column("phi_up", sp);
-    compare::write_csv(dir / "stratigraphy.csv", strata);
+    compare::write_csv(dir / "stratigraphy.csv", stratigraphy_table(r, header));
     files.push_back((dir / "stratigraphy.csv").string());
   }
-
-  nlohmann::ordered_json summary;
-  summary["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", command_line}};
-  summary["scene"] = {{"name", scene->name}, {"source", scene->source}};
-  summary["parameters"] = resolved_parameters_json(*scene);
-  summary["steady"] = r.steady;
-  summary["t_final"] = r.t;
-  summary["t_steady"] = r.t_steady;
-  summary["mass_balance_rel_err"] = r.mass_balance_rel_err;
-  if (r.problem.matrix) summary["species_balance_rel_err"] = r.species_balance_rel_err;
-  summary["R_min"] = r.R_min;
-  summary["finite"] = r.finite;
-  summary["solver"] = stats_json(r.stats);
-  if (scene->pde.method == pde::Method::newton) {
-    summary["newton_levels"] = levels_json(levels);
-    summary["conservation_rel_err"] = newton.conservation_rel_err;
-  }
-  const double e = closed_form_error(*scene, r);
-  if (std::isfinite(e)) summary["closed_form_R_max_rel_err"] = e;
-  if (scene->is_mixture() && (scene->pde.closure == pde::Closure::A ||
-                              (scene->pde.closure == pde::Closure::matrix && scene->pde.matrix.thick))) {
-    const auto& m = *scene->theory.mixture;
-    summary["r_fit"] = fit_r(pr, scene->theory.L);
-    summary["r_theory"] = continuum::closure_a_exponent(scene->theory.gamma, m.theta_up - m.theta_dn,
-                                                        scene->theory.L, scene->theory.Q);
-  }
+  nlohmann::ordered_json summary = continuum_summary_json(*scene, r, newton, pr, command_line);
   if (options.plot) {
-    compare::Figure fig;
-    fig.title = fmt::format("silofill continuum: {}", scene->name);
-    std::vector<double> theta_deg;
-    for (double th : pr.theta) theta_deg.push_back(degrees(th));
-    fig.panels.push_back({"rolling layer", "x", "R", {{"R (PDE)", pr.x, pr.R}}});
-    fig.panels.push_back({"angle", "x", "theta (deg)", {{"theta (PDE)", pr.x, theta_deg}}});
-    fig.panels.push_back({"height", "x", "h", {{"h (PDE)", pr.x, pr.h}}});
-    fig.panels.push_back({"approach", "t", "rise residual", {{"max|dh/dt - Q/L|/(Q/L)", cols[0], cols[2]}}});
-    compare::plot_png(dir / "profiles.png", fig);
+    compare::plot_png(dir / "profiles.png", continuum_figure(*scene, r, pr));
     files.push_back((dir / "profiles.png").string());
   }
   files.push_back((dir / "summary.json").string());
@@ -303,30 +370,7 @@ int continuum_command(const ContinuumOptions& options, std::ostream& out, std::o
       dir / "timing.json",
       nlohmann::ordered_json{{"wall_seconds", r.wall_seconds}, {"resumed", options.resume}}.dump(2) + "\n");
   files.push_back((dir / "timing.json").string());
-
-  if (scene->pde.method == pde::Method::newton) {
-    // The grid that gave Newton its start: the first that did not hand it on.
-    const auto start = std::find_if(levels.begin(), levels.end(), [](const pde::SteadyLevel& l) {
-      return l.how.find("start handed to the next grid") == std::string::npos;
-    });
-    fmt::print(
-        out,
-        "silofill continuum: scene '{}': {} by Newton over {} grids ({:.3f} s; start on N = {}: {}, {} "
-        "steps)\n",
-        scene->name, r.steady ? "steady" : "NOT steady", levels.size(), r.wall_seconds, start->N, start->how,
-        start->steps);
-  } else
-    fmt::print(out, "silofill continuum: scene '{}': {} at t = {:.6g} after {} steps ({:.3f} s)\n",
-               scene->name, r.steady ? "steady" : "NOT steady", r.t, r.stats.steps, r.wall_seconds);
-  if (scene->pde.method == pde::Method::newton)
-    fmt::print(out, "  mass balance in rate form |sum dx f| / Q = {:.3g} at the steady state\n",
-               newton.conservation_rel_err);
-  else
-    fmt::print(out, "  mass balance error {:.3g} (largest relative over the run)\n", r.mass_balance_rel_err);
-  if (summary.contains("r_fit"))
-    fmt::print(out, "  r_fit = {:.6g}, r_theory = {:.6g}\n", summary["r_fit"].get<double>(),
-               summary["r_theory"].get<double>());
-  for (const std::string& f : files) fmt::print(out, "  wrote {}\n", f);
+  print_continuum(out, *scene, r, newton, summary, files);
   remove_checkpoint(dir);  // complete: nothing left to resume
   return r.steady ? kExitOk : kExitFailure;
 }
