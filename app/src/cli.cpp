@@ -11,15 +11,11 @@
 
 #include "silofill/app/commands.hpp"
 #include "silofill/scene/scene.hpp"
-#include "silofill/study/bench_lattice.hpp"
-#include "silofill/study/continuum_run.hpp"
 #include "silofill/study/lattice_checkpoint.hpp"
-#include "silofill/study/lattice_run.hpp"
 #include "silofill/study/output_directory.hpp"
 #include "silofill/study/output_header.hpp"
 #include "silofill/study/processes.hpp"
-#include "silofill/study/run.hpp"
-#include "silofill/study/sweep.hpp"
+#include "silofill/study/study.hpp"
 
 namespace silofill::app {
 

@@ -88,6 +88,122 @@ ordered_json grid_json(const SweepSpec& spec, const std::vector<SweepPoint>& poi
   return g;
 }
 
+// Runs one point into DIR/pNNNN/ with this rank alone, and writes its log.txt and status.json.
+struct PointRun {
+  int code = kExitFailure;
+  double seconds = 0;
+  bool done = false, stopped = false;
+};
+
+PointRun run_point(const SweepOptions& o, const SweepSpec& spec, const SweepPoint& p, const StopSignal& stop,
+                   const Processes& procs) {
+  const fs::path pd = sweep_point_dir(o.out_dir, p.index);
+  fs::create_directories(pd);
+  RunOptions run;
+  run.scene.file = spec.scene;
+  run.scene.overrides = p.overrides;
+  run.out_dir = pd;
+  run.threads = o.threads;
+  run.bootstrap = spec.bootstrap;
+  run.plot = o.point_plots;
+  run.command_line = fmt::format("{} [point {}: {}]", o.command_line, p.index, p.label);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::ostringstream log_out, log_err;
+  PointRun r;
+  {
+    const LocalScope local;  // this rank runs the point's ensemble alone
+    try {
+      r.code = run_pipeline_command(run, log_out, log_err);
+    } catch (const std::exception& ex) {
+      log_err << "silofill sweep: " << ex.what() << "\n";
+    }
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  compare::write_file_atomically(pd / "log.txt", log_out.str() + log_err.str());
+  r.done = r.code == kExitOk;
+  r.stopped = r.code == kExitInterrupted && stop.flag().load();
+  const ordered_json status = {{"status", r.done      ? "done"
+                                          : r.stopped ? "interrupted"
+                                                      : "failed"},
+                               {"exit_code", r.code},
+                               {"point", p.label},
+                               {"seconds", r.seconds},
+                               {"rank", procs.rank}};
+  compare::write_file_atomically(pd / "status.json", status.dump(2) + "\n");
+  return r;
+}
+
+// DIR/sweep.json (rank 0): the sweep, its command and its grid. False, with a message, if it cannot be
+// written.
+bool write_sweep_json(const SweepOptions& o, const SweepSpec& spec, const ordered_json& grid,
+                      std::ostream& err) {
+  try {
+    fs::create_directories(o.out_dir);
+    ordered_json j;
+    j["sweep"] = {{"name", spec.name}, {"file", spec.file.string()}, {"description", spec.description}};
+    j["command"] = o.command_line;
+    j["grid"] = grid;
+    compare::write_file_atomically(o.out_dir / "sweep.json", j.dump(2) + "\n");
+    return true;
+  } catch (const std::exception& ex) {
+    fmt::print(err, "silofill sweep: {}\n", ex.what());
+    return false;
+  }
+}
+
+// The points left to this sweep, shared among the ranks as they come free. SIGINT/SIGTERM: the running
+// point is abandoned (its lattice within a few thousand steps), no new one starts (issue 17 item 5).
+// Sets failed and interrupted; every rank returns from here, none leaves early.
+void run_points(const SweepOptions& o, const SweepSpec& spec, const std::vector<SweepPoint>& points,
+                const std::vector<int>& todo, const StopSignal& stop, const Processes& procs, bool& failed,
+                bool& interrupted, std::ostream& err) {
+  const auto loop_start = std::chrono::steady_clock::now();
+  int ran_here = 0;
+  SharedCounter counter;
+  for (int k = counter.next(); k < static_cast<int>(todo.size()) && !stop.flag().load(); k = counter.next())
+    try {
+      const SweepPoint& p = points[static_cast<std::size_t>(todo[static_cast<std::size_t>(k)])];
+      const PointRun r = run_point(o, spec, p, stop, procs);
+      failed = failed || (!r.done && !r.stopped);
+      interrupted = interrupted || r.stopped;
+      ++ran_here;
+      // The estimate: this rank's mean time per point, over the points left, shared by every rank.
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+      const int left = static_cast<int>(todo.size()) - k - 1;
+      fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}; {} left, about {:.0f} s\n",
+                 p.index, p.label,
+                 r.done      ? "done"
+                 : r.stopped ? "interrupted"
+                             : fmt::format("FAILED (exit {}; {})", r.code,
+                                           (sweep_point_dir(o.out_dir, p.index) / "log.txt").string()),
+                 r.seconds, procs.rank, left, elapsed / ran_here * left / procs.size);
+    } catch (const std::exception& ex) {  // the point's directory, log or status could not be written
+      fmt::print(err, "silofill sweep: point {}: {} (rank {})\n", todo[static_cast<std::size_t>(k)],
+                 ex.what(), procs.rank);
+      failed = true;
+    }
+}
+
+// Rank 0, every point run: the sweep's tables, figures and report; a failure if any point is not done.
+int finish_sweep(const SweepOptions& o, const SweepSpec& spec, const std::vector<SweepPoint>& points,
+                 std::ostream& out, std::ostream& err) {
+  try {
+    write_sweep_products(o.out_dir, o.command_line, spec, points, out);
+  } catch (const std::exception& ex) {
+    fmt::print(err, "silofill sweep: {}\n", ex.what());
+    return kExitFailure;
+  }
+  int missing = 0;
+  for (const SweepPoint& p : points) missing += !point_done(o.out_dir, p.index);
+  if (missing > 0) {
+    fmt::print(err, "silofill sweep: {} of {} points not done; run the same command again to retry them\n",
+               missing, points.size());
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
@@ -129,85 +245,16 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   // every barrier (a rank that returned would leave the others waiting there for ever).
   bool failed = false;
   if (procs.root()) {
-    try {
-      fs::create_directories(o.out_dir);
-      ordered_json j;
-      j["sweep"] = {{"name", spec->name}, {"file", spec->file.string()}, {"description", spec->description}};
-      j["command"] = o.command_line;
-      j["grid"] = grid;
-      compare::write_file_atomically(o.out_dir / "sweep.json", j.dump(2) + "\n");
-    } catch (const std::exception& ex) {
-      fmt::print(err, "silofill sweep: {}\n", ex.what());
-      failed = true;
-    }
+    failed = !write_sweep_json(o, *spec, grid, err);
     fmt::print(out, "silofill sweep '{}': {} points, {} done before, {} to run on {} process{}\n", spec->name,
                points.size(), points.size() - todo.size(), todo.size(), procs.size,
                procs.size > 1 ? "es" : "");
   }
   barrier();
-
-  // SIGINT/SIGTERM: the running point is abandoned (its lattice within a few thousand steps), no new one
-  // starts, and the sweep ends with exit 130; the same command again continues (issue 17 item 5).
+  // The sweep ends with exit 130 when interrupted; the same command again continues.
   const StopSignal stop;
   bool interrupted = false;
-  const auto loop_start = std::chrono::steady_clock::now();
-  int ran_here = 0;
-  {
-    SharedCounter counter;
-    for (int k = counter.next(); k < static_cast<int>(todo.size()) && !stop.flag().load(); k = counter.next())
-      try {
-        const SweepPoint& p = points[static_cast<std::size_t>(todo[static_cast<std::size_t>(k)])];
-        const fs::path pd = sweep_point_dir(o.out_dir, p.index);
-        fs::create_directories(pd);
-        RunOptions run;
-        run.scene.file = spec->scene;
-        run.scene.overrides = p.overrides;
-        run.out_dir = pd;
-        run.threads = o.threads;
-        run.bootstrap = spec->bootstrap;
-        run.plot = o.point_plots;
-        run.command_line = fmt::format("{} [point {}: {}]", o.command_line, p.index, p.label);
-        const auto t0 = std::chrono::steady_clock::now();
-        std::ostringstream log_out, log_err;
-        int code = kExitFailure;
-        {
-          const LocalScope local;  // this rank runs the point's ensemble alone
-          try {
-            code = run_pipeline_command(run, log_out, log_err);
-          } catch (const std::exception& ex) {
-            log_err << "silofill sweep: " << ex.what() << "\n";
-          }
-        }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        compare::write_file_atomically(pd / "log.txt", log_out.str() + log_err.str());
-        const bool done = code == kExitOk, stopped = code == kExitInterrupted && stop.flag().load();
-        failed = failed || (!done && !stopped);
-        interrupted = interrupted || stopped;
-        ++ran_here;
-        const ordered_json status = {{"status", done      ? "done"
-                                                : stopped ? "interrupted"
-                                                          : "failed"},
-                                     {"exit_code", code},
-                                     {"point", p.label},
-                                     {"seconds", seconds},
-                                     {"rank", procs.rank}};
-        compare::write_file_atomically(pd / "status.json", status.dump(2) + "\n");
-        // The estimate: this rank's mean time per point, over the points left, shared by every rank.
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
-        const int left = static_cast<int>(todo.size()) - k - 1;
-        fmt::print(err, "silofill sweep: point {} ({}): {} in {:.1f} s on rank {}; {} left, about {:.0f} s\n",
-                   p.index, p.label,
-                   done      ? "done"
-                   : stopped ? "interrupted"
-                             : fmt::format("FAILED (exit {}; {})", code, (pd / "log.txt").string()),
-                   seconds, procs.rank, left, elapsed / ran_here * left / procs.size);
-      } catch (const std::exception& ex) {  // the point's directory, log or status could not be written
-        fmt::print(err, "silofill sweep: point {}: {} (rank {})\n", todo[static_cast<std::size_t>(k)],
-                   ex.what(), procs.rank);
-        failed = true;
-      }
-  }
+  run_points(o, *spec, points, todo, stop, procs, failed, interrupted, err);
   barrier();
   if (stop.flag().load() || interrupted) {
     if (procs.root())
@@ -217,20 +264,7 @@ int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     return kExitInterrupted;
   }
   if (!procs.root()) return failed ? kExitFailure : kExitOk;
-  try {
-    write_sweep_products(o.out_dir, o.command_line, *spec, points, out);
-  } catch (const std::exception& ex) {
-    fmt::print(err, "silofill sweep: {}\n", ex.what());
-    return kExitFailure;
-  }
-  int missing = 0;
-  for (const SweepPoint& p : points) missing += !point_done(o.out_dir, p.index);
-  if (missing > 0) {
-    fmt::print(err, "silofill sweep: {} of {} points not done; run the same command again to retry them\n",
-               missing, points.size());
-    return kExitFailure;
-  }
-  return kExitOk;
+  return finish_sweep(o, *spec, points, out, err);
 }
 
 }  // namespace silofill::study
