@@ -401,14 +401,57 @@ std::vector<double> pareto_flags(const std::vector<double>& wall, const std::vec
   return flag;
 }
 
-}  // namespace
+// The points of the work-precision study, one row each (bench.csv's columns).
+struct BenchRows {
+  std::vector<double> N, tol, wall, rhs, jac, steps, err, face_err, steady, is_default;
+  std::vector<std::string> name, method;
+};
 
-int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& out, std::ostream& err) {
-  std::optional<Scene> scene = load_selected_scene(options.scene, err);
-  if (!scene) return kExitBadInput;
-  const fs::path dir = options.out_dir.value_or(fs::path("out") / "bench-continuum");
-  const auto claim = claim_output_directory(dir, "bench continuum", ClaimMode::fresh, err);
-  if (!claim) return kExitBadInput;
+// Runs one point (median of options.repeats runs) and appends its row; false when it failed or was slower
+// than the budget.
+bool bench_point(const ContinuumBenchOptions& options, const Scene& scene, const BenchMethod& m, int N,
+                 double tol, BenchRows& rows, std::ostream& out) {
+  Scene s = scene;
+  s.pde.method = m.method;
+  s.pde.N = N;
+  s.pde.rtol = tol;
+  s.pde.integrator = m.integrator;
+  s.pde.steady_tol = std::max(10 * tol, 1e-9);
+  std::vector<double> walls;
+  pde::RunResult r;
+  try {
+    for (int k = 0; k < std::max(1, options.repeats); ++k) {
+      r = solve(s);
+      walls.push_back(r.wall_seconds);
+      if (r.wall_seconds > options.budget_seconds) break;  // one run says enough
+    }
+  } catch (const std::exception& e) {
+    fmt::print(out, "  {} N={} tol={:g}: failed: {}\n", m.name, N, tol, e.what());
+    return false;
+  }
+  std::sort(walls.begin(), walls.end());
+  const bool is_default = m.method == scene.pde.method && m.integrator == scene.pde.integrator &&
+                          N == scene.pde.N && tol == scene.pde.rtol;
+  rows.name.push_back(m.name);
+  rows.method.push_back(std::string(pde::to_string(m.method)));
+  rows.N.push_back(N), rows.tol.push_back(tol);
+  rows.wall.push_back(walls[walls.size() / 2]);
+  rows.rhs.push_back(static_cast<double>(r.stats.rhs_evals + r.stats.rhs_evals_implicit));
+  rows.jac.push_back(static_cast<double>(r.stats.jacobian_evals));
+  rows.steps.push_back(static_cast<double>(r.stats.steps));
+  rows.err.push_back(profile_error(s, r));
+  rows.face_err.push_back(closed_form_error(s, r));
+  rows.steady.push_back(r.steady ? 1 : 0);
+  rows.is_default.push_back(is_default ? 1 : 0);
+  fmt::print(out, "  {} N={} tol={:g}: {:.4f} s, error {:.3g}{}\n", m.name, N, tol, rows.wall.back(),
+             rows.err.back(), r.steady ? "" : " (not steady)");
+  out.flush();  // a long study shows its progress
+  return rows.wall.back() <= options.budget_seconds;
+}
+
+// Every integrator at every tolerance over the grids, each series up to the first point over the budget,
+// and the scene's own setting.
+BenchRows bench_points(const ContinuumBenchOptions& options, const Scene& scene, std::ostream& out) {
   const std::vector<double> tols =
       options.quick ? std::vector<double>{1e-4, 1e-6} : std::vector<double>{1e-3, 1e-4, 1e-6, 1e-8, 1e-10};
   const std::vector<int> grids =
@@ -418,70 +461,27 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
       {pde::Method::transient, pde::Integrator::arkode_imex, "arkode-imex"},
       {pde::Method::transient, pde::Integrator::arkode_erk, "arkode-erk"},
       {pde::Method::newton, pde::Integrator::cvode_bdf, "newton"}};
-  std::vector<double> c_N, c_tol, c_wall, c_rhs, c_jac, c_steps, c_err, c_face_err, c_steady, c_default;
-  std::vector<std::string> c_name, c_method;
-  // Runs one point and appends its row; false when it failed or was slower than the budget.
-  auto point = [&](const BenchMethod& m, int N, double tol) {
-    Scene s = *scene;
-    s.pde.method = m.method;
-    s.pde.N = N;
-    s.pde.rtol = tol;
-    s.pde.integrator = m.integrator;
-    s.pde.steady_tol = std::max(10 * tol, 1e-9);
-    std::vector<double> walls;
-    pde::RunResult r;
-    try {
-      for (int k = 0; k < std::max(1, options.repeats); ++k) {
-        r = solve(s);
-        walls.push_back(r.wall_seconds);
-        if (r.wall_seconds > options.budget_seconds) break;  // one run says enough
-      }
-    } catch (const std::exception& e) {
-      fmt::print(out, "  {} N={} tol={:g}: failed: {}\n", m.name, N, tol, e.what());
-      return false;
-    }
-    std::sort(walls.begin(), walls.end());
-    const bool is_default = m.method == scene->pde.method && m.integrator == scene->pde.integrator &&
-                            N == scene->pde.N && tol == scene->pde.rtol;
-    c_name.push_back(m.name);
-    c_method.push_back(std::string(pde::to_string(m.method)));
-    c_N.push_back(N), c_tol.push_back(tol);
-    c_wall.push_back(walls[walls.size() / 2]);
-    c_rhs.push_back(static_cast<double>(r.stats.rhs_evals + r.stats.rhs_evals_implicit));
-    c_jac.push_back(static_cast<double>(r.stats.jacobian_evals));
-    c_steps.push_back(static_cast<double>(r.stats.steps));
-    c_err.push_back(profile_error(s, r));
-    c_face_err.push_back(closed_form_error(s, r));
-    c_steady.push_back(r.steady ? 1 : 0);
-    c_default.push_back(is_default ? 1 : 0);
-    fmt::print(out, "  {} N={} tol={:g}: {:.4f} s, error {:.3g}{}\n", m.name, N, tol, c_wall.back(),
-               c_err.back(), r.steady ? "" : " (not steady)");
-    out.flush();  // a long study shows its progress
-    return c_wall.back() <= options.budget_seconds;
-  };
+  BenchRows rows;
   for (const BenchMethod& m : methods)
     for (double tol : tols)
       for (int N : grids)
-        if (!point(m, N, tol)) break;  // finer grids would only be slower
+        if (!bench_point(options, scene, m, N, tol, rows, out)) break;  // finer grids would only be slower
   // The scene's own setting is always measured, so that the plot can mark it.
-  if (std::find(c_default.begin(), c_default.end(), 1.0) == c_default.end()) {
-    const std::string name = scene->pde.method == pde::Method::newton
+  if (std::find(rows.is_default.begin(), rows.is_default.end(), 1.0) == rows.is_default.end()) {
+    const std::string name = scene.pde.method == pde::Method::newton
                                  ? std::string("newton")
-                                 : std::string(pde::to_string(scene->pde.integrator));
-    point({scene->pde.method, scene->pde.integrator, name}, scene->pde.N, scene->pde.rtol);
+                                 : std::string(pde::to_string(scene.pde.integrator));
+    bench_point(options, scene, {scene.pde.method, scene.pde.integrator, name}, scene.pde.N, scene.pde.rtol,
+                rows, out);
   }
-  // Fronts: among the transient integrations (the only way to get the approach to the steady state) and
-  // among every point.
-  std::vector<std::size_t> all(c_N.size()), transient;
-  for (std::size_t k = 0; k < c_N.size(); ++k) {
-    all[k] = k;
-    if (c_method[k] == "transient") transient.push_back(k);
-  }
-  const std::vector<double> front_transient = pareto_flags(c_wall, c_err, transient);
-  const std::vector<double> front_all = pareto_flags(c_wall, c_err, all);
+  return rows;
+}
 
+compare::ProfileTable bench_table(const ContinuumBenchOptions& options, const Scene& scene,
+                                  const BenchRows& rows, const std::vector<double>& front_transient,
+                                  const std::vector<double>& front_all) {
   compare::ProfileTable t;
-  t.comments = scene_header_lines(*scene, options.command_line);
+  t.comments = scene_header_lines(scene, options.command_line);
   t.comments.push_back(fmt::format(
       "work-precision: wall = median of {} runs (one when a run exceeded {:g} s) from an empty silo to the "
       "steady state (steady_tol = max(10 tol, 1e-9)); tol is rtol for the transient, and for newton that of "
@@ -492,24 +492,27 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
       "stops at the first N slower than the budget; pareto_transient / pareto_all: on the front of the "
       "transient points / of all points",
       options.repeats, options.budget_seconds));
-  t.add_column("N", c_N);
-  t.add_column("tol", c_tol);
-  t.add_column("wall_seconds", c_wall);
-  t.add_column("rhs_evals", c_rhs);
-  t.add_column("jacobian_evals", c_jac);
-  t.add_column("steps", c_steps);
-  t.add_column("error", c_err);
-  t.add_column("face_error", c_face_err);
-  t.add_column("steady", c_steady);
-  t.add_column("scene_default", c_default);
+  t.add_column("N", rows.N);
+  t.add_column("tol", rows.tol);
+  t.add_column("wall_seconds", rows.wall);
+  t.add_column("rhs_evals", rows.rhs);
+  t.add_column("jacobian_evals", rows.jac);
+  t.add_column("steps", rows.steps);
+  t.add_column("error", rows.err);
+  t.add_column("face_error", rows.face_err);
+  t.add_column("steady", rows.steady);
+  t.add_column("scene_default", rows.is_default);
   t.add_column("pareto_transient", front_transient);
   t.add_column("pareto_all", front_all);
-  t.add_text_column("integrator", c_name);
-  t.add_text_column("method", c_method);
-  compare::write_csv(dir / "bench.csv", t);
+  t.add_text_column("integrator", rows.name);
+  t.add_text_column("method", rows.method);
+  return t;
+}
 
+compare::Figure bench_figure(const Scene& scene, const BenchRows& rows,
+                             const std::vector<double>& front_all) {
   compare::Figure fig;
-  fig.title = fmt::format("silofill bench continuum: work-precision ({})", scene->name);
+  fig.title = fmt::format("silofill bench continuum: work-precision ({})", scene.name);
   fig.columns = 1;
   fig.width = 1400;
   compare::Panel panel{"error vs wall time (lines: one integrator and tolerance over N)",
@@ -518,27 +521,50 @@ int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& 
                        {}};
   panel.log_x = panel.log_y = true;
   panel.key = "outside right";
-  for (std::size_t k = 0; k < c_N.size(); ++k) {
-    const std::string label = fmt::format("{} tol={:g}", c_name[k], c_tol[k]);
+  for (std::size_t k = 0; k < rows.N.size(); ++k) {
+    const std::string label = fmt::format("{} tol={:g}", rows.name[k], rows.tol[k]);
     auto it = std::find_if(panel.series.begin(), panel.series.end(),
                            [&](const compare::Series& s) { return s.label == label; });
     if (it == panel.series.end())
       it = panel.series.insert(panel.series.end(), {label, {}, {}, "linespoints"});
-    it->x.push_back(c_wall[k]);
-    it->y.push_back(c_err[k]);
+    it->x.push_back(rows.wall[k]);
+    it->y.push_back(rows.err[k]);
   }
   compare::Series front{"Pareto front (all)", {}, {}, "points pt 6 ps 2.5 lc rgb 'black'"};
-  for (std::size_t k = 0; k < c_N.size(); ++k)
-    if (front_all[k] == 1) front.x.push_back(c_wall[k]), front.y.push_back(c_err[k]);
+  for (std::size_t k = 0; k < rows.N.size(); ++k)
+    if (front_all[k] == 1) front.x.push_back(rows.wall[k]), front.y.push_back(rows.err[k]);
   panel.series.push_back(front);
-  bool default_on_front = false;
-  for (std::size_t k = 0; k < c_N.size(); ++k)
-    if (c_default[k] == 1) {
-      panel.series.push_back({"scene default", {c_wall[k]}, {c_err[k]}, "points pt 7 ps 3 lc rgb 'red'"});
-      default_on_front = front_transient[k] == 1 || front_all[k] == 1;
-    }
+  for (std::size_t k = 0; k < rows.N.size(); ++k)
+    if (rows.is_default[k] == 1)
+      panel.series.push_back(
+          {"scene default", {rows.wall[k]}, {rows.err[k]}, "points pt 7 ps 3 lc rgb 'red'"});
   fig.panels.push_back(panel);
-  compare::plot_png(dir / "bench.png", fig);
+  return fig;
+}
+
+}  // namespace
+
+int continuum_bench_command(const ContinuumBenchOptions& options, std::ostream& out, std::ostream& err) {
+  std::optional<Scene> scene = load_selected_scene(options.scene, err);
+  if (!scene) return kExitBadInput;
+  const fs::path dir = options.out_dir.value_or(fs::path("out") / "bench-continuum");
+  const auto claim = claim_output_directory(dir, "bench continuum", ClaimMode::fresh, err);
+  if (!claim) return kExitBadInput;
+  const BenchRows rows = bench_points(options, *scene, out);
+  // Fronts: among the transient integrations (the only way to get the approach to the steady state) and
+  // among every point.
+  std::vector<std::size_t> all(rows.N.size()), transient;
+  for (std::size_t k = 0; k < rows.N.size(); ++k) {
+    all[k] = k;
+    if (rows.method[k] == "transient") transient.push_back(k);
+  }
+  const std::vector<double> front_transient = pareto_flags(rows.wall, rows.err, transient);
+  const std::vector<double> front_all = pareto_flags(rows.wall, rows.err, all);
+  compare::write_csv(dir / "bench.csv", bench_table(options, *scene, rows, front_transient, front_all));
+  compare::plot_png(dir / "bench.png", bench_figure(*scene, rows, front_all));
+  bool default_on_front = false;
+  for (std::size_t k = 0; k < rows.N.size(); ++k)
+    if (rows.is_default[k] == 1) default_on_front = front_transient[k] == 1 || front_all[k] == 1;
   fmt::print(out, "  the scene default (N = {}, tol = {:g}) is {}on a Pareto front\n", scene->pde.N,
              scene->pde.rtol, default_on_front ? "" : "NOT ");
   fmt::print(out, "  wrote {}\n  wrote {}\n", (dir / "bench.csv").string(), (dir / "bench.png").string());
