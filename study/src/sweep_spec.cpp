@@ -1,7 +1,5 @@
 #include "sweep_spec.hpp"
 
-#include "silofill/compare/bounded_read.hpp"
-
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -11,6 +9,8 @@
 #include <limits>
 #include <set>
 #include <sstream>
+
+#include "silofill/compare/bounded_read.hpp"
 
 namespace silofill::study {
 
@@ -58,11 +58,166 @@ std::optional<std::string> override_text(const toml::node& v, double& number) {
   return std::nullopt;
 }
 
-}  // namespace
+// The [sweep] table's keys into spec; against_node: where sweep.against was given.
+void read_sweep_table(Reader& r, const toml::table& s, const fs::path& file, SweepSpec& spec,
+                      const toml::node*& against_node) {
+  for (const auto& [k, node] : s) {
+    const std::string key = "sweep." + std::string(k.str());
+    if (k == "name" || k == "description" || k == "scene") {
+      const auto* v = node.as_string();
+      if (!v) {
+        r.report(&node, key, "not a string", "a quoted string");
+        continue;
+      }
+      if (k == "name") spec.name = v->get();
+      if (k == "description") spec.description = v->get();
+      if (k == "scene") {
+        spec.scene = file.parent_path() / v->get();
+        std::error_code ec;
+        if (!fs::is_regular_file(*spec.scene, ec))
+          r.report(&node, key, fmt::format("no scene file {}", spec.scene->string()),
+                   "a scene file's path relative to the sweep file");
+      }
+    } else if (k == "set") {
+      const auto* a = node.as_array();
+      if (!a) {
+        r.report(&node, key, "not an array", "an array of \"table.key=value\" strings");
+        continue;
+      }
+      for (const auto& e : *a) {
+        if (const auto* v = e.as_string()) {
+          spec.set.push_back(v->get());
+          spec.set_lines.push_back(Reader::line_of(&e));
+        } else {
+          r.report(&e, key, "not a string", "\"table.key=value\"");
+        }
+      }
+    } else if (k == "bootstrap") {
+      const auto* v = node.as_integer();
+      if (!v || v->get() < 0 || v->get() == 1 || v->get() > 100000)
+        r.report(&node, key, "not a resample count", "0 (none) or an integer from 2 to 100000");
+      else
+        spec.bootstrap = static_cast<int>(v->get());
+    } else if (k == "against") {
+      const auto* v = node.as_string();
+      if (!v)
+        r.report(&node, key, "not a string", "an axis key, \"psi\" or \"q_ratio\"");
+      else {
+        spec.against = v->get();
+        against_node = &node;
+      }
+    } else {
+      r.report(&node, key, "unknown key", "name, description, scene, set, bootstrap, against");
+    }
+  }
+}
 
-std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic>& problems) {
-  const std::size_t before = problems.size();
-  Reader r(file, problems);
+// An axis's values: one scalar per point, or with linked keys an array of one scalar per key.
+void read_axis_values(Reader& r, const toml::array& values, SweepAxis& axis) {
+  std::set<std::vector<std::string>> seen;
+  const std::size_t n = axis.keys.size();
+  for (const auto& v : values) {
+    // One key: a scalar per point; linked keys: an array of one scalar per key.
+    std::vector<const toml::node*> parts;
+    if (n == 1) {
+      parts.push_back(&v);
+    } else if (const auto* arr = v.as_array(); arr && arr->size() == n) {
+      for (const auto& e : *arr) parts.push_back(&e);
+    } else {
+      r.report(&v, "axis.values", fmt::format("not an array of {} values", n), "one value per key");
+      continue;
+    }
+    std::vector<std::string> texts;
+    double first_number = 0;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      double number = 0;
+      const std::optional<std::string> text = override_text(*parts[i], number);
+      if (!text) {
+        r.report(parts[i], "axis.values", "not a finite number or a string", "numbers or strings");
+        break;
+      }
+      texts.push_back(*text);
+      if (i == 0) first_number = number;
+    }
+    if (texts.size() != n) continue;
+    if (!seen.insert(texts).second) r.report(&v, "axis.values", "a value given twice", "distinct values");
+    axis.values.push_back(texts);
+    axis.numbers.push_back(first_number);
+  }
+}
+
+// One [[axis]] table; nothing (with the problem reported) when its keys or values are missing. keys: the
+// keys of the axes before it, each to be swept once.
+std::optional<SweepAxis> read_axis(Reader& r, const toml::node& a, std::set<std::string>& keys) {
+  const toml::table* t = a.as_table();
+  if (!t) {
+    r.report(&a, "axis", "not a table", "[[axis]] tables");
+    return std::nullopt;
+  }
+  SweepAxis axis;
+  axis.line = Reader::line_of(&a);
+  for (const auto& [k, node] : *t)
+    if (k != "key" && k != "values")
+      r.report(&node, "axis." + std::string(k.str()), "unknown key", "key, values");
+  const toml::node* key_node = t->get("key");
+  if (const auto* one = key_node ? key_node->as_string() : nullptr) {
+    axis.keys.push_back(one->get());
+  } else if (const auto* many = key_node ? key_node->as_array() : nullptr) {
+    for (const auto& k : *many)
+      if (const auto* v = k.as_string()) axis.keys.push_back(v->get());
+    if (axis.keys.size() != many->size() || axis.keys.empty()) axis.keys.clear();
+  }
+  const bool keys_ok = !axis.keys.empty() &&
+                       std::all_of(axis.keys.begin(), axis.keys.end(),
+                                   [](const std::string& k) { return k.find('.') != std::string::npos; });
+  if (!keys_ok) {
+    r.report(key_node ? key_node : &a, "axis.key", "missing or not table.key names",
+             "a scene key as for --set, e.g. \"lattice.mu_dn\", or an array of them");
+    return std::nullopt;
+  }
+  axis.line = Reader::line_of(key_node);
+  for (const std::string& k : axis.keys)
+    if (!keys.insert(k).second) r.report(key_node, "axis.key", k + " swept twice", "each key on one axis");
+  const auto* values = t->get_as<toml::array>("values");
+  if (!values || values->empty()) {
+    r.report(values ? static_cast<const toml::node*>(values) : &a, "axis.values", "missing or empty",
+             "a non-empty array of numbers or strings");
+    return std::nullopt;
+  }
+  read_axis_values(r, *values, axis);
+  return axis;
+}
+
+void read_axes(Reader& r, const toml::table& root, SweepSpec& spec) {
+  const toml::array* axes = root["axis"].as_array();
+  if (!axes || axes->empty()) {
+    r.report(root.get("axis"), "axis", "no axis", "at least one [[axis]] table with key and values");
+    return;
+  }
+  std::set<std::string> keys;
+  for (const auto& a : *axes)
+    if (std::optional<SweepAxis> axis = read_axis(r, a, keys)) spec.axes.push_back(std::move(*axis));
+  double points = 1;
+  for (const SweepAxis& axis : spec.axes) points *= static_cast<double>(axis.values.size());
+  if (points > 100000) r.report(axes, "axis", fmt::format("{:.0f} points", points), "at most 100000 points");
+}
+
+// sweep.against: the first axis's key when not given, else an axis key or a derived variable.
+void check_against(Reader& r, SweepSpec& spec, const toml::node* against_node) {
+  if (spec.against.empty()) {
+    if (!spec.axes.empty()) spec.against = spec.axes.front().key();
+  } else {
+    std::vector<std::string> allowed = derived_sweep_variables();
+    for (const SweepAxis& axis : spec.axes) allowed.insert(allowed.end(), axis.keys.begin(), axis.keys.end());
+    if (std::find(allowed.begin(), allowed.end(), spec.against) == allowed.end())
+      r.report(against_node, "sweep.against",
+               fmt::format("'{}' is neither an axis key nor derived", spec.against),
+               fmt::format("one of {}", fmt::join(allowed, ", ")));
+  }
+}
+
+// The sweep file as a TOML table; nothing, with the problem, when it cannot be read or parsed.
+std::optional<toml::table> parse_sweep_file(const fs::path& file, std::vector<Diagnostic>& problems) {
   std::string content;
   try {
     content = compare::read_file_bounded(file, compare::kMaxTextInputBytes, "sweep file");
@@ -70,9 +225,8 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
     problems.push_back({file.string(), 1, 1, "", e.reason() + ": the sweep file", "a readable TOML file"});
     return std::nullopt;
   }
-  toml::table root;
   try {
-    root = toml::parse(content, file.string());
+    return toml::parse(content, file.string());
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     problems.push_back({file.string(), std::max(1, static_cast<int>(b.line)),
@@ -80,156 +234,28 @@ std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic
                         fmt::format("syntax error: {}", e.description()), ""});
     return std::nullopt;
   }
+}
+
+}  // namespace
+
+std::optional<SweepSpec> load_sweep(const fs::path& file, std::vector<Diagnostic>& problems) {
+  const std::size_t before = problems.size();
+  Reader r(file, problems);
+  const std::optional<toml::table> root = parse_sweep_file(file, problems);
+  if (!root) return std::nullopt;
   SweepSpec spec;
   spec.file = file;
   spec.name = file.stem().string();
-  for (const auto& [k, node] : root)
+  for (const auto& [k, node] : *root)
     if (k.str() != "sweep" && k.str() != "axis")
       r.report(&node, std::string(k.str()), "unknown table", "[sweep] and [[axis]] tables");
-
   const toml::node* against_node = nullptr;
-  if (const toml::table* s = root["sweep"].as_table()) {
-    for (const auto& [k, node] : *s) {
-      const std::string key = "sweep." + std::string(k.str());
-      if (k == "name" || k == "description" || k == "scene") {
-        const auto* v = node.as_string();
-        if (!v) {
-          r.report(&node, key, "not a string", "a quoted string");
-          continue;
-        }
-        if (k == "name") spec.name = v->get();
-        if (k == "description") spec.description = v->get();
-        if (k == "scene") {
-          spec.scene = file.parent_path() / v->get();
-          std::error_code ec;
-          if (!fs::is_regular_file(*spec.scene, ec))
-            r.report(&node, key, fmt::format("no scene file {}", spec.scene->string()),
-                     "a scene file's path relative to the sweep file");
-        }
-      } else if (k == "set") {
-        const auto* a = node.as_array();
-        if (!a) {
-          r.report(&node, key, "not an array", "an array of \"table.key=value\" strings");
-          continue;
-        }
-        for (const auto& e : *a) {
-          if (const auto* v = e.as_string()) {
-            spec.set.push_back(v->get());
-            spec.set_lines.push_back(Reader::line_of(&e));
-          } else {
-            r.report(&e, key, "not a string", "\"table.key=value\"");
-          }
-        }
-      } else if (k == "bootstrap") {
-        const auto* v = node.as_integer();
-        if (!v || v->get() < 0 || v->get() == 1 || v->get() > 100000)
-          r.report(&node, key, "not a resample count", "0 (none) or an integer from 2 to 100000");
-        else
-          spec.bootstrap = static_cast<int>(v->get());
-      } else if (k == "against") {
-        const auto* v = node.as_string();
-        if (!v)
-          r.report(&node, key, "not a string", "an axis key, \"psi\" or \"q_ratio\"");
-        else {
-          spec.against = v->get();
-          against_node = &node;
-        }
-      } else {
-        r.report(&node, key, "unknown key", "name, description, scene, set, bootstrap, against");
-      }
-    }
-  } else if (root.contains("sweep")) {
-    r.report(root.get("sweep"), "sweep", "not a table", "a [sweep] table");
-  }
-
-  const toml::array* axes = root["axis"].as_array();
-  if (!axes || axes->empty()) {
-    r.report(root.get("axis"), "axis", "no axis", "at least one [[axis]] table with key and values");
-  } else {
-    std::set<std::string> keys;
-    for (const auto& a : *axes) {
-      const toml::table* t = a.as_table();
-      if (!t) {
-        r.report(&a, "axis", "not a table", "[[axis]] tables");
-        continue;
-      }
-      SweepAxis axis;
-      axis.line = Reader::line_of(&a);
-      for (const auto& [k, node] : *t)
-        if (k != "key" && k != "values")
-          r.report(&node, "axis." + std::string(k.str()), "unknown key", "key, values");
-      const toml::node* key_node = t->get("key");
-      if (const auto* one = key_node ? key_node->as_string() : nullptr) {
-        axis.keys.push_back(one->get());
-      } else if (const auto* many = key_node ? key_node->as_array() : nullptr) {
-        for (const auto& k : *many)
-          if (const auto* v = k.as_string()) axis.keys.push_back(v->get());
-        if (axis.keys.size() != many->size() || axis.keys.empty()) axis.keys.clear();
-      }
-      const bool keys_ok = !axis.keys.empty() &&
-                           std::all_of(axis.keys.begin(), axis.keys.end(),
-                                       [](const std::string& k) { return k.find('.') != std::string::npos; });
-      if (!keys_ok) {
-        r.report(key_node ? key_node : &a, "axis.key", "missing or not table.key names",
-                 "a scene key as for --set, e.g. \"lattice.mu_dn\", or an array of them");
-        continue;
-      }
-      axis.line = Reader::line_of(key_node);
-      for (const std::string& k : axis.keys)
-        if (!keys.insert(k).second)
-          r.report(key_node, "axis.key", k + " swept twice", "each key on one axis");
-      const auto* values = t->get_as<toml::array>("values");
-      if (!values || values->empty()) {
-        r.report(values ? static_cast<const toml::node*>(values) : &a, "axis.values", "missing or empty",
-                 "a non-empty array of numbers or strings");
-        continue;
-      }
-      std::set<std::vector<std::string>> seen;
-      const std::size_t n = axis.keys.size();
-      for (const auto& v : *values) {
-        // One key: a scalar per point; linked keys: an array of one scalar per key.
-        std::vector<const toml::node*> parts;
-        if (n == 1) {
-          parts.push_back(&v);
-        } else if (const auto* arr = v.as_array(); arr && arr->size() == n) {
-          for (const auto& e : *arr) parts.push_back(&e);
-        } else {
-          r.report(&v, "axis.values", fmt::format("not an array of {} values", n), "one value per key");
-          continue;
-        }
-        std::vector<std::string> texts;
-        double first_number = 0;
-        for (std::size_t i = 0; i < parts.size(); ++i) {
-          double number = 0;
-          const std::optional<std::string> text = override_text(*parts[i], number);
-          if (!text) {
-            r.report(parts[i], "axis.values", "not a finite number or a string", "numbers or strings");
-            break;
-          }
-          texts.push_back(*text);
-          if (i == 0) first_number = number;
-        }
-        if (texts.size() != n) continue;
-        if (!seen.insert(texts).second) r.report(&v, "axis.values", "a value given twice", "distinct values");
-        axis.values.push_back(texts);
-        axis.numbers.push_back(first_number);
-      }
-      spec.axes.push_back(std::move(axis));
-    }
-    double points = 1;
-    for (const SweepAxis& axis : spec.axes) points *= static_cast<double>(axis.values.size());
-    if (points > 100000)
-      r.report(axes, "axis", fmt::format("{:.0f} points", points), "at most 100000 points");
-  }
-  if (spec.against.empty()) {
-    if (!spec.axes.empty()) spec.against = spec.axes.front().key();
-  } else {
-    std::vector<std::string> allowed = derived_sweep_variables();
-    for (const SweepAxis& axis : spec.axes) allowed.insert(allowed.end(), axis.keys.begin(), axis.keys.end());
-    if (std::find(allowed.begin(), allowed.end(), spec.against) == allowed.end())
-      r.report(against_node, "sweep.against", fmt::format("'{}' is neither an axis key nor derived", spec.against),
-               fmt::format("one of {}", fmt::join(allowed, ", ")));
-  }
+  if (const toml::table* s = (*root)["sweep"].as_table())
+    read_sweep_table(r, *s, file, spec, against_node);
+  else if (root->contains("sweep"))
+    r.report(root->get("sweep"), "sweep", "not a table", "a [sweep] table");
+  read_axes(r, *root, spec);
+  check_against(r, spec, against_node);
   if (problems.size() > before) return std::nullopt;
   return spec;
 }
