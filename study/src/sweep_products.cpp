@@ -222,15 +222,15 @@ std::string r_section(const fs::path& dir, const SweepSpec& spec, const SweepRes
 
 // The validity map: per series, the segment exponents relative to their mean over (x, x/L), and the relative
 // spread against x. Returns the report's section; empty (and no figure) when no point has segments.
-std::string validity_section(const fs::path& dir, const SweepSpec& spec, const SweepResults& c) {
-  if (c.segments.empty()) return "";
-  const auto all = series_of(c);
-  // A logarithmic x when the values are positive and span a factor of 20 or more (Q_dn/Q_up from 0.2 to 5).
+using Series = std::pair<std::string, std::vector<std::size_t>>;  // a series' label and its points
+
+// A logarithmic x when the values are positive and span a factor of 20 or more (Q_dn/Q_up from 0.2 to 5);
+// then its tics at the points' own values (a decade's tics would label one or two of them). x_tics: empty,
+// or the gnuplot lines that set them.
+bool validity_log_x(const SweepResults& c, std::string& x_tics) {
   const bool log_x =
       std::all_of(c.x.begin(), c.x.end(), [](double v) { return v > 0; }) &&
       *std::max_element(c.x.begin(), c.x.end()) >= 20 * *std::min_element(c.x.begin(), c.x.end());
-  // On a logarithmic x, tics at the points' own values (a decade's tics would label one or two of them).
-  std::string x_tics;
   if (log_x) {
     std::vector<double> xs;
     for (double v : c.x)
@@ -239,86 +239,70 @@ std::string validity_section(const fs::path& dir, const SweepSpec& spec, const S
     for (double v : xs) x_tics += fmt::format("{}'{:.3g}' {}", x_tics.empty() ? "" : ", ", v, v);
     x_tics = "\nset xtics (" + x_tics + ") font ',8'";
   }
-  compare::Figure fig;
-  fig.title = fmt::format("silofill sweep '{}': is r(x) constant? (the validity map)", spec.name);
-  fig.columns = static_cast<int>(std::min<std::size_t>(all.size() + 1, 3));
-  fig.width = 650 * fig.columns;
-  fig.height = 560 * static_cast<int>((all.size() + 1 + fig.columns - 1) / fig.columns);
-  for (const auto& [label, ks] : all) {
-    compare::Panel heat{fmt::format("r_k / mean r over the segments{}{}", label.empty() ? "" : ": ", label),
-                        c.x_label,
-                        "x/L (segment centre)",
-                        {}};
-    heat.log_y = true;
-    heat.log_x = log_x;
-    heat.key = "off";
-    // One cell per point and segment: x from halfway to the neighbouring points (the series is sorted
-    // along x), y the segment's edges.
-    compare::Series cells{"", {}, {}, "boxxyerror fs solid 1.0 noborder fc palette"};
-    cells.more.resize(5);
-    std::string labels;
-    for (std::size_t i = 0; i < ks.size(); ++i) {
-      const std::size_t k = ks[i];
-      const double left = i > 0 ? c.x[ks[i - 1]] : kNaN, right = i + 1 < ks.size() ? c.x[ks[i + 1]] : kNaN;
-      // In ln x on a logarithmic axis.
-      auto u = [&](double v) { return log_x ? std::log(v) : v; };
-      auto back = [&](double v) { return log_x ? std::exp(v) : v; };
-      double half_lo = std::isfinite(left) ? (u(c.x[k]) - u(left)) / 2 : kNaN;
-      double half_hi = std::isfinite(right) ? (u(right) - u(c.x[k])) / 2 : kNaN;
-      if (!std::isfinite(half_lo)) half_lo = std::isfinite(half_hi) ? half_hi : 0.5;
-      if (!std::isfinite(half_hi)) half_hi = half_lo;
-      for (std::size_t s = 0; s < c.segments.size(); ++s) {
-        const double y = std::sqrt(c.segments[s].first * c.segments[s].second);
-        const double ratio = value(c, fmt::format("r_seg{}", s), k) / value(c, "r_segment_mean", k);
-        cells.x.push_back(c.x[k]);
-        cells.y.push_back(y);
-        const double row[] = {back(u(c.x[k]) - half_lo), back(u(c.x[k]) + half_hi), c.segments[s].first,
-                              c.segments[s].second, ratio};
-        for (std::size_t col = 0; col < 5; ++col) cells.more[col].push_back(row[col]);
-        if (std::isfinite(ratio) && std::isfinite(c.x[k]))
-          labels += fmt::format("set label '{:.2f}' at {},{} center front font ',9'\n", ratio, c.x[k], y);
-      }
-    }
-    heat.series.push_back(cells);
-    heat.extra =
-        "set palette defined (0.4 '#2166ac', 1 '#f7f7f7', 1.6 '#b2182b')\nset cbrange [0.4:1.6]" + x_tics +
-        "\n" +
-        fmt::format("set colorbox\nset yrange [{}:{}]\nset ytics ({})\n", c.segments.front().first,
-                    c.segments.back().second,
-                    [&] {
-                      std::string t =
-                          fmt::format("'{:.2f}' {}", c.segments.front().first, c.segments.front().first);
-                      for (const auto& g : c.segments) t += fmt::format(", '{:.2f}' {}", g.second, g.second);
-                      return t;
-                    }()) +
-        (cells.more[0].empty() ? std::string()
-                               : fmt::format("set xrange [{}:{}]\n",
-                                             *std::min_element(cells.more[0].begin(), cells.more[0].end()),
-                                             *std::max_element(cells.more[1].begin(), cells.more[1].end()))) +
-        labels;
-    fig.panels.push_back(heat);
-  }
-  compare::Panel spread{
-      "relative spread of the segment exponents (0: r(x) constant)", c.x_label, "tau / mean r", {}};
-  spread.key = "top right";
-  spread.extra = "set yrange [0:*]\nset offsets graph 0.05, graph 0.05, 0, 0" + x_tics;
-  spread.log_x = log_x;
-  for (const auto& [label, ks] : all)
-    spread.series.push_back(series_line(c, "r_spread", label.empty() ? "tau/mean r" : label, ks));
-  fig.panels.push_back(spread);
-  compare::plot_png(dir / "validity.png", fig);
+  return log_x;
+}
 
-  std::string md =
-      "## Is r(x) constant? The validity map\n\n![validity](validity.png)\n\n"
-      "Each point's window [0.1 L, 0.9 L] is cut into segments of equal width in ln x, and each segment has "
-      "its "
-      "own exponent r_k (the slope of ln(R_up/R_dn) against ln x there). The map shows r_k over their mean: "
-      "white where r(x) equals its mean, red above, blue below. The relative spread τ/r̄ is the scatter of "
-      "the "
-      "r_k beyond their errors (DerSimonian–Laird): it estimates how far r(x) is from constant and, unlike "
-      "the "
-      "automatic r range, does not shrink as the ensemble grows (docs/sweeps.md).\n\n";
-  // Does the spread move with x? The same trend fits as for r.
+// The map of one series: r_k over the mean r of its point, a cell per point and segment.
+compare::Panel validity_heat_panel(const SweepResults& c, const std::string& label,
+                                   const std::vector<std::size_t>& ks, bool log_x,
+                                   const std::string& x_tics) {
+  compare::Panel heat{fmt::format("r_k / mean r over the segments{}{}", label.empty() ? "" : ": ", label),
+                      c.x_label,
+                      "x/L (segment centre)",
+                      {}};
+  heat.log_y = true;
+  heat.log_x = log_x;
+  heat.key = "off";
+  // One cell per point and segment: x from halfway to the neighbouring points (the series is sorted
+  // along x), y the segment's edges.
+  compare::Series cells{"", {}, {}, "boxxyerror fs solid 1.0 noborder fc palette"};
+  cells.more.resize(5);
+  std::string labels;
+  for (std::size_t i = 0; i < ks.size(); ++i) {
+    const std::size_t k = ks[i];
+    const double left = i > 0 ? c.x[ks[i - 1]] : kNaN, right = i + 1 < ks.size() ? c.x[ks[i + 1]] : kNaN;
+    // In ln x on a logarithmic axis.
+    auto u = [&](double v) { return log_x ? std::log(v) : v; };
+    auto back = [&](double v) { return log_x ? std::exp(v) : v; };
+    double half_lo = std::isfinite(left) ? (u(c.x[k]) - u(left)) / 2 : kNaN;
+    double half_hi = std::isfinite(right) ? (u(right) - u(c.x[k])) / 2 : kNaN;
+    if (!std::isfinite(half_lo)) half_lo = std::isfinite(half_hi) ? half_hi : 0.5;
+    if (!std::isfinite(half_hi)) half_hi = half_lo;
+    for (std::size_t s = 0; s < c.segments.size(); ++s) {
+      const double y = std::sqrt(c.segments[s].first * c.segments[s].second);
+      const double ratio = value(c, fmt::format("r_seg{}", s), k) / value(c, "r_segment_mean", k);
+      cells.x.push_back(c.x[k]);
+      cells.y.push_back(y);
+      const double row[] = {back(u(c.x[k]) - half_lo), back(u(c.x[k]) + half_hi), c.segments[s].first,
+                            c.segments[s].second, ratio};
+      for (std::size_t col = 0; col < 5; ++col) cells.more[col].push_back(row[col]);
+      if (std::isfinite(ratio) && std::isfinite(c.x[k]))
+        labels += fmt::format("set label '{:.2f}' at {},{} center front font ',9'\n", ratio, c.x[k], y);
+    }
+  }
+  heat.series.push_back(cells);
+  heat.extra =
+      "set palette defined (0.4 '#2166ac', 1 '#f7f7f7', 1.6 '#b2182b')\nset cbrange [0.4:1.6]" + x_tics +
+      "\n" +
+      fmt::format("set colorbox\nset yrange [{}:{}]\nset ytics ({})\n", c.segments.front().first,
+                  c.segments.back().second,
+                  [&] {
+                    std::string t =
+                        fmt::format("'{:.2f}' {}", c.segments.front().first, c.segments.front().first);
+                    for (const auto& g : c.segments) t += fmt::format(", '{:.2f}' {}", g.second, g.second);
+                    return t;
+                  }()) +
+      (cells.more[0].empty() ? std::string()
+                             : fmt::format("set xrange [{}:{}]\n",
+                                           *std::min_element(cells.more[0].begin(), cells.more[0].end()),
+                                           *std::max_element(cells.more[1].begin(), cells.more[1].end()))) +
+      labels;
+  return heat;
+}
+
+// Does the spread move with x? The same trend fits as for r.
+std::string validity_trends(const SweepResults& c, const std::vector<Series>& all) {
+  std::string md;
   for (const auto& [label, ks] : all) {
     std::vector<double> x, y, e;
     for (std::size_t k : ks) {
@@ -339,6 +323,11 @@ std::string validity_section(const fs::path& dir, const SweepSpec& spec, const S
                         ex.what());
     }
   }
+  return md;
+}
+
+std::string validity_table(const SweepResults& c, const std::vector<Series>& all) {
+  std::string md;
   md += fmt::format("\n| {} | series | τ/r̄ | p (one r) |", c.x_label);
   for (std::size_t s = 0; s < c.segments.size(); ++s)
     md += fmt::format(" r_{} [{:.2f}, {:.2f}] L |", s, c.segments[s].first, c.segments[s].second);
@@ -353,6 +342,41 @@ std::string validity_section(const fs::path& dir, const SweepSpec& spec, const S
         md += fmt::format(" {} |", pm(c, fmt::format("r_seg{}", s), k, 3));
       md += "\n";
     }
+  return md;
+}
+
+std::string validity_section(const fs::path& dir, const SweepSpec& spec, const SweepResults& c) {
+  if (c.segments.empty()) return "";
+  const auto all = series_of(c);
+  std::string x_tics;
+  const bool log_x = validity_log_x(c, x_tics);
+  compare::Figure fig;
+  fig.title = fmt::format("silofill sweep '{}': is r(x) constant? (the validity map)", spec.name);
+  fig.columns = static_cast<int>(std::min<std::size_t>(all.size() + 1, 3));
+  fig.width = 650 * fig.columns;
+  fig.height = 560 * static_cast<int>((all.size() + 1 + fig.columns - 1) / fig.columns);
+  for (const auto& [label, ks] : all) fig.panels.push_back(validity_heat_panel(c, label, ks, log_x, x_tics));
+  compare::Panel spread{
+      "relative spread of the segment exponents (0: r(x) constant)", c.x_label, "tau / mean r", {}};
+  spread.key = "top right";
+  spread.extra = "set yrange [0:*]\nset offsets graph 0.05, graph 0.05, 0, 0" + x_tics;
+  spread.log_x = log_x;
+  for (const auto& [label, ks] : all)
+    spread.series.push_back(series_line(c, "r_spread", label.empty() ? "tau/mean r" : label, ks));
+  fig.panels.push_back(spread);
+  compare::plot_png(dir / "validity.png", fig);
+  std::string md =
+      "## Is r(x) constant? The validity map\n\n![validity](validity.png)\n\n"
+      "Each point's window [0.1 L, 0.9 L] is cut into segments of equal width in ln x, and each segment has "
+      "its "
+      "own exponent r_k (the slope of ln(R_up/R_dn) against ln x there). The map shows r_k over their mean: "
+      "white where r(x) equals its mean, red above, blue below. The relative spread τ/r̄ is the scatter of "
+      "the "
+      "r_k beyond their errors (DerSimonian–Laird): it estimates how far r(x) is from constant and, unlike "
+      "the "
+      "automatic r range, does not shrink as the ensemble grows (docs/sweeps.md).\n\n";
+  md += validity_trends(c, all);
+  md += validity_table(c, all);
   return md + "\n";
 }
 
