@@ -93,6 +93,66 @@ std::optional<std::string> plan_check(const fs::path& dir) {
       100.0 * (actual_s - predicted_s) / predicted_s);
 }
 
+namespace {
+
+// What the pilot measured: its standard errors and the seconds it took.
+struct Pilot {
+  std::vector<double> errors;  // one per target
+  double lattice_seconds = 0, analysis_seconds = 0;
+};
+
+ordered_json plan_json(const PlanOptions& options, const Scene& scene, int threads,
+                       const std::vector<Target>& targets, const Pilot& pilot, const Prediction& p) {
+  const std::vector<double>& errors = pilot.errors;
+  const double lattice_seconds = pilot.lattice_seconds, analysis_seconds = pilot.analysis_seconds;
+  const double wall = p.lattice_seconds + p.analysis_seconds;
+  ordered_json j;
+  j["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.run.command_line}};
+  j["scene"] = {{"name", scene.name}, {"source", scene.source}};
+  j["threads"] = threads;
+  j["targets"] = ordered_json::object();
+  for (const Target& t : targets) j["targets"][t.quantity + "_err"] = t.value;
+  ordered_json pe = ordered_json::object();
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    pe[targets[k].quantity + "_err"] =
+        std::isfinite(errors[k]) ? ordered_json(errors[k]) : ordered_json(nullptr);
+  j["pilot"] = {{"members", options.pilot},
+                {"errors", pe},
+                {"lattice_seconds", lattice_seconds},
+                {"analysis_seconds", analysis_seconds}};
+  j["predicted"] = {{"members", p.rounds.back()},
+                    {"rounds", p.rounds},
+                    {"reachable", p.reachable},
+                    {"lattice_seconds", p.lattice_seconds},
+                    {"analysis_seconds", p.analysis_seconds},
+                    {"wall_seconds", wall}};
+  j["law"] = "standard error ~ 1/sqrt(members), from the pilot's; the run's rounds as in target_ensemble.hpp";
+  return j;
+}
+
+void print_plan(std::ostream& out, const PlanOptions& options, const Scene& scene, int threads,
+                const std::vector<Target>& targets, const Pilot& pilot, const Prediction& p) {
+  const std::vector<double>& errors = pilot.errors;
+  const double lattice_seconds = pilot.lattice_seconds, analysis_seconds = pilot.analysis_seconds;
+  const double wall = p.lattice_seconds + p.analysis_seconds;
+  fmt::print(
+      out,
+      "silofill plan: scene '{}', pilot of {} members ({:.1f} s lattice, {:.1f} s analysis, {} threads)\n",
+      scene.name, options.pilot, lattice_seconds, analysis_seconds, threads);
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    fmt::print(out, "  {}_err = {:.3g} on the pilot (target {:.3g})\n", targets[k].quantity, errors[k],
+               targets[k].value);
+  if (p.reachable)
+    fmt::print(out,
+               "  predicted: {} members in {} rounds, about {:.0f} s ({:.0f} s lattice, {:.0f} s analysis)\n",
+               p.rounds.back(), p.rounds.size(), wall, p.lattice_seconds, p.analysis_seconds);
+  else
+    fmt::print(out, "  predicted: not reachable within --max-members {} ({:.0f} s for that many)\n",
+               options.run.max_members, wall);
+}
+
+}  // namespace
+
 int plan_command(const PlanOptions& options, std::ostream& out, std::ostream& err) {
   const std::optional<Scene> scene = run_scene(options.run, err);
   if (!scene) return kExitBadInput;
@@ -145,46 +205,11 @@ int plan_command(const PlanOptions& options, std::ostream& out, std::ostream& er
   const double analysis_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
   const Prediction p = predict(options.pilot, errors, *targets, options.run.max_members,
                                lattice_seconds / options.pilot, analysis_seconds / options.pilot);
-  const double wall = p.lattice_seconds + p.analysis_seconds;
-
-  ordered_json j;
-  j["silofill"] = {{"version", version()}, {"git", git_describe()}, {"command", options.run.command_line}};
-  j["scene"] = {{"name", scene->name}, {"source", scene->source}};
-  j["threads"] = threads;
-  j["targets"] = ordered_json::object();
-  for (const Target& t : *targets) j["targets"][t.quantity + "_err"] = t.value;
-  ordered_json pe = ordered_json::object();
-  for (std::size_t k = 0; k < targets->size(); ++k)
-    pe[(*targets)[k].quantity + "_err"] =
-        std::isfinite(errors[k]) ? ordered_json(errors[k]) : ordered_json(nullptr);
-  j["pilot"] = {{"members", options.pilot},
-                {"errors", pe},
-                {"lattice_seconds", lattice_seconds},
-                {"analysis_seconds", analysis_seconds}};
-  j["predicted"] = {{"members", p.rounds.back()},
-                    {"rounds", p.rounds},
-                    {"reachable", p.reachable},
-                    {"lattice_seconds", p.lattice_seconds},
-                    {"analysis_seconds", p.analysis_seconds},
-                    {"wall_seconds", wall}};
-  j["law"] = "standard error ~ 1/sqrt(members), from the pilot's; the run's rounds as in target_ensemble.hpp";
+  const Pilot measured{errors, lattice_seconds, analysis_seconds};
   fs::create_directories(dir);
-  compare::write_file_atomically(dir / "plan.json", j.dump(2) + "\n");
-
-  fmt::print(
-      out,
-      "silofill plan: scene '{}', pilot of {} members ({:.1f} s lattice, {:.1f} s analysis, {} threads)\n",
-      scene->name, options.pilot, lattice_seconds, analysis_seconds, threads);
-  for (std::size_t k = 0; k < targets->size(); ++k)
-    fmt::print(out, "  {}_err = {:.3g} on the pilot (target {:.3g})\n", (*targets)[k].quantity, errors[k],
-               (*targets)[k].value);
-  if (p.reachable)
-    fmt::print(out,
-               "  predicted: {} members in {} rounds, about {:.0f} s ({:.0f} s lattice, {:.0f} s analysis)\n",
-               p.rounds.back(), p.rounds.size(), wall, p.lattice_seconds, p.analysis_seconds);
-  else
-    fmt::print(out, "  predicted: not reachable within --max-members {} ({:.0f} s for that many)\n",
-               options.run.max_members, wall);
+  compare::write_file_atomically(dir / "plan.json",
+                                 plan_json(options, *scene, threads, *targets, measured, p).dump(2) + "\n");
+  print_plan(out, options, *scene, threads, *targets, measured, p);
   fmt::print(out, "  wrote {}\n", (dir / "plan.json").string());
   return kExitOk;
 }
