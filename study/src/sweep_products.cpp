@@ -126,6 +126,74 @@ void plot_everything(const fs::path& dir, const SweepSpec& spec, const SweepResu
 }
 
 // r against x with the trend fits, per series. Returns the report's section.
+// One series' trend fits of r against x: their lines (and the power law's curve) on the panel in colour n,
+// and the table of the fits with Akaike's choice and the tests. Throws what compare::fit_trend throws.
+std::string r_trend(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& s,
+                    int n, compare::Panel& panel) {
+  std::string md;
+  const compare::TrendFits t = compare::fit_trend(x, y, s);
+  double x_hi = 0;  // the largest x of a point the fits used
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(s[i]) && s[i] > 0)
+      x_hi = std::max(x_hi, x[i]);
+  const double b = t.proportional.parameters(0), a = t.line.parameters(0), bl = t.line.parameters(1);
+  panel.series.push_back(
+      {fmt::format("r = {:.3g} x", b), {0, x_hi}, {0, b * x_hi}, fmt::format("lines dt 2 lw 2 lc {}", n)});
+  panel.series.push_back({fmt::format("r = {:.3g} {} {:.3g} x", a, bl < 0 ? "-" : "+", std::abs(bl)),
+                          {0, x_hi},
+                          {a, a + bl * x_hi},
+                          fmt::format("lines lw 2 lc {}", n)});
+  md += "| model | parameters | χ²/dof | p | ΔAIC |\n|---|---|---|---|---|\n";
+  auto row = [&](const char* name, const compare::FitResult& f, std::size_t r) {
+    std::string params;
+    for (int i = 0; i < f.k; ++i)
+      params += fmt::format("{}{} = {:.4g} ± {:.2g}", i ? ", " : "", f.names[static_cast<std::size_t>(i)],
+                            f.parameters(i), f.error(i));
+    md += fmt::format("| {} | {} | {:.3g} | {:.3g} | {:.3g} |\n", name, params, f.chi2_per_dof(), f.p_value(),
+                      t.table.rows[r].delta_aic);
+  };
+  row("constant r = c", t.constant, 0);
+  row("proportional r = b x", t.proportional, 1);
+  row("line r = a + b x", t.line, 2);
+  if (t.power_fitted) {
+    row("power law r = c x^alpha", t.power, 3);
+    compare::Series curve{fmt::format("r = {:.3g} x^{:.3g}", t.power.parameters(0), t.power.parameters(1)),
+                          {},
+                          {},
+                          fmt::format("lines dt 3 lw 2 lc {}", n)};
+    for (int i = 1; i <= 60; ++i) {
+      const double xi = x_hi * i / 60.0;
+      curve.x.push_back(xi);
+      curve.y.push_back(t.power.parameters(0) * std::pow(xi, t.power.parameters(1)));
+    }
+    panel.series.push_back(curve);
+  } else {
+    md += fmt::format("| power law r = c x^alpha | — (not fitted: {}) | | | |\n", t.table.rows[3].note);
+  }
+  md += fmt::format("\nAkaike's choice: {}. ", t.table.verdict());
+  md += fmt::format("At the 1 % level, r ∝ x {} (p = {:.3g}) and r independent of x {} (p = {:.3g}).",
+                    t.proportional.p_value() >= 0.01 ? "is not rejected" : "is rejected",
+                    t.proportional.p_value(),
+                    t.constant.p_value() >= 0.01 ? "is not rejected" : "is rejected", t.constant.p_value());
+  if (t.power_fitted)
+    md += fmt::format(" The power law has α = {:.3f} ± {:.3f} (p = {:.3g}).", t.power.parameters(1),
+                      t.power.error(1), t.power.p_value());
+  md += "\n\n";
+  return md;
+}
+
+// One series' r beside closure A's prediction from its own fitted gamma.
+std::string r_closure_a_table(const SweepResults& c, const std::vector<std::size_t>& ks) {
+  std::string md;
+  md += fmt::format("| {} | r | closure A's γψL/Q | ratio |\n|---|---|---|---|\n", c.x_label);
+  for (std::size_t k : ks) {
+    const double r = value(c, "r", k), ra = value(c, "r_closure_A", k);
+    md += fmt::format("| {:.4g} | {} | {} | {} |\n", c.x[k], pm(c, "r", k, 3), pm(c, "r_closure_A", k, 3),
+                      std::isfinite(ra / r) ? fmt::format("{:.2f}", ra / r) : "—");
+  }
+  return md;
+}
+
 std::string r_section(const fs::path& dir, const SweepSpec& spec, const SweepResults& c) {
   compare::Figure fig;
   fig.title = fmt::format("silofill sweep '{}': r against {}", spec.name, c.x_label);
@@ -153,66 +221,11 @@ std::string r_section(const fs::path& dir, const SweepSpec& spec, const SweepRes
     }
     md += fmt::format("**{}** ({} points)\n\n", label.empty() ? "all points" : label, ks.size());
     try {
-      const compare::TrendFits t = compare::fit_trend(x, y, s);
-      double x_hi = 0;  // the largest x of a point the fits used
-      for (std::size_t i = 0; i < x.size(); ++i)
-        if (std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(s[i]) && s[i] > 0)
-          x_hi = std::max(x_hi, x[i]);
-      const double b = t.proportional.parameters(0), a = t.line.parameters(0), bl = t.line.parameters(1);
-      panel.series.push_back({fmt::format("r = {:.3g} x", b),
-                              {0, x_hi},
-                              {0, b * x_hi},
-                              fmt::format("lines dt 2 lw 2 lc {}", n)});
-      panel.series.push_back({fmt::format("r = {:.3g} {} {:.3g} x", a, bl < 0 ? "-" : "+", std::abs(bl)),
-                              {0, x_hi},
-                              {a, a + bl * x_hi},
-                              fmt::format("lines lw 2 lc {}", n)});
-      md += "| model | parameters | χ²/dof | p | ΔAIC |\n|---|---|---|---|---|\n";
-      auto row = [&](const char* name, const compare::FitResult& f, std::size_t r) {
-        std::string params;
-        for (int i = 0; i < f.k; ++i)
-          params += fmt::format("{}{} = {:.4g} ± {:.2g}", i ? ", " : "", f.names[static_cast<std::size_t>(i)],
-                                f.parameters(i), f.error(i));
-        md += fmt::format("| {} | {} | {:.3g} | {:.3g} | {:.3g} |\n", name, params, f.chi2_per_dof(),
-                          f.p_value(), t.table.rows[r].delta_aic);
-      };
-      row("constant r = c", t.constant, 0);
-      row("proportional r = b x", t.proportional, 1);
-      row("line r = a + b x", t.line, 2);
-      if (t.power_fitted) {
-        row("power law r = c x^alpha", t.power, 3);
-        compare::Series curve{
-            fmt::format("r = {:.3g} x^{:.3g}", t.power.parameters(0), t.power.parameters(1)),
-            {},
-            {},
-            fmt::format("lines dt 3 lw 2 lc {}", n)};
-        for (int i = 1; i <= 60; ++i) {
-          const double xi = x_hi * i / 60.0;
-          curve.x.push_back(xi);
-          curve.y.push_back(t.power.parameters(0) * std::pow(xi, t.power.parameters(1)));
-        }
-        panel.series.push_back(curve);
-      } else {
-        md += fmt::format("| power law r = c x^alpha | — (not fitted: {}) | | | |\n", t.table.rows[3].note);
-      }
-      md += fmt::format("\nAkaike's choice: {}. ", t.table.verdict());
-      md += fmt::format(
-          "At the 1 % level, r ∝ x {} (p = {:.3g}) and r independent of x {} (p = {:.3g}).",
-          t.proportional.p_value() >= 0.01 ? "is not rejected" : "is rejected", t.proportional.p_value(),
-          t.constant.p_value() >= 0.01 ? "is not rejected" : "is rejected", t.constant.p_value());
-      if (t.power_fitted)
-        md += fmt::format(" The power law has α = {:.3f} ± {:.3f} (p = {:.3g}).", t.power.parameters(1),
-                          t.power.error(1), t.power.p_value());
-      md += "\n\n";
+      md += r_trend(x, y, s, n, panel);
     } catch (const std::exception& ex) {
       md += fmt::format("No trend fit: {}.\n\n", ex.what());
     }
-    md += fmt::format("| {} | r | closure A's γψL/Q | ratio |\n|---|---|---|---|\n", c.x_label);
-    for (std::size_t k : ks) {
-      const double r = value(c, "r", k), ra = value(c, "r_closure_A", k);
-      md += fmt::format("| {:.4g} | {} | {} | {} |\n", c.x[k], pm(c, "r", k, 3), pm(c, "r_closure_A", k, 3),
-                        std::isfinite(ra / r) ? fmt::format("{:.2f}", ra / r) : "—");
-    }
+    md += r_closure_a_table(c, ks);
     md += "\n";
   }
   fig.panels.push_back(panel);
