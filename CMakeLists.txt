@@ -19,6 +19,7 @@ option(SILOFILL_FUZZ "Build the libFuzzer targets (clang; the preset \"fuzz\")" 
 option(SILOFILL_MPI "Share ensembles over MPI ranks (OpenMPI; the preset \"mpi\")" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(SilofillDependencies)
 include(SilofillWarnings)
 
@@ -43,6 +44,7 @@ add_subdirectory(compare)
 add_subdirectory(scene)
 add_subdirectory(study)
 add_subdirectory(app)
+include(SilofillInstall)
 
 if(SILOFILL_BUILD_TESTS)
   enable_testing()

@@ -5,8 +5,15 @@ add_library(silofill_app_core STATIC
   src/command_theory.cpp
   src/command_rt.cpp
   src/command_version.cpp
+  src/command_scenes.cpp
+  src/shipped_data.cpp
+  src/man_page.cpp
   src/cli.cpp
 )
+# Where the installed program finds its data (shipped_data.hpp): DATADIR/silofill relative to BINDIR.
+file(RELATIVE_PATH SILOFILL_DATA_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/silofill")
+set_property(SOURCE src/shipped_data.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             SILOFILL_DATA_FROM_BIN="${SILOFILL_DATA_FROM_BIN}")
 target_include_directories(silofill_app_core PUBLIC include PRIVATE src)
 target_link_libraries(silofill_app_core
   PUBLIC silofill_study_core silofill::scene silofill::compare

@@ -14,6 +14,7 @@ add_library(silofill_scene STATIC
   src/reference.cpp
   src/diagnostic.cpp
   src/lattice_checks.cpp
+  src/shipped.cpp
 )
 add_library(silofill::scene ALIAS silofill_scene)
 target_include_directories(silofill_scene PUBLIC include PRIVATE src)

@@ -9,8 +9,11 @@
 #include <cstdint>
 #include <iostream>
 
+#include "man_page.hpp"
+#include "shipped_data.hpp"
 #include "silofill/app/commands.hpp"
 #include "silofill/scene/scene.hpp"
+#include "silofill/study/build_info.hpp"
 #include "silofill/study/lattice_checkpoint.hpp"
 #include "silofill/study/output_directory.hpp"
 #include "silofill/study/output_header.hpp"
@@ -91,11 +94,15 @@ std::vector<std::string> with_out_dir(std::vector<std::string> args, const std::
   return args;
 }
 
+// A SCENE argument: a file, or the name of a shipped scene (shipped_data.hpp).
+constexpr std::string_view kSceneHelp =
+    "Scene: a TOML file (docs/scenes.md) or a shipped scene's name (silofill scenes lists them)";
+const CLI::Validator kSceneArgument = shipped_file("scenes", "scene");
+
 // The scene positional and its --set overrides, shared by every subcommand that runs a scene.
 void add_scene_arguments(CLI::App* sub, SceneSelection& scene) {
-  sub->add_option("scene", scene.file,
-                  "Scene file (TOML, see docs/scenes.md); default: the built-in default scene")
-      ->check(CLI::ExistingFile);
+  sub->add_option("scene", scene.file, std::string(kSceneHelp) + "; default: the built-in default scene")
+      ->transform(kSceneArgument);
   sub->add_option("--set", scene.overrides, "Override a scene key, e.g. --set silo.L=300 (repeatable)")
       ->type_name("KEY=VALUE");
 }
@@ -138,14 +145,17 @@ struct Commands {
   CLI::App *check_cmd = nullptr, *theory_cmd = nullptr, *run_cmd = nullptr, *reproduce_cmd = nullptr,
            *rt_cmd = nullptr, *plan_cmd = nullptr, *lattice_cmd = nullptr, *resume_cmd = nullptr,
            *calibrate_cmd = nullptr, *continuum_cmd = nullptr, *bench_continuum_cmd = nullptr,
-           *bench_lattice_cmd = nullptr, *sweep_cmd = nullptr, *version_cmd = nullptr, *schema_cmd = nullptr;
+           *bench_lattice_cmd = nullptr, *sweep_cmd = nullptr, *version_cmd = nullptr, *schema_cmd = nullptr,
+           *scenes_cmd = nullptr, *man_cmd = nullptr;
 };
 
 // The options of `silofill check FILE...`.
 void add_check(CLI::App& app, Commands& c) {
   c.check_cmd =
       app.add_subcommand("check", "Validate scene files; one message per problem, exit code 2 if any");
-  c.check_cmd->add_option("files", c.check.files, "Scene files (TOML)")->required();
+  c.check_cmd->add_option("files", c.check.files, "Scene files (TOML) or shipped scenes' names")
+      ->required()
+      ->transform(kSceneArgument);
   c.check_cmd->add_option("--set", c.check.overrides, "Override a scene key before validating (repeatable)")
       ->type_name("KEY=VALUE");
   c.check_cmd
@@ -170,9 +180,8 @@ void add_run(CLI::App& app, Commands& c, const std::string& command_line) {
       "run",
       "The main job: lattice ensemble + continuum + comparison (fits, bootstrap, model selection, figures, "
       "DIR/report.md, DIR/summary.json); no scene: the built-in mixture-small into ./silofill-out");
-  c.run_cmd
-      ->add_option("scene", c.run.scene.file, "Scene file (TOML, see docs/scenes.md); default: mixture-small")
-      ->check(CLI::ExistingFile);
+  c.run_cmd->add_option("scene", c.run.scene.file, std::string(kSceneHelp) + "; default: mixture-small")
+      ->transform(kSceneArgument);
   c.run_cmd
       ->add_option("--set", c.run.scene.overrides, "Override a scene key, e.g. --set silo.L=300 (repeatable)")
       ->type_name("KEY=VALUE");
@@ -260,8 +269,9 @@ void add_plan(CLI::App& app, Commands& c, const std::string& command_line) {
   c.plan_cmd = app.add_subcommand(
       "plan", "Predict the members and wall time `silofill run --target` needs, from a short pilot");
   c.plan_cmd
-      ->add_option("scene", c.plan.run.scene.file, "Scene file (default: the run default, mixture-small)")
-      ->check(CLI::ExistingFile);
+      ->add_option("scene", c.plan.run.scene.file,
+                   std::string(kSceneHelp) + "; default: the run default, mixture-small")
+      ->transform(kSceneArgument);
   c.plan_cmd->add_option("--set", c.plan.run.scene.overrides, "Override a scene key (repeatable)");
   c.plan_cmd->add_option("--out", c.plan.run.out_dir, "The run's output directory (plan.json goes there)");
   c.plan_cmd->add_option("--target", c.plan.run.targets, "e.g. --target r_err=0.01 (repeatable)")
@@ -374,8 +384,8 @@ void add_bench(CLI::App& app, Commands& c, const std::string& command_line) {
       "lattice", "Error against time of the lattice estimates: ensemble size, run length, systematic shifts");
   c.bench_lattice_cmd
       ->add_option("scene", c.lattice_bench.run.scene.file,
-                   "Scene file (default: the run default, mixture-small)")
-      ->check(CLI::ExistingFile);
+                   std::string(kSceneHelp) + "; default: the run default, mixture-small")
+      ->transform(kSceneArgument);
   c.bench_lattice_cmd->add_option("--set", c.lattice_bench.run.scene.overrides,
                                   "Override a scene key (repeatable)");
   c.bench_lattice_cmd->add_option("--out", c.lattice_bench.run.out_dir,
@@ -410,19 +420,24 @@ void add_sweep(CLI::App& app, Commands& c, const std::string& command_line) {
   c.sweep_cmd = app.add_subcommand(
       "sweep", "Run a grid of scenes (SWEEP.toml) into DIR/pNNNN/, restartable, serially or over MPI ranks");
   c.sweep_cmd
-      ->add_option("sweep", c.sweep.file, "Sweep file (TOML: [sweep] and [[axis]] tables; data/sweeps/)")
+      ->add_option("sweep", c.sweep.file,
+                   "Sweep: a TOML file ([sweep] and [[axis]] tables) or a shipped sweep's name (silofill "
+                   "scenes lists them)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->transform(shipped_file("sweeps", "sweep"));
   c.sweep_cmd->add_option("--out", c.sweep.out_dir, "Output directory")->required();
   c.sweep_cmd->add_option("--threads", c.sweep.threads, "Worker threads per process")
       ->check(CLI::Range(1, 4096));
   c.sweep_cmd->add_flag("--point-plots", c.sweep.point_plots, "Write every point's figures too");
 }
 
-// `silofill version` and `silofill scene-doc`, which take no options.
+// `silofill version`, `scene-doc`, `scenes` and `man-page`, which take no options.
 void add_misc(CLI::App& app, Commands& c) {
   c.version_cmd = app.add_subcommand("version", "Print the version, git commit and library versions");
   c.schema_cmd = app.add_subcommand("scene-doc", "Print the scene-format reference (docs/scenes.md)");
+  c.scenes_cmd = app.add_subcommand(
+      "scenes", "List the shipped scenes and sweeps, by the names `silofill run NAME` and `sweep NAME` take");
+  c.man_cmd = app.add_subcommand("man-page", "Print the manual page silofill(1) (roff), as installed");
 }
 
 // Every command with --out: --replace clears a DIR that holds another command's outputs
@@ -461,7 +476,7 @@ int resume_command(const std::filesystem::path& resume_dir) {
 }
 
 // The one command parsed, run with its options.
-int dispatch(Commands& c) {
+int dispatch(CLI::App& app, Commands& c) {
   if (c.check_cmd->parsed()) return check_command(c.check, std::cout, std::cerr);
   if (c.sweep_cmd->parsed()) return sweep_command(c.sweep, std::cout, std::cerr);
   if (c.theory_cmd->parsed()) return theory_command(c.theory, std::cout, std::cerr);
@@ -480,6 +495,11 @@ int dispatch(Commands& c) {
     return continuum_bench_command(c.continuum_bench, std::cout, std::cerr);
   if (c.bench_lattice_cmd->parsed()) return lattice_bench_command(c.lattice_bench, std::cout, std::cerr);
   if (c.version_cmd->parsed()) return version_command(std::cout);
+  if (c.scenes_cmd->parsed()) return scenes_command(std::cout, std::cerr);
+  if (c.man_cmd->parsed()) {
+    std::cout << man_page(app, study::version());
+    return kExitOk;
+  }
   if (c.schema_cmd->parsed()) {
     std::cout << scene_reference_markdown();
     return kExitOk;
@@ -543,7 +563,7 @@ int run_cli(int argc, const char* const* argv) {
                  procs.size);
     return kExitBadInput;
   }
-  return dispatch(c);
+  return dispatch(app, c);
 }
 
 }  // namespace silofill::app

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 namespace silofill::compare {
@@ -76,24 +77,29 @@ BootstrapResult bootstrap(int members, const MemberEstimator& estimator, const B
   const std::size_t m = point.size();
 
   std::vector<std::vector<double>> values(m);
+  std::vector<std::set<std::vector<int>>> distinct(m);  // the member multisets each estimate is defined on
   BootstrapResult out;
   out.estimates.resize(m);
   for (std::size_t e = 0; e < m; ++e) out.estimates[e].estimate = point[e];
   for (int b = 0; b < options.resamples; ++b) {
-    const std::vector<double> est = estimator(bootstrap_resample(members, options.seed, b));
+    std::vector<int> resample = bootstrap_resample(members, options.seed, b);
+    const std::vector<double> est = estimator(resample);
+    std::sort(resample.begin(), resample.end());
     if (est.size() != m)
       throw std::invalid_argument(fmt::format(
           "bootstrap: the estimator returned {} values on resample {}, {} on all members", est.size(), b, m));
     for (std::size_t e = 0; e < m; ++e) {
-      if (std::isfinite(est[e]))
+      if (std::isfinite(est[e])) {
         values[e].push_back(est[e]);
-      else
+        distinct[e].insert(resample);
+      } else
         ++out.estimates[e].undefined;
     }
   }
   for (std::size_t e = 0; e < m; ++e) {
     std::vector<double>& v = values[e];
     BootstrapEstimate& be = out.estimates[e];
+    be.distinct = static_cast<int>(distinct[e].size());
     if (v.empty()) {
       be.mean = be.standard_error = be.lower = be.upper = kNaN;
       continue;
@@ -104,7 +110,13 @@ BootstrapResult bootstrap(int members, const MemberEstimator& estimator, const B
     double ss = 0.0;
     for (const double u : v) ss += (u - mean) * (u - mean);
     be.mean = mean;
-    be.standard_error = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : kNaN;
+    if (be.distinct < 2) {
+      // Every defined value comes from the same members (two members whose estimate needs both): the
+      // spread of the values is round-off, not an error. Undefined, so that callers fall back on their own.
+      be.standard_error = be.lower = be.upper = kNaN;
+      continue;
+    }
+    be.standard_error = std::sqrt(ss / static_cast<double>(v.size() - 1));
     std::sort(v.begin(), v.end());
     be.lower = quantile(v, 0.5 * (1.0 - options.confidence));
     be.upper = quantile(v, 0.5 * (1.0 + options.confidence));

@@ -221,7 +221,11 @@ std::string scene_reference_markdown() {
       "place of a rejected value.\n\n";
   md +=
       "## Shipped scenes\n\n"
-      "`data/scenes/default.toml` is also compiled into `silofill` as the built-in default scene.\n\n"
+      "`data/scenes/default.toml` is also compiled into `silofill` as the built-in default scene.\n"
+      "A shipped scene can be named instead of given by its path: `silofill run mixture-B` runs\n"
+      "`mixture-B.toml` of the shipped data (`data/scenes/` in the build tree, "
+      "`PREFIX/share/silofill/scenes/`\n"
+      "installed). A file path wins over a name; `silofill scenes` lists the names.\n\n"
       "| file | description |\n|---|---|\n";
   for (const auto& s : kShipped) md += fmt::format("| `data/scenes/{}` | {} |\n", s.file, s.description);
   return md;

@@ -3,6 +3,7 @@ silofill_add_test(scene_loader_test scene_loader_test.cpp scene_rules_preset_tes
 silofill_add_test(scene_rules_test scene_rules_test.cpp LIBS silofill::app)
 silofill_add_test(scene_overrides_test scene_overrides_test.cpp LIBS silofill::app)
 silofill_add_test(scene_files_test scene_files_test.cpp LIBS silofill::app)
+silofill_add_test(scene_shipped_test scene_shipped_test.cpp LIBS silofill::app)
 silofill_add_test(target_ensemble_test target_ensemble_test.cpp LIBS silofill::app)
 target_include_directories(target_ensemble_test PRIVATE ${PROJECT_SOURCE_DIR}/study/src)  # the internal header under test
 silofill_add_test(sweep_files_test sweep_files_test.cpp LIBS silofill::app)

@@ -140,6 +140,41 @@ TEST(Bootstrap, VectorEstimatorAndUndefinedValues) {
   EXPECT_EQ(r.resamples, 500);
 }
 
+// Two members and an estimate that needs both (a spread, a fit to their scatter): the resamples that
+// define it are {0, 1} and {1, 0}, the same members, whose values differ by round-off. That is no error bar;
+// the bootstrap says it has none. A mean of the same two members is defined on {0, 0} and {1, 1} too.
+TEST(Bootstrap, TwoMembersGiveNoErrorForAnEstimateThatNeedsBoth) {
+  const std::vector<double> data{1.0, 2.0};
+  const MemberEstimator spread_and_mean = [&data](const std::vector<int>& idx) {
+    const double a = data[static_cast<std::size_t>(idx[0])], b = data[static_cast<std::size_t>(idx[1])];
+    const double mean = (a + b) / 2.0;
+    // Summed in resample order, so that {0, 1} and {1, 0} differ in the last bit as fits do.
+    const double spread = idx[0] == idx[1] ? std::nan("") : std::abs(a - b) + 1e-16 * idx[0];
+    return std::vector<double>{spread, mean};
+  };
+  const BootstrapResult r = bootstrap(2, spread_and_mean, {200, 7, 0.6827});
+  const BootstrapEstimate& spread = r.estimates[0];
+  EXPECT_EQ(spread.distinct, 1);
+  EXPECT_GT(spread.undefined, 50);
+  EXPECT_TRUE(std::isnan(spread.standard_error));
+  EXPECT_TRUE(std::isnan(spread.lower));
+  EXPECT_TRUE(std::isnan(spread.upper));
+  EXPECT_DOUBLE_EQ(spread.estimate, 1.0);
+  const BootstrapEstimate& mean = r.estimates[1];
+  EXPECT_EQ(mean.distinct, 3);  // {0, 0}, {0, 1}, {1, 1}
+  EXPECT_EQ(mean.undefined, 0);
+  EXPECT_GT(mean.standard_error, 0.3);  // the plug-in value is 0.5 / sqrt(2) = 0.35
+  EXPECT_LT(mean.standard_error, 0.4);
+}
+
+TEST(Bootstrap, OneMemberGivesNoError) {
+  const std::vector<double> data{3.0};
+  const BootstrapResult r = bootstrap(1, mean_of(data), {50, 1, 0.6827});
+  EXPECT_EQ(r.estimates[0].distinct, 1);
+  EXPECT_TRUE(std::isnan(r.estimates[0].standard_error));
+  EXPECT_DOUBLE_EQ(r.estimates[0].estimate, 3.0);
+}
+
 TEST(Bootstrap, BadInputThrows) {
   const std::vector<double> data = normal_members(10, 1.0, 54);
   EXPECT_THROW(bootstrap(0, mean_of(data)), std::invalid_argument);

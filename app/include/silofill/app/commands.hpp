@@ -49,4 +49,7 @@ int rt_command(const RtOptions& options, std::ostream& out, std::ostream& err);
 
 int version_command(std::ostream& out);
 
+// The shipped scenes and sweeps with their descriptions (exit 1 when the program finds no shipped data).
+int scenes_command(std::ostream& out, std::ostream& err);
+
 }  // namespace silofill::app

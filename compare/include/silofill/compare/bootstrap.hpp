@@ -32,6 +32,9 @@ struct BootstrapEstimate {
   double lower = 0.0, upper = 0.0;  // percentile interval (linear interpolation between order statistics)
   double bias() const { return mean - estimate; }
   int undefined = 0;  // resamples where the estimate was not finite
+  // Distinct multisets of members among the resamples where it was finite. Below 2 (two members, and an
+  // estimate that needs both) the values differ by round-off only: standard_error, lower and upper are NaN.
+  int distinct = 0;
 };
 
 struct BootstrapResult {
