@@ -1,5 +1,13 @@
 include(GoogleTest)
 
+# Under the sanitizers (the preset "asan") the tests' own code is compiled without optimisation: still
+# instrumented, and what runs long is the library code they call, which keeps the preset's -O1. UBSan at
+# -O1 doubles the compile time of a test file (tests/cli/run_cli_test.cpp: 29 s at -O1, 14 s at -O0, on
+# 2026-12-21), and the test files are most of the ASan build in CI.
+if(SILOFILL_SANITIZE)
+  add_compile_options(-O0)
+endif()
+
 # silofill_add_test(NAME source... LIBS lib...): one GoogleTest executable per tested header.
 function(silofill_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
