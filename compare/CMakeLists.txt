@@ -6,6 +6,7 @@ add_library(silofill_compare
   src/plot_profiles.cpp
   src/theory_figure.cpp
   src/snapshot_image.cpp
+  src/gnuplot_data.cpp
   src/species_snapshot.cpp
 )
 add_library(silofill::compare ALIAS silofill_compare)

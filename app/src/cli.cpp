@@ -155,7 +155,7 @@ void add_check(CLI::App& app, Commands& c) {
       app.add_subcommand("check", "Validate scene files; one message per problem, exit code 2 if any");
   c.check_cmd->add_option("files", c.check.files, "Scene files (TOML) or shipped scenes' names")
       ->required()
-      ->transform(kSceneArgument);
+      ->transform(shipped_file_if_named("scenes"));
   c.check_cmd->add_option("--set", c.check.overrides, "Override a scene key before validating (repeatable)")
       ->type_name("KEY=VALUE");
   c.check_cmd

@@ -52,4 +52,14 @@ CLI::Validator shipped_file(std::string_view subdir, std::string_view kind) {
       "FILE or NAME");
 }
 
+CLI::Validator shipped_file_if_named(std::string_view subdir) {
+  return CLI::Validator(
+      [subdir = std::string(subdir)](std::string& text) -> std::string {
+        auto found = scene::find_shipped(text, shipped_dir(subdir), "scene");
+        if (auto* path = std::get_if<fs::path>(&found)) text = path->string();
+        return {};
+      },
+      "FILE or NAME");
+}
+
 }  // namespace silofill::app

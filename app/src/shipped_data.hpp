@@ -29,4 +29,8 @@ std::optional<std::filesystem::path> shipped_dir(std::string_view subdir);
 // file's path; anything else fails validation with a message that lists the shipped names.
 CLI::Validator shipped_file(std::string_view subdir, std::string_view kind);
 
+// The same, for `silofill check FILE...`: a name becomes the shipped file's path, and anything else is kept
+// as given, so that check reports it beside the other files' problems instead of refusing them all.
+CLI::Validator shipped_file_if_named(std::string_view subdir);
+
 }  // namespace silofill::app

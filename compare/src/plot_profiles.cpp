@@ -9,22 +9,11 @@
 #include <tuple>
 #include <utility>
 
+#include "gnuplot_data.hpp"
 #include "silofill/compare/atomic_file.hpp"
 
 namespace silofill::compare {
 namespace {
-
-// gnuplot strings are single-quoted; a quote inside is doubled.
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'')
-      out += "''";
-    else
-      out += c;
-  }
-  return out + "'";
-}
 
 // The series' finite points, as (x, y) or (x, y, z) rows.
 std::vector<std::vector<double>> finite_points(const Series& s, const Panel& panel) {
@@ -45,18 +34,21 @@ std::vector<std::vector<double>> finite_points(const Series& s, const Panel& pan
 void plot_png(const std::filesystem::path& path, const Figure& figure) {
   produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
     {
+      GnuplotDataFiles files(tmp);  // removed once gnuplot has drawn (the pipe closed below)
       // "|| true": a failed figure is told by its missing file and the log, not by gnuplot-iostream's
       // "pclose returned error" on stderr (issue 17 item 18).
       Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>" + (tmp.string() + ".log") + " || true");
       const int rows = static_cast<int>((figure.panels.size() + figure.columns - 1) / figure.columns);
       gp << fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,10'\n", figure.width,
                         figure.height);
-      gp << "set output " << quoted(tmp.string()) << "\n";
+      gp << "set output " << gnuplot_quoted(tmp.string()) << "\n";
       gp << "set grid\nset key top left\n";
-      gp << fmt::format("set multiplot layout {},{} title {}\n", rows, figure.columns, quoted(figure.title));
+      gp << fmt::format("set multiplot layout {},{} title {}\n", rows, figure.columns,
+                        gnuplot_quoted(figure.title));
       for (const Panel& panel : figure.panels) {
-        gp << "set title " << quoted(panel.title) << "\n";
-        gp << "set xlabel " << quoted(panel.xlabel) << "\nset ylabel " << quoted(panel.ylabel) << "\n";
+        gp << "set title " << gnuplot_quoted(panel.title) << "\n";
+        gp << "set xlabel " << gnuplot_quoted(panel.xlabel) << "\nset ylabel " << gnuplot_quoted(panel.ylabel)
+           << "\n";
         gp << (panel.log_x ? "set logscale x\n" : "unset logscale x\n");
         gp << (panel.log_y ? "set logscale y\n" : "unset logscale y\n");
         gp << "set key " << panel.key << "\n";
@@ -77,10 +69,10 @@ void plot_png(const std::filesystem::path& path, const Figure& figure) {
           if (data[i].empty()) data[i].push_back(std::vector<double>(2 + s.more.size(), std::nan("")));
           std::string columns = "1:2";
           for (std::size_t c = 0; c < s.more.size(); ++c) columns += fmt::format(":{}", c + 3);
-          plot += fmt::format("{}'-' using {} with {} title {}", i ? ", " : "", columns, s.style, quoted(s.label));
+          plot += fmt::format("{}{} using {} with {} title {}", i ? ", " : "", files.add_rows(data[i]),
+                              columns, s.style, gnuplot_quoted(s.label));
         }
         gp << plot << "\n";
-        for (const auto& d : data) gp.send1d(d);
         // What extra set stays with this panel.
         if (!panel.extra.empty()) gp << "unset label\nunset colorbox\nset autoscale\nset xtics autofreq\nset ytics autofreq\n";
       }

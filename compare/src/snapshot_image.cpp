@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "gnuplot_data.hpp"
 #include "silofill/compare/atomic_file.hpp"
 
 namespace silofill::compare {
@@ -17,6 +18,7 @@ void plot_snapshot(const std::filesystem::path& path, const std::vector<std::uin
   const int rows = static_cast<int>(cells.size() / static_cast<std::size_t>(columns));
   produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
     {
+      GnuplotDataFiles files(tmp);  // removed once gnuplot has drawn (the pipe closed below)
       Gnuplot gp(std::string(SILOFILL_GNUPLOT) + " 2>/dev/null || true");  // a failure: no file (below)
       const int width = std::clamp(columns * 3, 400, 2000);
       const int height = std::clamp(static_cast<int>(rows * 3 * 0.866) + 80, 300, 2400);
@@ -29,14 +31,17 @@ void plot_snapshot(const std::filesystem::path& path, const std::vector<std::uin
       gp << "set size ratio -1\nset xlabel 'x (lattice constants)'\nset ylabel 'height (lattice "
             "constants)'\n";
       // One point per node, at its physical position (odd rows shifted by half a column).
-      gp << "plot '-' using 1:2:3 with points pt 5 ps 0.35 palette notitle\n";
+      fmt::memory_buffer nodes;
       for (int j = 0; j < rows; ++j)
         for (int i = 0; i < columns; ++i) {
           const int v = cells[static_cast<std::size_t>(j * columns + i)];
           if (v == 0) continue;
-          gp << fmt::format("{} {} {}\n", i + 0.5 * (j & 1), j * 0.8660254037844386, v);
+          fmt::format_to(std::back_inserter(nodes), "{} {} {}\n", i + 0.5 * (j & 1), j * 0.8660254037844386,
+                         v);
         }
-      gp << "e\nset output\n";
+      gp << "plot " << files.add_text(std::string_view(nodes.data(), nodes.size()))
+         << " using 1:2:3 with points pt 5 ps 0.35 palette notitle\n";
+      gp << "set output\n";
     }
     std::error_code ec;
     if (!std::filesystem::exists(tmp, ec) || std::filesystem::file_size(tmp, ec) == 0)

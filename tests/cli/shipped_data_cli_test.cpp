@@ -83,6 +83,11 @@ TEST(ShippedDataCli, CheckTakesNamesToo) {
   EXPECT_NE(r.out.find((kBuild / "share/silofill/scenes/mixture-B.toml").string() + ": ok"),
             std::string::npos)
       << r.out;
+  // A file that is neither is check's own problem, reported beside the others'.
+  const auto missing = run_silofill("check mono no-such-scene.toml");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.out.find("mono.toml: ok"), std::string::npos) << missing.out;
+  EXPECT_NE(missing.err.find("no-such-scene.toml:1:1: "), std::string::npos) << missing.err;
 }
 
 // Every subcommand `silofill --help` lists, and the nested `bench` ones, has its section, holding its help.

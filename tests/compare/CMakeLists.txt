@@ -18,3 +18,5 @@ silofill_add_test(exponent_constancy_test exponent_constancy_test.cpp LIBS silof
 silofill_add_test(trend_fit_test trend_fit_test.cpp LIBS silofill::compare)
 silofill_add_test(species_snapshot_test species_snapshot_test.cpp LIBS silofill::compare)
 silofill_add_test(curve_root_test curve_root_test.cpp LIBS silofill::compare)
+silofill_add_test(gnuplot_data_test gnuplot_data_test.cpp LIBS silofill::compare fmt::fmt)
+target_include_directories(gnuplot_data_test PRIVATE ${PROJECT_SOURCE_DIR}/compare/src)  # the internal header under test
