@@ -1,13 +1,5 @@
 include(GoogleTest)
 
-# Under the sanitizers (the preset "asan") the tests' own code is compiled without optimisation: still
-# instrumented, and what runs long is the library code they call, which keeps the preset's -O1. UBSan at
-# -O1 doubles the compile time of a test file (tests/cli/run_cli_test.cpp: 29 s at -O1, 14 s at -O0, on
-# 2026-12-21), and the test files are most of the ASan build in CI.
-if(SILOFILL_SANITIZE)
-  add_compile_options(-O0)
-endif()
-
 # silofill_add_test(NAME source... LIBS lib...): one GoogleTest executable per tested header.
 function(silofill_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
@@ -19,6 +11,16 @@ function(silofill_add_test name)
 endfunction()
 
 add_subdirectory(lattice)
+
+# Under the sanitizers (the preset "asan") the other tests' own code is compiled without optimisation:
+# still instrumented, and what runs long is the library code they call, which keeps the preset's -O1. UBSan
+# at -O1 doubles the compile time of a test file (tests/cli/run_cli_test.cpp: 29 s at -O1, 14 s at -O0, on
+# 2026-12-21), and the test files are most of the ASan build in CI. The lattice tests keep -O1: they run
+# the rule tables over every state through header templates instantiated in the test itself
+# (Erosion.TwoSpeciesObstacleRuleOverEveryStateAndVariant took 44 s at -O0).
+if(SILOFILL_SANITIZE)
+  add_compile_options(-O0)
+endif()
 add_subdirectory(continuum)
 add_subdirectory(compare)
 add_subdirectory(app)
@@ -26,3 +28,5 @@ add_subdirectory(cli)
 add_subdirectory(fuzz)
 
 add_test(NAME layout_dependencies COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/check-layout")
+# The install rules and the installed program's data lookup (issue 20); CI runs the whole check-install.
+add_test(NAME install_quick COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/check-install" --quick "${PROJECT_BINARY_DIR}")
