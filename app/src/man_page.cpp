@@ -19,8 +19,8 @@ silofill, silofill\-mpi \- theory\-versus\-simulation studies of granular silo f
 .RI [ OPTIONS ]
 .SH DESCRIPTION
 silofill fills a two\-dimensional silo with grains that differ only in friction, with a granular lattice
-gas, and compares the profiles it measures with the continuum theory of surface flows of
-Bouchaud, Cates, Ravi Prakash, Edwards and Boutreux, de Gennes, as in K\('arolyi, Kert\('esz, Havlin,
+gas, and compares the profiles it measures with the continuum theory of surface flows (Bouchaud, Cates,
+Ravi Prakash and Edwards; Boutreux and de Gennes), as in K\('arolyi, Kert\('esz, Havlin,
 Makse and Stanley, Europhys. Lett. (1998).
 .PP
 A
