@@ -24,7 +24,7 @@ void plot_snapshot(const std::filesystem::path& path, const std::vector<std::uin
       const int height = std::clamp(static_cast<int>(rows * 3 * 0.866) + 80, 300, 2400);
       gp << fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,10'\n", width, height);
       gp << "set output '" << tmp.string() << "'\n";
-      gp << fmt::format("set title '{}'\n", title);
+      gp << "set title " << gnuplot_quoted(title) << "\n";
       gp << "set palette defined (0 'white', 1 '#303030', 2 '#d62728', 3 '#1f77b4')\n";
       gp << "set cbrange [-0.5:3.5]\nset cbtics ('empty' 0, 'bulk' 1, 'moving' 2, 'unsupported rest' 3)\n";
       gp << fmt::format("set xrange [-0.5:{}]\nset yrange [-0.5:{}]\n", columns - 0.5, (rows - 0.5) * 0.866);
