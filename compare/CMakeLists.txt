@@ -33,4 +33,8 @@ target_sources(silofill_compare PRIVATE
   src/study.cpp
   src/figure_files.cpp
   src/curve_root.cpp
+  src/joint_model.cpp
+  src/joint_fit.cpp
+  src/consistency.cpp
+  src/study_joint.cpp
 )

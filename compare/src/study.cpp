@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "silofill/continuum/pde/steady.hpp"
+#include "study_joint.hpp"
 
 namespace silofill::compare {
 namespace {
@@ -390,6 +391,7 @@ ContinuumOverlay overlay(const Study& st, const continuum::TheoryParams& theory,
       used.push_back(fmt::format("gamma = r Q/(psi L) = {:.4g} from r = {:.4g}", ov.theory.gamma, r));
     }
   }
+  ov.theory.slope = continuum::SlopeModel::tangent;  // theta = arctan(dh/dx), as the lattice measures it
   continuum::pde::PdeParams p = pde;
   p.method = continuum::pde::Method::newton;
   p.advection = continuum::pde::Advection::conservative;
@@ -580,8 +582,28 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
     take_constancy_errors(st.bootstrap, resample_estimates(st.one, e.two_species ? &st.mix : nullptr).names,
                           st.mix);
   }
+  st.mass = mass_balance(e, theory.L, theory.Q, s.lo, s.hi);
+  if (options.run_continuum && options.joint_fit && !e.two_species) {
+    try {
+      JointFitOptions jo;
+      jo.lo = options.profile_lo;
+      jo.hi = options.profile_hi;
+      jo.theta_stride = std::max(1, options.slope_window);
+      jo.cells_per_column = options.joint_cells_per_column;
+      st.joint = fit_joint(joint_data(e, theta_m, R_m, J_m, theory.L, theory.Q),
+                           joint_start(st.one, st.mass, theory.Q, theory.L), jo);
+      if (st.joint.best < 0) st.joint_note = "no form of the joint fit converged";
+    } catch (const std::exception& ex) {
+      st.joint_note = ex.what();
+    }
+  } else if (e.two_species) {
+    st.joint_note = "the two-species joint fit is not implemented yet (the overlay is closure A with gamma from r)";
+  }
+  st.consistency = consistency_rows(st);
   if (options.run_continuum) {
-    st.overlay = overlay(st, theory, pde);
+    st.overlay = st.joint.best >= 0 ? overlay_from_joint(st.joint, theory) : overlay(st, theory, pde);
+    if (!e.two_species && st.joint.best < 0)
+      st.overlay.note = "no joint fit (" + st.joint_note + "), so the one-by-one fits instead: " + st.overlay.note;
     if (options.continuum_cost && st.overlay.ok) {
       try {
         continuum::pde::PdeParams p = pde;

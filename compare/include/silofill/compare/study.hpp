@@ -19,8 +19,10 @@
 #include <vector>
 
 #include "silofill/compare/bootstrap.hpp"
+#include "silofill/compare/consistency.hpp"
 #include "silofill/compare/continuum_cost.hpp"
 #include "silofill/compare/exponent_constancy.hpp"
+#include "silofill/compare/joint_fit.hpp"
 #include "silofill/compare/linearity_fit.hpp"
 #include "silofill/compare/mixture_exponent.hpp"
 #include "silofill/compare/model_selection.hpp"
@@ -46,6 +48,10 @@ struct StudyOptions {
   std::uint64_t bootstrap_seed = 1;
   bool run_continuum = true;
   bool continuum_cost = false;  // with the overlay: its work-precision study (continuum_cost.hpp)
+  // One species, with run_continuum: the continuum fitted to R, theta and J (joint_fit.hpp) on the profile
+  // window; its AIC-best form is the overlay. (The two-species joint fit is not there yet.)
+  bool joint_fit = true;
+  int joint_cells_per_column = 2;
 };
 
 struct OneSpeciesStudy {
@@ -112,6 +118,14 @@ struct ContinuumOverlay {
   ContinuumCost cost;  // when asked for and the overlay solved; empty points otherwise
 };
 
+// The numbers a figure or report needs beside the joint fit: the mass balance of the lattice's rolling layer.
+struct MassBalance {
+  Measurement flux_share;  // q of J = q Q x/L on the profile window (weighted least squares, members' errors)
+  Measurement flier_share;  // the same for the fliers' flux JF, when the lattice measured it (else NaN)
+  Measurement v_kinematic;  // weighted mean of J/R on the profile window
+  Measurement v_mass;       // weighted mean of Q x/(L R): the speed the mass balance v R = Q x/L asks for
+};
+
 struct Study {
   bool mixture = false;
   double L = 0, Q = 0;
@@ -120,6 +134,10 @@ struct Study {
   MixtureStudy mix;
   BootstrapResult bootstrap;  // estimates in headline_names() order (empty: not run)
   ContinuumOverlay overlay;
+  JointFit joint;                            // one species: the continuum fitted to the lattice
+  std::string joint_note;                    // why there is no joint fit (empty when there is one)
+  MassBalance mass;
+  std::vector<ConsistencyRow> consistency;   // the theory's relations, both estimates and the pull
 };
 
 // Throws std::invalid_argument for an ensemble without members or profiles of mismatched length. Fits that

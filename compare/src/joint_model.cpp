@@ -1,0 +1,143 @@
+// The model function of the joint fit (joint_fit.hpp): the continuum's steady state at trial parameters,
+// sampled at the lattice's columns.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "silofill/compare/joint_fit.hpp"
+#include "silofill/continuum/pde/profiles.hpp"
+#include "silofill/continuum/pde/steady.hpp"
+#include "silofill/continuum/rt_equation.hpp"
+
+namespace silofill::compare {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kHalfPi = 1.57079632679489661923;
+
+// Linear interpolation of (xs, ys), ascending xs, at each x (NaN outside [xs.front(), xs.back()]).
+std::vector<double> resample(const std::vector<double>& xs, const std::vector<double>& ys,
+                             const std::vector<double>& x) {
+  std::vector<double> out(x.size(), kNaN);
+  std::size_t k = 1;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (xs.size() < 2 || x[i] < xs.front() || x[i] > xs.back()) continue;
+    while (k + 1 < xs.size() && xs[k] < x[i]) ++k;
+    const double t = (x[i] - xs[k - 1]) / (xs[k] - xs[k - 1]);
+    out[i] = ys[k - 1] + t * (ys[k] - ys[k - 1]);
+  }
+  return out;
+}
+
+// h(x) = the integral of tan(theta) from the pouring side down (trapezoids between the columns), 0 at the
+// last column (only differences are compared); NaN from the first column down whose angle is not a slope
+// (theta <= -pi/2: the theory's wall zone).
+std::vector<double> height_of(const std::vector<double>& x, const std::vector<double>& theta) {
+  const std::size_t n = x.size();
+  std::vector<double> h(n, kNaN);
+  if (n == 0 || !(theta[n - 1] > -kHalfPi)) return h;
+  h[n - 1] = 0.0;
+  for (std::size_t i = n - 1; i-- > 0;) {
+    if (!(theta[i] > -kHalfPi)) break;
+    h[i] = h[i + 1] - 0.5 * (std::tan(theta[i]) + std::tan(theta[i + 1])) * (x[i + 1] - x[i]);
+  }
+  return h;
+}
+
+JointModelProfiles newton_model(VelocityForm form, const JointParams& p, double L, double Q,
+                                const std::vector<double>& x, int cells_per_column) {
+  continuum::TheoryParams th;
+  th.L = L;
+  th.Q = p.q * Q;
+  th.v0 = p.v0;
+  th.gamma = p.gamma;
+  th.theta_rep = p.theta_rep;
+  th.lambda = form == VelocityForm::constant ? 0.0 : p.lambda;
+  th.rt_form = continuum::RtForm::conservative;
+  // theta is the solve's own variable (slope "linear"): the steady theta(x) and R(x) do not depend on how h
+  // relates to theta (the exchange and the flux see theta alone), but with tan(theta) = dh/dx there is no
+  // steady state where theta_rep - v/(gamma x) < -pi/2 (the wall zone x < c/(theta_rep + pi/2)). The
+  // lattice-like h is the integral of tan(theta), below.
+  th.slope = continuum::SlopeModel::linear;
+  continuum::pde::PdeParams pde;
+  pde.method = continuum::pde::Method::newton;
+  pde.advection = continuum::pde::Advection::conservative;
+  pde.N = static_cast<int>(std::lround(cells_per_column * L));
+  continuum::pde::SteadyResult r;
+  try {
+    r = continuum::pde::solve_steady(th, pde);
+  } catch (const std::exception& e) {
+    throw OutsideModelDomain(fmt::format("the steady solve failed: {}", e.what()));
+  }
+  if (!r.run.steady) throw OutsideModelDomain("the steady solve did not reach a steady state");
+  const continuum::pde::PdeProfiles prof = continuum::pde::profiles(r.run.problem, r.run.y);
+  JointModelProfiles m;
+  m.x = x;
+  m.R = resample(prof.x, prof.R, x);
+  m.theta = resample(prof.x, prof.theta, x);
+  m.v = resample(prof.x, prof.v, x);
+  m.J.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) m.J[i] = m.v[i] * m.R[i];
+  m.h = height_of(x, m.theta);
+  return m;
+}
+
+// The paper and minus forms: R from the implicit equation, theta from the pinned exchange
+// gamma (theta_rep - theta) R = q Q/L, h the integral of tan theta (NaN from the first column whose angle
+// is not a slope, theta <= -pi/2, downward).
+JointModelProfiles rt_model(VelocityForm form, const JointParams& p, double L, double Q,
+                            const std::vector<double>& x) {
+  continuum::RtProblem pr;
+  pr.Q = p.q * Q;
+  pr.L = L;
+  pr.v0 = p.v0;
+  pr.lambda = p.lambda;
+  pr.gamma = p.gamma;
+  pr.form = form == VelocityForm::paper ? continuum::RtForm::paper : continuum::RtForm::minus;
+  JointModelProfiles m;
+  m.x = x;
+  const std::size_t n = x.size();
+  m.R.assign(n, kNaN);
+  m.theta.assign(n, kNaN);
+  m.v.assign(n, kNaN);
+  m.J.assign(n, kNaN);
+  m.h.assign(n, kNaN);
+  for (std::size_t i = 0; i < n; ++i) {
+    const continuum::Root root = continuum::solve_rt(pr, x[i]);
+    if (root.status != continuum::RootStatus::ok || !(root.value > 0)) continue;
+    m.R[i] = root.value;
+    m.theta[i] = p.theta_rep - pr.Q / (p.gamma * L * root.value);
+    m.v[i] = p.v0 + p.lambda * (m.theta[i] - p.theta_rep);
+    m.J[i] = m.v[i] * m.R[i];
+  }
+  m.h = height_of(x, m.theta);
+  return m;
+}
+
+}  // namespace
+
+std::string_view to_string(VelocityForm f) {
+  switch (f) {
+    case VelocityForm::constant: return "constant";
+    case VelocityForm::conservative: return "conservative";
+    case VelocityForm::paper: return "paper";
+    case VelocityForm::minus: return "minus";
+  }
+  return "?";
+}
+
+JointModelProfiles joint_model(VelocityForm form, const JointParams& p, double L, double Q,
+                               const std::vector<double>& x, int cells_per_column) {
+  for (double v : {p.theta_rep, p.gamma, p.v0, p.lambda, p.q})
+    if (!std::isfinite(v)) throw OutsideModelDomain("a parameter is not finite");
+  if (!(p.gamma > 0 && p.v0 > 0 && p.q > 0))
+    throw OutsideModelDomain(
+        fmt::format("gamma = {:.4g}, v0 = {:.4g} and q = {:.4g} must be positive", p.gamma, p.v0, p.q));
+  if (!(p.theta_rep > 0 && p.theta_rep < kHalfPi))
+    throw OutsideModelDomain(fmt::format("theta_rep = {:.4g} rad is not a slope angle", p.theta_rep));
+  if (form == VelocityForm::paper || form == VelocityForm::minus) return rt_model(form, p, L, Q, x);
+  return newton_model(form, p, L, Q, x, cells_per_column);
+}
+
+}  // namespace silofill::compare

@@ -1,0 +1,189 @@
+#include "study_joint.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+namespace silofill::compare {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool usable(double y, double s) { return std::isfinite(y) && std::isfinite(s) && s > 0; }
+
+// y = b x through the origin, weighted, on [lo, hi].
+Measurement proportional_slope(const std::vector<double>& x, const std::vector<double>& y,
+                               const std::vector<double>& s, double lo, double hi) {
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size() && i < y.size() && i < s.size(); ++i)
+    if (x[i] >= lo && x[i] <= hi && usable(y[i], s[i])) {
+      const double w = 1 / (s[i] * s[i]);
+      sxx += w * x[i] * x[i];
+      sxy += w * x[i] * y[i];
+    }
+  if (!(sxx > 0)) return {kNaN, kNaN};
+  return {sxy / sxx, 1 / std::sqrt(sxx)};
+}
+
+Measurement weighted_mean(const std::vector<double>& y, const std::vector<double>& s) {
+  double sw = 0, swy = 0;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    if (usable(y[i], s[i])) {
+      sw += 1 / (s[i] * s[i]);
+      swy += y[i] / (s[i] * s[i]);
+    }
+  if (!(sw > 0)) return {kNaN, kNaN};
+  return {swy / sw, 1 / std::sqrt(sw)};
+}
+
+// a = lambda v0/gamma from the joint fit, its error from the fit's covariance (first-order propagation).
+Measurement a_from_joint(const JointFormFit& f) {
+  const int il = f.fit.index_of("lambda"), iv = f.fit.index_of("v0"), ig = f.fit.index_of("gamma");
+  const double l = f.best.lambda, v = f.best.v0, g = f.best.gamma;
+  Eigen::VectorXd grad = Eigen::VectorXd::Zero(f.fit.parameters.size());
+  grad(il) = v / g;
+  grad(iv) = l / g;
+  grad(ig) = -l * v / (g * g);
+  return {l * v / g, std::sqrt(grad.dot(f.covariance * grad))};
+}
+
+// gamma/q from the joint fit: the exchange law's rate for the uptake Q/L of the whole feed.
+Measurement gamma_per_share(const JointFormFit& f) {
+  const int ig = f.fit.index_of("gamma"), iq = f.fit.index_of("q");
+  const double g = f.best.gamma, q = f.best.q;
+  Eigen::VectorXd grad = Eigen::VectorXd::Zero(f.fit.parameters.size());
+  grad(ig) = 1 / q;
+  grad(iq) = -g / (q * q);
+  return {g / q, std::sqrt(grad.dot(f.covariance * grad))};
+}
+
+}  // namespace
+
+JointFitData joint_data(const lattice::EnsembleProfiles& e, const MemberColumns& theta_m,
+                        const MemberColumns& R_m, const MemberColumns& J_m, double L, double Q) {
+  JointFitData d;
+  d.L = L;
+  d.Q = Q;
+  d.x = e.x;
+  d.R = e.R;
+  d.R_err = e.R_err;
+  d.theta = e.theta;
+  d.theta_err = e.theta_err;
+  d.J = e.J;
+  d.J_err = e.J_err;
+  d.h = e.h;
+  d.R_members = R_m;
+  d.theta_members = theta_m;
+  d.J_members = J_m;
+  return d;
+}
+
+MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q, double lo, double hi) {
+  MassBalance m;
+  const double u = Q / L;
+  const Measurement b = proportional_slope(e.x, e.J, e.J_err, lo, hi);
+  m.flux_share = {b.value / u, b.error / u};
+  m.flier_share = {kNaN, kNaN};
+  std::vector<double> v, v_err, vm, vm_err;
+  for (std::size_t i = 0; i < e.x.size(); ++i) {
+    if (e.x[i] < lo || e.x[i] > hi || !(e.R[i] > 0)) continue;
+    v.push_back(e.v[i]);
+    v_err.push_back(e.v_err[i]);
+    vm.push_back(u * e.x[i] / e.R[i]);
+    vm_err.push_back(u * e.x[i] * e.R_err[i] / (e.R[i] * e.R[i]));
+  }
+  m.v_kinematic = weighted_mean(v, v_err);
+  m.v_mass = weighted_mean(vm, vm_err);
+  return m;
+}
+
+JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass, double Q, double L) {
+  JointParams p;
+  p.q = std::isfinite(mass.flux_share.value) && mass.flux_share.value > 0 ? mass.flux_share.value : 1.0;
+  if (o.law.fit) {
+    p.theta_rep = o.law.fit->theta_rep.value;
+    p.gamma = o.law.fit->gamma.value * p.q;  // the law's uptake is Q/L, the rolling layer's q Q/L
+  } else {
+    p.theta_rep = o.outer.fit.points > 0 ? o.outer.theta_rep.value : 0.9;
+    p.gamma = o.gamma.value > 0 ? o.gamma.value : 0.05;
+  }
+  p.v0 = o.velocity.fit.points > 0 && o.velocity.v0.value > 0 ? o.velocity.v0.value
+         : mass.v_kinematic.value > 0                          ? mass.v_kinematic.value
+                                                               : 0.5;
+  p.lambda = 0.1 * p.v0;
+  const ModelTable& t = o.velocity_forms;
+  if (t.best >= 0) {
+    const RtFormFit& r = o.rt[static_cast<std::size_t>(t.best)];
+    if (r.status == RtFitStatus::ok && std::isfinite(r.ell.value) && r.ell.value > 0)
+      p.lambda = r.ell.value * p.gamma;
+  }
+  (void)Q;
+  (void)L;
+  return p;
+}
+
+std::vector<ConsistencyRow> consistency_rows(const Study& st) {
+  std::vector<ConsistencyRow> rows;
+  const OneSpeciesStudy& o = st.one;
+  const JointFormFit* best = st.joint.best_fit();
+  const Measurement none{kNaN, kNaN};
+  const Measurement g_joint = best ? best->parameter("gamma") : none;
+  rows.push_back(consistency_row("γ: θ(x) = θ_rep − v/(γ x) on the outer region against the joint fit",
+                                 "γ = v/c (outer θ fit)", o.gamma, "γ (joint fit)", g_joint));
+  if (o.law.fit)
+    rows.push_back(consistency_row("γ: the exchange law θ = θ_rep − (Q/L)/(γ R) against the joint fit",
+                                   "γ (exchange law, uptake Q/L)", o.law.fit->gamma,
+                                   "γ/q (joint fit, uptake q Q/L)", best ? gamma_per_share(*best) : none));
+  const JointFormFit* with_lambda = nullptr;
+  for (const JointFormFit& f : st.joint.forms)
+    if (f.ok && f.fit.ok() && f.form == VelocityForm::conservative) with_lambda = &f;
+  if (best && best->form != VelocityForm::constant) with_lambda = best;
+  rows.push_back(consistency_row(
+      "a of v(x) = v0 − a/x against λ c = λ v0/γ (the velocity correction's own consistency)",
+      "a (v(x) fit)", o.velocity.fit.points > 0 ? o.velocity.a : none,
+      with_lambda ? fmt::format("λ v0/γ ({} form)", to_string(with_lambda->form)) : "λ v0/γ",
+      with_lambda ? a_from_joint(*with_lambda) : none));
+  rows.push_back(consistency_row("v0: v(x) = J/R = v0 − a/x against the joint fit", "v0 (J/R fit)",
+                                 o.velocity.fit.points > 0 ? o.velocity.v0 : none, "v0 (joint fit)",
+                                 best ? best->parameter("v0") : none));
+  rows.push_back(consistency_row("the mass balance v R = Q x/L: the rolling grains' speed against it",
+                                 "mean J/R", st.mass.v_kinematic, "mean Q x/(L R)", st.mass.v_mass));
+  return rows;
+}
+
+ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::TheoryParams& theory) {
+  ContinuumOverlay ov;
+  ov.theory = theory;
+  const JointFormFit* f = fit.best_fit();
+  if (!f) {
+    ov.note = "no form of the joint fit converged";
+    return ov;
+  }
+  const JointParams& p = f->best;
+  ov.theory.theta_rep = p.theta_rep;
+  ov.theory.gamma = p.gamma;
+  ov.theory.v0 = p.v0;
+  ov.theory.lambda = p.lambda;
+  ov.theory.Q = p.q * theory.Q;
+  ov.theory.slope = continuum::SlopeModel::tangent;
+  ov.theory.rt_form = f->form == VelocityForm::paper   ? continuum::RtForm::paper
+                      : f->form == VelocityForm::minus ? continuum::RtForm::minus
+                                                       : continuum::RtForm::conservative;
+  ov.profiles.located = "the lattice's column centres";
+  ov.profiles.x = f->model.x;
+  ov.profiles.R = f->model.R;
+  ov.profiles.theta = f->model.theta;
+  ov.profiles.v = f->model.v;
+  ov.profiles.h = f->model.h;
+  ov.ok = true;
+  ov.steady = true;
+  ov.seconds = fit.seconds;
+  ov.note = fmt::format(
+      "the continuum fitted to R, θ and J together (joint fit, AIC-best form: {}, χ²/dof = {:.3g}): θ_rep = "
+      "{:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q Q = {:.4g} Q; θ = arctan(dh/dx)",
+      to_string(f->form), f->fit.chi2_per_dof(), p.theta_rep, p.gamma, p.v0, p.lambda, p.q);
+  return ov;
+}
+
+}  // namespace silofill::compare

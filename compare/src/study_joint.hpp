@@ -1,0 +1,29 @@
+// The parts of analyse() (study.cpp) that concern the joint fit: its data and start from the ensemble and
+// the one-by-one fits, the mass balance, the consistency table, and the overlay drawn from the fit.
+#pragma once
+
+#include <vector>
+
+#include "silofill/compare/study.hpp"
+
+namespace silofill::compare {
+
+using MemberColumns = std::vector<std::vector<double>>;  // [member][column]
+
+JointFitData joint_data(const lattice::EnsembleProfiles& e, const MemberColumns& theta_m,
+                        const MemberColumns& R_m, const MemberColumns& J_m, double L, double Q);
+
+// Weighted means and least squares on [lo, hi] (lattice units).
+MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q, double lo, double hi);
+
+// The start of the joint fit: theta_rep and gamma from the exchange law (else the outer region's), v0 from
+// v(x) = v0 - a/x, lambda from the AIC-best R_t form, q from the mass balance.
+JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass, double Q, double L);
+
+// The theory's relations on this run (consistency.hpp).
+std::vector<ConsistencyRow> consistency_rows(const Study& st);
+
+// The overlay of a one-species run: the joint fit's AIC-best form at the lattice's columns.
+ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::TheoryParams& theory);
+
+}  // namespace silofill::compare
