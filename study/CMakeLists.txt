@@ -53,6 +53,8 @@ add_library(silofill_study_core STATIC
   src/run_constancy.cpp
   src/run_events.cpp
   src/run_figures.cpp
+  src/joint_figures.cpp
+  src/run_joint.cpp
   src/run_headlines.cpp
   src/run_references.cpp
   src/run_report.cpp

@@ -41,6 +41,20 @@ std::string panel_commands(const PlotPanel& p, std::size_t first_series) {
   g += p.log_y ? "set logscale y\n" : "unset logscale y\n";
   g += "set key " + p.key + "\nset autoscale\n";
   if (!p.extra.empty()) g += p.extra + "\n";
+  std::string undo;
+  for (std::size_t i = 0; i < p.shaded.size(); ++i) {
+    g += fmt::format("set object {} rect from {}, graph 0 to {}, graph 1 behind fc rgb '#ececec' fs solid "
+                     "noborder\n",
+                     i + 1, number(p.shaded[i].first), number(p.shaded[i].second));
+    undo += fmt::format("unset object {}\n", i + 1);
+  }
+  for (std::size_t i = 0; i < p.marks.size(); ++i) {
+    g += fmt::format("set arrow {} from {}, graph 0 to {}, graph 1 nohead dt 3 lc rgb '#555555'\n", i + 1,
+                     number(p.marks[i].first), number(p.marks[i].first));
+    g += fmt::format("set label {} {} at {}, graph 0.97 left offset 0.5,0 font ',9'\n", i + 11,
+                     quoted(p.marks[i].second), number(p.marks[i].first));
+    undo += fmt::format("unset arrow {}\nunset label {}\n", i + 1, i + 11);
+  }
   // A panel without a finite point says so: gnuplot cannot scale an empty plot and would fail the figure.
   const bool empty = std::none_of(p.series.begin(), p.series.end(), [](const PlotSeries& s) {
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
@@ -60,7 +74,7 @@ std::string panel_commands(const PlotPanel& p, std::size_t first_series) {
     g += fmt::format("{}datafile using {} with {} title {}", i ? ", \\\n     " : "", cols, with_clause(s),
                      quoted(s.label));
   }
-  return g + "\n";
+  return g + "\n" + undo;
 }
 
 }  // namespace
@@ -69,6 +83,8 @@ std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir
                                                 const FigureSpec& f) {
   std::vector<const PlotSeries*> all;
   for (const PlotSeries& s : f.main.series) all.push_back(&s);
+  if (f.residual)
+    for (const PlotSeries& s : f.residual->series) all.push_back(&s);
   if (f.inset)
     for (const PlotSeries& s : f.inset->series) all.push_back(&s);
 
@@ -101,12 +117,26 @@ std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir
   gp += fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,11'\n", f.width, f.height);
   gp += "set output outfile\nset grid\n";
   gp += "set multiplot title " + quoted(f.title) + "\n";
-  // The inset is drawn as a strip below the main panel, so that it never hides data.
-  gp += f.inset ? "set origin 0,0.34\nset size 1,0.62\n" : "set origin 0,0\nset size 1,0.96\n";
-  gp += panel_commands(f.main, 0);
+  // The inset is drawn as a strip below the main panel, so that it never hides data; the residuals right
+  // under the main panel, sharing its x range.
+  if (!f.residual) {
+    gp += f.inset ? "set origin 0,0.34\nset size 1,0.62\n" : "set origin 0,0\nset size 1,0.96\n";
+    gp += panel_commands(f.main, 0);
+  } else {
+    const double inset_h = f.inset ? 0.28 : 0.0, residual_h = 0.22;
+    gp += "set lmargin 12\nset rmargin 4\n";  // the panels' x axes line up
+    gp += fmt::format("set origin 0,{:.2f}\nset size 1,{:.2f}\n", inset_h + residual_h,
+                      0.96 - inset_h - residual_h);
+    gp += panel_commands(f.main, 0);
+    PlotPanel residual = *f.residual;  // on the main panel's x range
+    residual.extra = "set xrange [GPVAL_X_MIN:GPVAL_X_MAX]" + (residual.extra.empty() ? "" : "\n" + residual.extra);
+    gp += fmt::format("set origin 0,{:.2f}\nset size 1,{:.2f}\n", inset_h, residual_h);
+    gp += panel_commands(residual, f.main.series.size());
+  }
   if (f.inset) {
-    gp += "set origin 0,0\nset size 1,0.34\n";
-    gp += panel_commands(*f.inset, f.main.series.size());
+    const std::size_t before = f.main.series.size() + (f.residual ? f.residual->series.size() : 0);
+    gp += f.residual ? "set origin 0,0\nset size 1,0.28\n" : "set origin 0,0\nset size 1,0.34\n";
+    gp += panel_commands(*f.inset, before);
   }
   gp += "unset multiplot\nset output\n";
 

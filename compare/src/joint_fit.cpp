@@ -178,7 +178,11 @@ JointFormFit fit_form(const JointFitData& d, const std::vector<Point>& pts, cons
   JointFormFit f;
   f.form = form;
   Model model(d, pts, form, o.cells_per_column);
-  const Eigen::VectorXd p0 = start_vector(form, start);
+  // The minus form's turning point: with lambda > 0 it has no solution below x*, which a start taken from the
+  // other forms can put inside the window; lambda = 0 (the constant form) has a solution everywhere.
+  JointParams from = start;
+  if (form == VelocityForm::minus) from.lambda = 0.0;
+  const Eigen::VectorXd p0 = start_vector(form, from);
   // The difference steps' floor: the start's magnitude (lambda may start at 0; its scale is gamma c ~ v0).
   Eigen::VectorXd scale = p0.cwiseAbs();
   if (form != VelocityForm::constant) scale(4) = std::max(std::abs(p0(4)), 0.1 * start.v0);

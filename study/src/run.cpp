@@ -290,11 +290,18 @@ ordered_json run_timing_json(const RunRecord& run, const RunEnsemble& ens, int t
   ordered_json timing = {
       {"lattice_seconds", ens.seconds},
       {"continuum_seconds", st.overlay.seconds},
+      {"joint_fit_seconds", st.joint.seconds},
       {"wall_seconds", total},
       {"threads", threads},
       {"particle_moves", moves},
       {"moves_per_second",
        resumed ? ordered_json(nullptr) : ordered_json(static_cast<double>(moves) / ens.seconds)}};
+  if (!st.joint.forms.empty()) {
+    timing["joint_fit_forms"] = ordered_json::object();
+    for (const compare::JointFormFit& f : st.joint.forms)
+      timing["joint_fit_forms"][std::string(compare::to_string(f.form))] = {{"seconds", f.seconds},
+                                                                            {"solves", f.solves}};
+  }
   if (!st.overlay.cost.points.empty()) {
     timing["continuum_cost"] = ordered_json::array();
     for (const compare::CostPoint& c : st.overlay.cost.points)

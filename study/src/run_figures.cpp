@@ -64,6 +64,23 @@ std::vector<fs::path> write_snapshots(const fs::path& dir, const RunFigures& fro
   return files;
 }
 
+// The paper's Fig. 3a inset: the R_t transform of each usable one-by-one R_t fit (none: no inset).
+std::optional<PlotPanel> rt_transform_inset(const compare::OneSpeciesStudy& o) {
+  PlotPanel inset{"R_t transform (Fig. 3a inset)", "x", "R_t", {}, "top left"};
+  bool line = false;
+  for (const compare::RtFormFit& r : o.rt) {
+    if (!r.usable()) continue;
+    inset.series.push_back({fmt::format("{} (lambda = {:.3g})", continuum::to_string(r.form), r.lambda.value),
+                            r.x, r.R_t, r.R_t_err, "points pt 7 ps 0.4"});
+    if (!line) {
+      inset.series.push_back({"Q x/(v0 L)", r.x, r.R_t_line, {}, "lines lw 2 lc rgb 'black'"});
+      line = true;
+    }
+  }
+  if (inset.series.empty()) return std::nullopt;
+  return inset;
+}
+
 // fig3a: R(x) with the linear fit and the continuum; inset: the R_t transform.
 FigureSpec fig3a_spec(const RunFigures& from) {
   const Scene& scene = from.scene;
@@ -95,18 +112,7 @@ FigureSpec fig3a_spec(const RunFigures& from) {
                              ov.profiles.R,
                              {},
                              "lines lw 2 dt 2 lc rgb '#d62728'"});
-  PlotPanel inset{"R_t transform (Fig. 3a inset)", "x", "R_t", {}, "top left"};
-  bool line = false;
-  for (const compare::RtFormFit& r : o.rt) {
-    if (!r.usable()) continue;
-    inset.series.push_back({fmt::format("{} (lambda = {:.3g})", continuum::to_string(r.form), r.lambda.value),
-                            r.x, r.R_t, r.R_t_err, "points pt 7 ps 0.4"});
-    if (!line) {
-      inset.series.push_back({"Q x/(v0 L)", r.x, r.R_t_line, {}, "lines lw 2 lc rgb 'black'"});
-      line = true;
-    }
-  }
-  if (!inset.series.empty()) f.inset = inset;
+  f.inset = rt_transform_inset(o);
   return f;
 }
 
@@ -369,6 +375,10 @@ std::vector<fs::path> write_run_figures(const fs::path& dir, const Scene& scene,
   const RunFigures from{scene, e, st, provenance};
   std::vector<fs::path> files = write_snapshots(dir, from, columns, particles);
   auto add = [&](const std::vector<fs::path>& f) { files.insert(files.end(), f.begin(), f.end()); };
+  if (!e.two_species && st.joint.best_fit()) {
+    add(write_joint_figures(dir, scene, e, st, provenance, rt_transform_inset(st.one)));
+    return files;
+  }
   add(compare::write_figure(dir, "fig3a", fig3a_spec(from)));
   add(compare::write_figure(dir, "fig3b", fig3b_spec(from)));
   if (!e.two_species) return files;

@@ -6,9 +6,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "silofill/compare/figure_files.hpp"
 #include "silofill/compare/study.hpp"
 #include "silofill/lattice/ensemble.hpp"
 #include "silofill/scene/scene.hpp"
@@ -22,5 +24,13 @@ std::vector<std::filesystem::path> write_run_figures(const std::filesystem::path
                                                      const compare::Study& study,
                                                      const std::vector<std::string>& provenance, int columns,
                                                      std::int64_t particles);
+
+// fig3a-fig3d of a one-species run with a joint fit (joint_figures.cpp); rt_inset: fig3a's R_t transform.
+std::vector<std::filesystem::path> write_joint_figures(const std::filesystem::path& dir,
+                                                       const scene::Scene& scene,
+                                                       const lattice::EnsembleProfiles& ensemble,
+                                                       const compare::Study& study,
+                                                       const std::vector<std::string>& provenance,
+                                                       const std::optional<compare::PlotPanel>& rt_inset);
 
 }  // namespace silofill::study

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "run_constancy.hpp"
+#include "run_joint.hpp"
 #include "silofill/study/build_info.hpp"
 #include "silofill/study/output_header.hpp"
 #include "silofill/study/support.hpp"
@@ -183,6 +184,7 @@ std::string run_report(const RunRecord& run) {
   md += windows_text(st.one);
   if (st.mixture) md += mixture_section(run.scene, st.mix);
   md += model_selection_section(st);
+  md += joint_fit_section(st, run.ensemble);
   md += overlay_section(st);
   md += closing_sections(run.scene, st, run.figures);
   insert_outer_slope_line(md, run.ensemble);

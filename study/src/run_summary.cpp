@@ -6,6 +6,7 @@
 #include "pile_exchange_law.hpp"
 #include "run_constancy.hpp"
 #include "run_events.hpp"
+#include "run_joint.hpp"
 #include "silofill/study/build_info.hpp"
 #include "silofill/study/support.hpp"
 
@@ -186,6 +187,21 @@ ordered_json run_summary_json(const RunRecord& run, const std::vector<std::strin
   s["paper_comparison"] = paper_comparison_json(run);
   add_mixture_checks(s, st);
   s["continuum"] = {{"ok", st.overlay.ok}, {"steady", st.overlay.steady}, {"note", st.overlay.note}};
+  s["joint_fit"] = joint_fit_json(st);
+  s["mass_balance"] = {{"flux_share", measurement_json(st.mass.flux_share.value, st.mass.flux_share.error)},
+                       {"flier_share", measurement_json(st.mass.flier_share.value, st.mass.flier_share.error)},
+                       {"v_kinematic", measurement_json(st.mass.v_kinematic.value, st.mass.v_kinematic.error)},
+                       {"v_mass", measurement_json(st.mass.v_mass.value, st.mass.v_mass.error)}};
+  ordered_json consistency = ordered_json::array();
+  for (const compare::ConsistencyRow& r : st.consistency)
+    consistency.push_back({{"relation", r.relation},
+                           {"first", r.first_name},
+                           {"first_value", measurement_json(r.first.value, r.first.error)},
+                           {"second", r.second_name},
+                           {"second_value", measurement_json(r.second.value, r.second.error)},
+                           {"pull", finite_or_null(r.pull)},
+                           {"verdict", r.verdict}});
+  s["consistency"] = consistency;
   ordered_json notes = ordered_json::array();
   for (const std::string& n : st.one.notes) notes.push_back(n);
   for (const std::string& n : st.mix.notes) notes.push_back(n);

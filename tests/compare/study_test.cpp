@@ -181,10 +181,36 @@ TEST(Study, FixedWindowRejectsAnExponentThatChangesAcrossThePile) {
 }
 
 // The continuum overlay runs with the fitted parameters and says which it used.
+// One species: the overlay is the joint fit's AIC-best form, drawn at the lattice's columns.
+TEST(Study, OverlayIsTheJointFitsBestForm) {
+  const lattice::EnsembleProfiles e = synthetic({}, 4);
+  StudyOptions o = options(0);
+  o.run_continuum = true;
+  const Study st = analyse(e, theory(false), {}, o);
+  const JointFormFit* best = st.joint.best_fit();
+  ASSERT_NE(best, nullptr) << st.joint_note;
+  ASSERT_TRUE(st.overlay.ok) << st.overlay.note;
+  EXPECT_DOUBLE_EQ(st.overlay.theory.theta_rep, best->best.theta_rep);
+  EXPECT_DOUBLE_EQ(st.overlay.theory.gamma, best->best.gamma);
+  EXPECT_DOUBLE_EQ(st.overlay.theory.v0, best->best.v0);
+  EXPECT_DOUBLE_EQ(st.overlay.theory.Q, best->best.q * theory(false).Q);
+  EXPECT_EQ(st.overlay.theory.slope, continuum::SlopeModel::tangent);
+  EXPECT_EQ(st.overlay.profiles.x, e.x);
+  ASSERT_EQ(st.overlay.profiles.R.size(), best->model.R.size());
+  for (std::size_t i = 0; i < best->model.R.size(); ++i)
+    if (std::isfinite(best->model.R[i])) {
+      EXPECT_EQ(st.overlay.profiles.R[i], best->model.R[i]) << i;
+    }
+  EXPECT_NE(st.overlay.note.find("joint fit"), std::string::npos) << st.overlay.note;
+  EXPECT_FALSE(st.consistency.empty());
+}
+
+// Without the joint fit (and for mixtures) the overlay is assembled from the one-by-one fits.
 TEST(Study, OverlayUsesTheFittedParameters) {
   const lattice::EnsembleProfiles e = synthetic({}, 4);
   StudyOptions o = options(0);
   o.run_continuum = true;
+  o.joint_fit = false;
   continuum::pde::PdeParams pde;
   pde.N = 100;
   const Study st = analyse(e, theory(false), pde, o);

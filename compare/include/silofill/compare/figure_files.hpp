@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace silofill::compare {
@@ -24,11 +25,16 @@ struct PlotPanel {
   std::string key = "top left";
   bool log_x = false, log_y = false;
   std::string extra{};  // further gnuplot commands for this panel, e.g. "set yrange [0:1]"
+  // x ranges shaded behind the data (a fit window), and vertical marks with a label at the top (where a
+  // theory is not expected to hold): drawn in this panel only.
+  std::vector<std::pair<double, double>> shaded{};
+  std::vector<std::pair<double, std::string>> marks{};
 };
 
 struct FigureSpec {
   std::string title;
   PlotPanel main;
+  std::optional<PlotPanel> residual;  // drawn right below the main panel, e.g. the pulls of a fitted model
   std::optional<PlotPanel> inset;     // drawn as a strip below the main panel (never over the data)
   std::vector<std::string> comments;  // provenance, written at the top of the .csv and the .gp
   int width = 1000, height = 900;

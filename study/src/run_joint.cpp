@@ -1,0 +1,188 @@
+#include "run_joint.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "silofill/study/support.hpp"
+
+namespace silofill::study {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+ordered_json finite_or_null(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+// Where the fitted continuum lies off the lattice on [lo, hi): a column is off when its pull exceeds 3
+// and its relative deviation exceeds 5 % (the issue's "within 3 sigma or 5 %").
+struct Agreement {
+  int columns = 0, off = 0;
+  double worst_x = kNaN, worst_pull = kNaN, worst_relative = kNaN;
+};
+
+Agreement agreement(const std::vector<double>& x, const std::vector<double>& data,
+                    const std::vector<double>& model, const std::vector<double>& pull, double lo, double hi) {
+  Agreement a;
+  double worst = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] < lo || x[i] >= hi || !std::isfinite(pull[i]) || !std::isfinite(model[i])) continue;
+    ++a.columns;
+    const double rel = std::abs(data[i] - model[i]) / std::abs(model[i]);
+    if (std::abs(pull[i]) > 3 && rel > 0.05) ++a.off;
+    if (std::abs(pull[i]) > worst) {
+      worst = std::abs(pull[i]);
+      a.worst_x = x[i];
+      a.worst_pull = pull[i];
+      a.worst_relative = (data[i] - model[i]) / model[i];
+    }
+  }
+  return a;
+}
+
+std::string agreement_line(const char* what, const Agreement& a) {
+  if (a.columns == 0) return fmt::format("- {}: no column to compare.\n", what);
+  return fmt::format(
+      "- {}: {} of {} columns off by more than 3σ and 5 %{}; the largest pull {:+.2f} at x = {:.1f} "
+      "({:+.1f} %).\n",
+      what, a.off, a.columns, a.off == 0 ? " (the continuum lies on the lattice there)" : "", a.worst_pull,
+      a.worst_x, 100 * a.worst_relative);
+}
+
+std::string value_text(const compare::Measurement& m) {
+  if (!std::isfinite(m.value)) return "—";
+  return std::isfinite(m.error) ? fmt::format("{:.4g} ± {:.2g}", m.value, m.error) : fmt::format("{:.4g}", m.value);
+}
+
+std::string forms_table(const compare::JointFit& j) {
+  std::string md =
+      "| form | θ_rep (deg) | γ | v0 | λ | q | χ² R / θ / J | χ²/dof | ΔAIC | solves | status |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < j.forms.size(); ++k) {
+    const compare::JointFormFit& f = j.forms[k];
+    if (!f.ok) {
+      md += fmt::format("| {} | — | — | — | — | — | — | — | — | {} | did not run: {} |\n",
+                        compare::to_string(f.form), f.solves, f.note);
+      continue;
+    }
+    const compare::Measurement t = f.parameter("theta_rep");
+    const double dA = k < j.selection.rows.size() ? j.selection.rows[k].delta_aic : kNaN;
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {:.1f} / {:.1f} / {:.1f} | {:.3g} | {} | {} | {} |\n",
+                      compare::to_string(f.form), value_text({degrees(t.value), degrees(t.error)}),
+                      value_text(f.parameter("gamma")), value_text(f.parameter("v0")),
+                      f.form == compare::VelocityForm::constant ? std::string("0 (fixed)")
+                                                                : value_text(f.parameter("lambda")),
+                      value_text(f.parameter("q")), f.chi2_R, f.chi2_theta, f.chi2_J, f.fit.chi2_per_dof(),
+                      std::isfinite(dA) ? fmt::format("{:.1f}", dA) : "—", f.solves,
+                      compare::to_string(f.fit.status));
+  }
+  return md;
+}
+
+std::string correlation_text(const compare::JointFormFit& f) {
+  std::string md = "| |";
+  for (const std::string& n : f.fit.names) md += " " + n + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < f.fit.names.size(); ++i) md += "---|";
+  md += "\n";
+  for (std::size_t i = 0; i < f.fit.names.size(); ++i) {
+    md += "| " + f.fit.names[i] + " |";
+    for (std::size_t k = 0; k < f.fit.names.size(); ++k)
+      md += fmt::format(" {:+.2f} |", f.correlation(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)));
+    md += "\n";
+  }
+  return md;
+}
+
+std::string mass_text(const compare::MassBalance& m) {
+  std::string md = fmt::format(
+      "\nMass balance on the fit window: the rolling layer's J = q Q x/L with q = {} (weighted least "
+      "squares of J = b x){}; its grains move at J/R = {} on average, where the balance v R = Q x/L of "
+      "the whole feed asks for Q x/(L R) = {} (fig3d).\n",
+      value_text(m.flux_share),
+      std::isfinite(m.flier_share.value)
+          ? fmt::format(", the fliers' JF = {} Q x/L, together {}", value_text(m.flier_share),
+                        value_text({m.flux_share.value + m.flier_share.value,
+                                    std::hypot(m.flux_share.error, m.flier_share.error)}))
+          : std::string(" (the fliers' flux was not measured)"),
+      value_text(m.v_kinematic), value_text(m.v_mass));
+  return md;
+}
+
+std::string consistency_text(const compare::Study& st) {
+  return "\n## The theory's own consistency\n\nEach relation the theory says must hold, with both estimates "
+         "from this run and the pull between them (the two are correlated, which the pull ignores: a guide, "
+         "not a test at a stated level; holds |pull| < 2, tension 2–3, fails ≥ 3).\n\n" +
+         compare::consistency_markdown(st.consistency);
+}
+
+}  // namespace
+
+std::string joint_fit_section(const compare::Study& st, const lattice::EnsembleProfiles& e) {
+  std::string md = "\n## The continuum fitted to the lattice (joint fit)\n\n";
+  if (st.joint.forms.empty()) return md + "Not run: " + st.joint_note + "\n" + mass_text(st.mass) + consistency_text(st);
+  const compare::JointFit& j = st.joint;
+  md += fmt::format(
+      "One model fitted once: the continuum's steady state (Newton for the constant and conservative "
+      "forms, the R_t equation with the pinned exchange for paper and minus) fitted to R ({} columns), θ "
+      "({} columns, every slope-window-th) and J ({} columns) together on x ∈ [{:.1f}, {:.1f}], θ = "
+      "arctan(dh/dx) on both sides, fed with the flux q Q its rolling layer carries (docs/compare.md). "
+      "{} model solves (their wall time: timing.json).\n\n",
+      j.points_R, j.points_theta, j.points_J, j.x_lo, j.x_hi, j.solves);
+  md += forms_table(j);
+  const compare::JointFormFit* b = j.best_fit();
+  if (!b) return md + "\nNo form converged.\n" + mass_text(st.mass) + consistency_text(st);
+  md += fmt::format("\nBest by AIC: {}. Errors: {}. The χ² counts the points as independent (the "
+                    "windowed θ and neighbouring R, J are not), so χ²/dof above 1 is partly that.\n\n",
+                    j.selection.verdict(), b->errors_from);
+  md += "Correlation of the best form's parameters:\n\n" + correlation_text(*b);
+  md += "\nWhere the fitted continuum lies off the lattice on the outer region [0.5 L, 0.9 L) (figures "
+        "fig3a–fig3d, pulls under each):\n\n";
+  md += agreement_line("R", agreement(e.x, e.R, b->model.R, b->pull_R, 0.5 * st.L, 0.9 * st.L));
+  md += agreement_line("θ", agreement(e.x, e.theta, b->model.theta, b->pull_theta, 0.5 * st.L, 0.9 * st.L));
+  md += agreement_line("J", agreement(e.x, e.J, b->model.J, b->pull_J, 0.5 * st.L, 0.9 * st.L));
+  return md + mass_text(st.mass) + consistency_text(st);
+}
+
+nlohmann::ordered_json joint_fit_json(const compare::Study& st) {
+  ordered_json j = ordered_json::object();
+  j["note"] = st.joint_note;
+  j["window"] = ordered_json::array({st.joint.x_lo, st.joint.x_hi});
+  j["points"] = {{"R", st.joint.points_R}, {"theta", st.joint.points_theta}, {"J", st.joint.points_J}};
+  j["solves"] = st.joint.solves;
+  j["best"] = st.joint.best_fit() ? ordered_json(std::string(compare::to_string(st.joint.best_fit()->form)))
+                                  : ordered_json(nullptr);
+  ordered_json forms = ordered_json::array();
+  for (const compare::JointFormFit& f : st.joint.forms) {
+    ordered_json r = {{"form", std::string(compare::to_string(f.form))}, {"ran", f.ok}, {"note", f.note}};
+    if (f.ok) {
+      ordered_json p = ordered_json::object();
+      for (const std::string& n : f.fit.names) {
+        const compare::Measurement m = f.parameter(n);
+        p[n] = {{"value", finite_or_null(m.value)}, {"err", finite_or_null(m.error)}};
+      }
+      r["parameters"] = p;
+      r["errors_from"] = f.errors_from;
+      r["status"] = std::string(compare::to_string(f.fit.status));
+      r["chi2"] = {{"R", f.chi2_R}, {"theta", f.chi2_theta}, {"J", f.chi2_J}};
+      r["chi2_per_dof"] = finite_or_null(f.fit.chi2_per_dof());
+      r["aic"] = finite_or_null(f.fit.aic);
+      ordered_json c = ordered_json::array();
+      for (Eigen::Index a = 0; a < f.correlation.rows(); ++a) {
+        ordered_json row = ordered_json::array();
+        for (Eigen::Index k = 0; k < f.correlation.cols(); ++k) row.push_back(finite_or_null(f.correlation(a, k)));
+        c.push_back(row);
+      }
+      r["correlation"] = c;
+    }
+    r["solves"] = f.solves;
+    forms.push_back(r);
+  }
+  j["forms"] = forms;
+  return j;
+}
+
+}  // namespace silofill::study
