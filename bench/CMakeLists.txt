@@ -5,3 +5,5 @@ target_link_libraries(rt_solver_bench PRIVATE silofill::continuum benchmark::ben
 add_subdirectory(continuum)
 add_executable(lattice_bench lattice_bench.cpp)
 target_link_libraries(lattice_bench PRIVATE silofill::lattice benchmark::benchmark silofill_warnings)
+add_executable(joint_fit_bench joint_fit_bench.cpp)
+target_link_libraries(joint_fit_bench PRIVATE silofill::compare benchmark::benchmark silofill_warnings)
