@@ -132,7 +132,7 @@ FigureSpec fig3c(const JointFigures& j) {
 FigureSpec fig3d(const JointFigures& j) {
   FigureSpec f = base(j, "mass balance of the rolling layer");
   f.main = {"leftward flux: the rolling layer's J(x), with the fliers' J + JF, against Q x/L", kX,
-            "flux (particles per step)", {}, "top left"};
+            "flux (particles per step)", {}, "bottom right"};
   const double u = j.st.Q / j.st.L;
   f.main.series.push_back({"J, the rolling layer (mean +- standard error)", j.e.x, j.e.J, j.e.J_err, kPoints});
   if ((false)) {  // JF-MERGE
