@@ -591,7 +591,7 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
       jo.theta_stride = std::max(1, options.slope_window);
       jo.cells_per_column = options.joint_cells_per_column;
       st.joint = fit_joint(joint_data(e, theta_m, R_m, J_m, theory.L, theory.Q),
-                           joint_start(st.one, st.mass, theory.Q, theory.L), jo);
+                           joint_start(st.one, st.mass), jo);
       if (st.joint.best < 0) st.joint_note = "no form of the joint fit converged";
     } catch (const std::exception& ex) {
       st.joint_note = ex.what();

@@ -72,7 +72,6 @@ JointFitData joint_data(const lattice::EnsembleProfiles& e, const MemberColumns&
   d.theta_err = e.theta_err;
   d.J = e.J;
   d.J_err = e.J_err;
-  d.h = e.h;
   d.R_members = R_m;
   d.theta_members = theta_m;
   d.J_members = J_m;
@@ -98,7 +97,7 @@ MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q,
   return m;
 }
 
-JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass, double Q, double L) {
+JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass) {
   JointParams p;
   p.q = std::isfinite(mass.flux_share.value) && mass.flux_share.value > 0 ? mass.flux_share.value : 1.0;
   if (o.law.fit) {
@@ -118,8 +117,6 @@ JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass, doubl
     if (r.status == RtFitStatus::ok && std::isfinite(r.ell.value) && r.ell.value > 0)
       p.lambda = r.ell.value * p.gamma;
   }
-  (void)Q;
-  (void)L;
   return p;
 }
 

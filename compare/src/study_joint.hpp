@@ -18,7 +18,7 @@ MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q,
 
 // The start of the joint fit: theta_rep and gamma from the exchange law (else the outer region's), v0 from
 // v(x) = v0 - a/x, lambda from the AIC-best R_t form, q from the mass balance.
-JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass, double Q, double L);
+JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass);
 
 // The theory's relations on this run (consistency.hpp).
 std::vector<ConsistencyRow> consistency_rows(const Study& st);

@@ -45,7 +45,7 @@ std::string_view to_string(VelocityForm);
 struct JointFitData {
   double L = 0, Q = 0;
   std::vector<double> x;
-  std::vector<double> R, R_err, theta, theta_err, J, J_err, h;
+  std::vector<double> R, R_err, theta, theta_err, J, J_err;
   std::vector<std::vector<double>> R_members, theta_members, J_members;
 };
 
