@@ -49,6 +49,32 @@ TEST(FigureFiles, WritesPngCsvAndScriptWithInsetAndErrorBars) {
   fs::remove_all(dir);
 }
 
+// A residual panel right under the main one, with a shaded window and a mark: each drawn in its own panel
+// only (undone after its plot), and the residual's x range is the main panel's.
+TEST(FigureFiles, ResidualPanelWithShadedWindowAndMarks) {
+  const fs::path dir = fs::temp_directory_path() / ("silofill-figure-res-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  FigureSpec f;
+  f.title = "fit";
+  f.main = {"main", "x", "y", {}, "top left"};
+  f.main.series.push_back({"data", {1, 2, 3}, {1, 2, 3}, {0.1, 0.1, 0.1}, "points pt 7"});
+  f.main.shaded = {{1.5, 2.5}};
+  f.main.marks = {{2.0, "inner zone"}};
+  f.residual = PlotPanel{"pulls", "x", "pull", {{"pull", {1, 2, 3}, {0.5, -1, 0.2}, {}, "points"}}, "off"};
+  f.inset = PlotPanel{"inset", "x", "y", {{"it", {1, 2}, {2, 1}, {}, "lines"}}, "top right"};
+  write_figure(dir, "fig", f);
+  EXPECT_GT(fs::file_size(dir / "fig.png"), 0u);
+  const std::string gp = read(dir / "fig.gp");
+  EXPECT_NE(gp.find("set object 1 rect from 1.5, graph 0 to 2.5, graph 1"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("unset object 1"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set label 11 'inner zone'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set xrange [GPVAL_X_MIN:GPVAL_X_MAX]"), std::string::npos) << gp;
+  // The residual's series follow the main panel's in the CSV (columns 4-6), the inset's after them.
+  EXPECT_NE(gp.find("datafile using 4:5 with points title 'pull'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("datafile using 7:8 with lines title 'it'"), std::string::npos) << gp;
+  fs::remove_all(dir);
+}
+
 TEST(FigureFiles, UnwritableDirectoryThrows) {
   FigureSpec f;
   f.main.series.push_back({"data", {1}, {1}, {}, "lines"});
