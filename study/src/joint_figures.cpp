@@ -24,8 +24,8 @@ using compare::FigureSpec;
 using compare::PlotPanel;
 using compare::PlotSeries;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-const char* const kX = "x (lattice constants, from the far wall)";
-const char* const kPoints = "points pt 7 ps 0.6";
+const char* const kX = kFigureX;
+const char* const kPoints = kFigurePoints;
 const char* const kModel = "lines lw 2 lc rgb '#d62728'";
 
 struct JointFigures {

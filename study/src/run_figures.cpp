@@ -25,8 +25,8 @@ using compare::FigureSpec;
 using compare::PlotPanel;
 using compare::PlotSeries;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-const char* const kX = "x (lattice constants, from the far wall)";
-const char* const kPoints = "points pt 7 ps 0.6";
+const char* const kX = kFigureX;
+const char* const kPoints = kFigurePoints;
 
 // Linear interpolation of (xs, ys) at x (NaN outside).
 double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double x) {

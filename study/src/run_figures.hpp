@@ -17,6 +17,10 @@
 
 namespace silofill::study {
 
+// What every profile figure of `run` labels its x axis with, and how it draws the lattice's points.
+inline constexpr const char* kFigureX = "x (lattice constants, from the far wall)";
+inline constexpr const char* kFigurePoints = "points pt 7 ps 0.6";
+
 // Writes them into dir; returns every file written. Throws OutputError when gnuplot fails.
 std::vector<std::filesystem::path> write_run_figures(const std::filesystem::path& dir,
                                                      const scene::Scene& scene,
