@@ -128,7 +128,7 @@ EnsembleProfiles combine_members(const LatticeParams& params, std::vector<Member
   const auto columns = static_cast<std::size_t>(params.columns);
   for (std::size_t b = 0; b < columns; ++b) out.x.push_back(static_cast<double>(b) + 0.5);
   outer_region(params.columns, out.outer_first, out.outer_last);
-  std::vector<std::vector<double>> h, theta, R, J, v, F;
+  std::vector<std::vector<double>> h, theta, R, J, v, F, JF, R_moving;
   std::vector<std::vector<double>> theta_rep(1);
   for (const MemberProfiles& m : out.members) {
     h.push_back(m.h);
@@ -136,6 +136,8 @@ EnsembleProfiles combine_members(const LatticeParams& params, std::vector<Member
     R.push_back(m.R);
     J.push_back(m.J);
     F.push_back(m.F);
+    JF.push_back(m.JF);
+    R_moving.push_back(m.R_moving);
     std::vector<double> velocity(columns, kNaN);
     for (std::size_t b = 0; b < columns; ++b)
       if (m.R[b] > 0) velocity[b] = m.J[b] / m.R[b];
@@ -147,6 +149,8 @@ EnsembleProfiles combine_members(const LatticeParams& params, std::vector<Member
   mean_and_error(R, out.R, out.R_err);
   mean_and_error(J, out.J, out.J_err);
   mean_and_error(F, out.F, out.F_err);
+  mean_and_error(JF, out.JF, out.JF_err);
+  mean_and_error(R_moving, out.R_moving, out.R_moving_err);
   mean_and_error(v, out.v, out.v_err);
   const Estimate rep = estimate_of(theta_rep.front());
   out.theta_rep = rep.mean;

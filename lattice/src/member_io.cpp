@@ -7,11 +7,11 @@
 namespace silofill::lattice {
 namespace {
 
-constexpr std::string_view kMagic = "SILOFILL-MEMBERS 4\n";
+constexpr std::string_view kMagic = "SILOFILL-MEMBERS 5\n";
 // A new field of MemberProfiles must be written and read here (and the version raised): this size is that
 // of the fields handled below (x86-64, GCC and clang). Counters go field by field through Counters::kFields
 // (a new counter changes the format too: raise the version).
-static_assert(sizeof(MemberProfiles) == 600, "MemberProfiles changed: update encode_members/decode_members");
+static_assert(sizeof(MemberProfiles) == 648, "MemberProfiles changed: update encode_members/decode_members");
 // A member has at most a few vectors of `columns` entries and two snapshots of the silo: anything longer
 // is corruption (checked before allocating).
 constexpr std::uint64_t kMaxVector = std::uint64_t{1} << 32;
@@ -97,6 +97,8 @@ std::string encode_members(const std::vector<std::optional<MemberProfiles>>& mem
     w.put_vector(m.R);
     w.put_vector(m.J);
     w.put_vector(m.F);
+    w.put_vector(m.JF);
+    w.put_vector(m.R_moving);
     w.put_vector(m.R_up);
     w.put_vector(m.J_up);
     w.put_vector(m.deposited);
@@ -163,11 +165,13 @@ std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes
     m.R = r.get_vector<double>("R");
     m.J = r.get_vector<double>("J");
     m.F = r.get_vector<double>("F");
+    m.JF = r.get_vector<double>("JF");
+    m.R_moving = r.get_vector<double>("R_moving");
     m.R_up = r.get_vector<double>("R_up");
     m.J_up = r.get_vector<double>("J_up");
     m.deposited = r.get_vector<std::int64_t>("deposited");
     m.deposited_up = r.get_vector<std::int64_t>("deposited_up");
-    for (const auto* v : {&m.h, &m.R, &m.J})
+    for (const auto* v : {&m.h, &m.R, &m.J, &m.F, &m.JF, &m.R_moving})
       if (v->size() != c) throw CheckpointError("a profile of the wrong length");
     m.samples = r.get<std::int32_t>("samples");
     m.window_steps = r.get<std::int64_t>("window_steps");

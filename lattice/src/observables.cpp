@@ -40,6 +40,8 @@ ProfileRecorder::ProfileRecorder(const LatticeParams& params) : params_(params) 
   out_.R.assign(n, 0.0);
   out_.J.assign(n, 0.0);
   out_.F.assign(n, 0.0);
+  out_.JF.assign(n, 0.0);
+  out_.R_moving.assign(n, 0.0);
   out_.quiet_runs.assign(kQuietBins, 0);
   if (params.two_species) {
     out_.R_up.assign(n, 0.0);
@@ -55,16 +57,20 @@ double ProfileRecorder::accumulate(const Silo& silo) {
   double rolling_total = 0.0;
   for (NodeIndex n : silo.active()) {
     const Node& node = grid[n];
-    const int rolling = node.mover_count() + (node.is(kBulk) ? 0 : node.rest);
+    const int movers = node.mover_count();
+    const int rolling = movers + (node.is(kBulk) ? 0 : node.rest);
     if (rolling == 0) continue;
     const auto b = static_cast<std::size_t>(grid.column(n));
+    const double leftward = 0.5 * leftward_halves(node.movers);
     rolling_total += rolling;
     if (flight > 0 && grid.row(n) - top[b] > flight) {
       out_.F[b] += rolling;
+      out_.JF[b] += leftward;
       continue;
     }
     out_.R[b] += rolling;
-    out_.J[b] += 0.5 * leftward_halves(node.movers);
+    out_.R_moving[b] += movers;
+    out_.J[b] += leftward;
     if constexpr (Mixture) {
       out_.R_up[b] +=
           std::popcount(static_cast<unsigned>(node.movers_up)) + (node.is(kBulk) ? 0 : node.rest_up);
@@ -126,6 +132,8 @@ MemberProfiles ProfileRecorder::finish(const Silo& silo) {
   per_step(out.R);
   per_step(out.J);
   per_step(out.F);
+  per_step(out.JF);
+  per_step(out.R_moving);
   per_step(out.R_up);
   per_step(out.J_up);
   if (params_.two_species) {

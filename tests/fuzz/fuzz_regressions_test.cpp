@@ -55,6 +55,13 @@ TEST(FuzzRegressions, MemberCheckpoint) {
 
 TEST(FuzzRegressions, CheckpointDirectory) {
   EXPECT_GE(run_all("checkpoint_directory", silofill::fuzz::checkpoint_directory), 3);
+  // The same for the members.bin after the NUL of these seeds (the member seeds above).
+  const fs::path seeds = fs::path(SILOFILL_SOURCE_DIR) / "tests/fuzz/corpus/checkpoint_directory";
+  for (const char* seed : {"good-three-members", "reproduce-two-of-three"}) {
+    const std::string bytes = read_bytes(seeds / seed);
+    const auto members = silofill::lattice::decode_members(bytes.substr(bytes.find('\0') + 1), 3, 30);
+    EXPECT_TRUE(members[0].has_value() && members[2].has_value()) << seed;
+  }
 }
 TEST(FuzzRegressions, CommandLine) { EXPECT_GE(run_all("command_line", silofill::fuzz::command_line), 5); }
 

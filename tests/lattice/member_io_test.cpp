@@ -26,6 +26,7 @@ LatticeParams small_mixture() {
   p.mu_dn = 0.073;
   p.mu_up_dn = 0.25;
   p.mu_dn_up = 0.073;
+  p.flight_rows = 3;  // the old model's drop feed makes fliers: F and JF are not all zero
   return p;
 }
 
@@ -33,6 +34,9 @@ void expect_same(const MemberProfiles& a, const MemberProfiles& b) {
   EXPECT_EQ(a.h, b.h);
   EXPECT_EQ(a.R, b.R);
   EXPECT_EQ(a.J, b.J);
+  EXPECT_EQ(a.F, b.F);
+  EXPECT_EQ(a.JF, b.JF);
+  EXPECT_EQ(a.R_moving, b.R_moving);
   EXPECT_EQ(a.R_up, b.R_up);
   EXPECT_EQ(a.J_up, b.J_up);
   EXPECT_EQ(a.deposited, b.deposited);
@@ -64,6 +68,9 @@ TEST(MemberIo, RoundTripIsExactAndResumedEnsembleEqualsUninterrupted) {
   EnsembleControl resumed;
   resumed.finished = decode_members(bytes, p.members, p.columns);
   ASSERT_TRUE(resumed.finished[0] && resumed.finished[2] && !resumed.finished[1]);
+  // Every profile travels, the fliers' and the movers' too (none of them all zero here).
+  for (const auto* v : {&all.finished[0]->F, &all.finished[0]->JF, &all.finished[0]->R_moving})
+    EXPECT_TRUE(std::any_of(v->begin(), v->end(), [](double x) { return x != 0.0; }));
   expect_same(*resumed.finished[0], *all.finished[0]);  // member 0 carries the snapshots
   run_members(p, 2, resumed);
   for (int m = 0; m < p.members; ++m)
@@ -143,12 +150,12 @@ TEST(MemberIo, DamageIsReportedNotTrusted) {
   const std::string bytes = encode_members(all.finished, p.columns);
   EXPECT_THROW(decode_members("garbage", p.members, p.columns), CheckpointError);
   std::string older = bytes;  // a file of an earlier format version names both versions
-  older[std::string("SILOFILL-MEMBERS ").size()] = '3';
+  older[std::string("SILOFILL-MEMBERS ").size()] = '4';  // version 4 had no JF, R_moving
   try {
     decode_members(older, p.members, p.columns);
     ADD_FAILURE() << "an older format version was read";
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("format version 3; this silofill reads version 4"),
+    EXPECT_NE(std::string(e.what()).find("format version 4; this silofill reads version 5"),
               std::string::npos)
         << e.what();
   }
@@ -172,6 +179,20 @@ TEST(MemberIo, DamageIsReportedNotTrusted) {
     decode_members(bytes, p.members, p.columns + 1);
   } catch (const CheckpointError& e) {
     EXPECT_NE(std::string(e.what()).find("resumed with"), std::string::npos) << e.what();
+  }
+  // A per-column profile of the wrong length, however well checksummed, is refused: the ensemble reads
+  // every member's profiles column by column.
+  for (auto shorten :
+       {+[](MemberProfiles& m) { m.F.pop_back(); }, +[](MemberProfiles& m) { m.JF.pop_back(); },
+        +[](MemberProfiles& m) { m.R_moving.pop_back(); }}) {
+    auto damaged = all.finished;
+    shorten(*damaged[2]);
+    try {
+      decode_members(encode_members(damaged, p.columns), p.members, p.columns);
+      ADD_FAILURE() << "a short profile was accepted";
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find("wrong length"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -34,6 +34,8 @@ struct EnsembleProfiles {
   std::vector<double> x;                                                         // column centres b + 1/2
   std::vector<double> h, h_err, theta, theta_err, R, R_err, J, J_err, v, v_err;  // mean and standard error
   std::vector<double> F, F_err;                 // free flight (zero unless flight_rows > 0)
+  std::vector<double> JF, JF_err;               // the fliers' leftward flux (zero unless flight_rows > 0)
+  std::vector<double> R_moving, R_moving_err;   // the movers among R's particles
   double theta_rep = 0.0, theta_rep_err = 0.0;  // slope angle of the outer region, radians
   int outer_first = 0, outer_last = 0;          // columns [first, last) of the outer region
   bool two_species = false;

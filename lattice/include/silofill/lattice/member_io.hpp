@@ -1,7 +1,7 @@
 // The checkpoint of a lattice ensemble (issue 8): the members finished so far, exactly (every double and
 // integer bit for bit), so that a resumed ensemble equals an uninterrupted one. A small binary format:
 //
-//   "SILOFILL-MEMBERS 4\n", u32 members, u32 columns, the binding (u64 length + bytes), u32 stored, then
+//   "SILOFILL-MEMBERS 5\n", u32 members, u32 columns, the binding (u64 length + bytes), u32 stored, then
 //   per stored member its u32 index and its fields in declaration order (vectors as u64 length +
 //   elements), and a final u64 FNV-1a checksum of everything before it. Little-endian, as written by this
 //   machine.

@@ -8,7 +8,10 @@
 //     step of the window; J(x): their net leftward velocity sum (W = +1, NW/SW = +1/2, E = -1, NE/SE = -1/2),
 //     so that v(x) = J/R is the mean leftward rolling velocity. With flight_rows > 0 a particle more than
 //     flight_rows rows above its column's top is in free flight: counted in F(x), left out of R, J (and
-//     R_up, J_up), so that R is the rolling layer of the theory alone;
+//     R_up, J_up), so that R is the rolling layer of the theory alone; JF(x) is the fliers' leftward
+//     velocity sum, measured as J is, so that J + JF is the leftward flux of every non-bulk particle;
+//   - R_moving(x): the movers alone among the particles R counts (its unsupported rest particles left
+//     out), so that v_moving = J/R_moving is the mean leftward velocity of the grains that move;
 //   - intermittency: the steps of the window in which the silo holds no non-static particle at all, and the
 //     lengths of the runs of such quiet steps (log2 bins).
 //   - two species: R_up(x) and J_up(x) the same for the up particles (dn = all - up), and the grains that
@@ -30,10 +33,12 @@ namespace silofill::lattice {
 class Silo;
 
 struct MemberProfiles {
-  std::vector<double> h;  // co-moving height, lattice constants, mean over columns subtracted
-  std::vector<double> R;  // rolling particles per column
-  std::vector<double> J;  // leftward velocity sum per column
-  std::vector<double> F;  // particles in free flight per column (zero unless flight_rows > 0)
+  std::vector<double> h;   // co-moving height, lattice constants, mean over columns subtracted
+  std::vector<double> R;   // rolling particles per column
+  std::vector<double> J;   // leftward velocity sum per column
+  std::vector<double> F;   // particles in free flight per column (zero unless flight_rows > 0)
+  std::vector<double> JF;  // the free-flight particles' leftward velocity sum (zero unless flight_rows > 0)
+  std::vector<double> R_moving;  // the movers among the particles of R (its rest particles left out)
   // Two species only (empty otherwise): the up part of R and J, and what became bulk during the window.
   std::vector<double> R_up, J_up;
   std::vector<std::int64_t> deposited, deposited_up;
@@ -66,7 +71,7 @@ class ProfileRecorder {
 
  private:
   template <bool Mixture>
-  double accumulate(const Silo& silo);  // adds this step's R, J (and R_up, J_up); returns all rolling
+  double accumulate(const Silo& silo);  // adds this step's profiles (R, J, F, ...); returns all rolling
 
   LatticeParams params_;
   MemberProfiles out_;
