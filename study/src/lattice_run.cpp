@@ -101,11 +101,20 @@ compare::ProfileTable profiles_table(const Scene& scene, const lattice::Ensemble
     t.comments.push_back(fmt::format(
         "free flight: F = non-bulk particles more than {} rows above their column's top (highest bulk row), "
         "per column and step of the window; they are left out of R, J and v (and the species columns), "
-        "which are the rolling layer alone",
+        "which are the rolling layer alone; JF = their leftward velocity sum, measured as J is, so that "
+        "J + JF is the leftward flux of all non-bulk particles",
         scene.lattice.flight_rows));
     t.add_column("F", e.F);
     t.add_column("F_err", e.F_err);
+    t.add_column("JF", e.JF);
+    t.add_column("JF_err", e.JF_err);
   }
+  t.comments.push_back(
+      "moving grains: R_moving = the movers among the particles R counts (its non-bulk rest particles left "
+      "out), per column and step of the window, so that J/R_moving is the mean leftward velocity of the "
+      "grains that move");
+  t.add_column("R_moving", e.R_moving);
+  t.add_column("R_moving_err", e.R_moving_err);
   if (e.two_species) {
     const lattice::SpeciesProfiles& s = e.species;
     t.comments.push_back(

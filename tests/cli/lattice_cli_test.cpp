@@ -32,8 +32,9 @@ TEST(LatticeCli, WritesProfilesSummaryAndSnapshot) {
   const auto r = run_silofill("lattice " + kSmall + " --out " + dir.string() + " --members 2 --seed 7");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(dir / "profiles.csv");
-  // The default rules (runners) count the grains in free flight apart: the F columns.
-  EXPECT_EQ(first_data_line(csv), "x,h,h_err,theta,theta_err,R,R_err,J,J_err,v,v_err,F,F_err");
+  // The default rules (runners) count the grains in free flight apart: the F and JF columns.
+  EXPECT_EQ(first_data_line(csv),
+            "x,h,h_err,theta,theta_err,R,R_err,J,J_err,v,v_err,F,F_err,JF,JF_err,R_moving,R_moving_err");
   for (const char* key : {"lattice.seed = 7", "lattice.members = 2", "lattice.rules = runners",
                           "lattice.reflection = bounce_back", "lattice.gravity = rotate", "lattice.g = 1",
                           "lattice.erosion = reflect", "lattice.feed = surface"})

@@ -39,7 +39,8 @@ TEST(LatticeMixtureCli, WritesSpeciesColumnsCountsAndTheMajoritySnapshot) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(dir / "profiles.csv");
   EXPECT_EQ(header_line(csv),
-            "x,h,h_err,theta,theta_err,R,R_err,J,J_err,v,v_err,F,F_err,R_up,R_up_err,R_dn,R_dn_err,J_up,J_up_"
+            "x,h,h_err,theta,theta_err,R,R_err,J,J_err,v,v_err,F,F_err,JF,JF_err,R_moving,R_moving_err,R_up,"
+            "R_up_err,R_dn,R_dn_err,J_up,J_up_"
             "err,J_dn,"
             "J_dn_err,v_up,v_up_err,v_dn,v_dn_err,phi_up,phi_up_err,phi_dn,phi_dn_err");
   for (const char* key : {"lattice.mu_up = ", "lattice.mu_dn = ", "lattice.mu_up_dn = ", "mixture.Q_up = "})
