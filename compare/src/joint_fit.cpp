@@ -250,6 +250,7 @@ JointFit fit_joint(const JointFitData& d, const JointParams& start, const JointF
     throw std::invalid_argument("fit_joint: theta_stride and cells_per_column must be at least 1");
   const auto t0 = Clock::now();
   JointFit out;
+  out.Q = d.Q;
   out.x_lo = o.lo * d.L;
   out.x_hi = o.hi * d.L;
   const std::vector<Point> pts = fitted_points(d, out.x_lo, out.x_hi, o.theta_stride);

@@ -590,7 +590,7 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
       jo.hi = options.profile_hi;
       jo.theta_stride = std::max(1, options.slope_window);
       jo.cells_per_column = options.joint_cells_per_column;
-      st.joint = fit_joint(joint_data(e, theta_m, R_m, J_m, theory.L, theory.Q),
+      st.joint = fit_joint(joint_data(e, theta_m, R_m, J_m, theory.L, st.mass.Q_fed),
                            joint_start(st.one, st.mass), jo);
       if (st.joint.best < 0) st.joint_note = "no form of the joint fit converged";
     } catch (const std::exception& ex) {

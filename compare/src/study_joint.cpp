@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -78,22 +79,47 @@ JointFitData joint_data(const lattice::EnsembleProfiles& e, const MemberColumns&
   return d;
 }
 
+double fed_rate(const lattice::EnsembleProfiles& e, double Q) {
+  double injected = 0, steps = 0;
+  for (const lattice::MemberProfiles& m : e.members) {
+    injected += static_cast<double>(m.window_counters.injected);
+    steps += static_cast<double>(m.window_steps);
+  }
+  return steps > 0 && injected > 0 ? injected / steps : Q;
+}
+
 MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q, double lo, double hi) {
   MassBalance m;
-  const double u = Q / L;
+  m.Q_nominal = Q;
+  m.Q_fed = fed_rate(e, Q);
+  const double u = m.Q_fed / L;
   const Measurement b = proportional_slope(e.x, e.J, e.J_err, lo, hi);
   m.flux_share = {b.value / u, b.error / u};
-  m.flier_share = {kNaN, kNaN};
-  std::vector<double> v, v_err, vm, vm_err;
+  const bool fliers = !e.JF.empty() && std::any_of(e.JF.begin(), e.JF.end(), [](double v) { return v != 0; });
+  const Measurement bf = fliers ? proportional_slope(e.x, e.JF, e.JF_err, lo, hi) : Measurement{kNaN, kNaN};
+  m.flier_share = {bf.value / u, bf.error / u};
+  std::vector<double> v, v_err, vm, vm_err, ms, ms_err, vv, vv_err, va, va_err;
   for (std::size_t i = 0; i < e.x.size(); ++i) {
     if (e.x[i] < lo || e.x[i] > hi || !(e.R[i] > 0)) continue;
     v.push_back(e.v[i]);
     v_err.push_back(e.v_err[i]);
     vm.push_back(u * e.x[i] / e.R[i]);
     vm_err.push_back(u * e.x[i] * e.R_err[i] / (e.R[i] * e.R[i]));
+    if (i >= e.R_moving.size() || !(e.R_moving[i] > 0)) continue;
+    const double Rm = e.R_moving[i], sRm = e.R_moving_err[i];
+    ms.push_back(Rm / e.R[i]);
+    ms_err.push_back(std::hypot(sRm / e.R[i], Rm * e.R_err[i] / (e.R[i] * e.R[i])));
+    vv.push_back(e.J[i] / Rm);
+    vv_err.push_back(std::hypot(e.J_err[i] / Rm, e.J[i] * sRm / (Rm * Rm)));
+    const double c = std::cos(e.theta[i]);
+    va.push_back(vv.back() / c);
+    va_err.push_back(vv_err.back() / c);
   }
   m.v_kinematic = weighted_mean(v, v_err);
   m.v_mass = weighted_mean(vm, vm_err);
+  m.moving_share = weighted_mean(ms, ms_err);
+  m.v_moving = weighted_mean(vv, vv_err);
+  m.v_moving_along = weighted_mean(va, va_err);
   return m;
 }
 
@@ -145,7 +171,13 @@ std::vector<ConsistencyRow> consistency_rows(const Study& st) {
                                  o.velocity.fit.points > 0 ? o.velocity.v0 : none, "v0 (joint fit)",
                                  best ? best->parameter("v0") : none));
   rows.push_back(consistency_row("the mass balance v R = Q x/L: the rolling grains' speed against it",
-                                 "mean J/R", st.mass.v_kinematic, "mean Q x/(L R)", st.mass.v_mass));
+                                 "mean J/R", st.mass.v_kinematic, "mean Q_fed x/(L R)", st.mass.v_mass));
+  if (std::isfinite(st.mass.flier_share.value))
+    rows.push_back(consistency_row(
+        "the whole flux: the rolling layer and the fliers carry the feed, J + JF = Q_fed x/L", "q + q_fliers",
+        {st.mass.flux_share.value + st.mass.flier_share.value,
+         std::hypot(st.mass.flux_share.error, st.mass.flier_share.error)},
+        "1", {1.0, 0.0}));
   return rows;
 }
 
@@ -162,7 +194,7 @@ ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::Theory
   ov.theory.gamma = p.gamma;
   ov.theory.v0 = p.v0;
   ov.theory.lambda = p.lambda;
-  ov.theory.Q = p.q * theory.Q;
+  ov.theory.Q = p.q * fit.Q;
   ov.theory.slope = continuum::SlopeModel::tangent;
   ov.theory.rt_form = f->form == VelocityForm::paper   ? continuum::RtForm::paper
                       : f->form == VelocityForm::minus ? continuum::RtForm::minus
@@ -178,8 +210,8 @@ ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::Theory
   ov.seconds = fit.seconds;
   ov.note = fmt::format(
       "the continuum fitted to R, θ and J together (joint fit, AIC-best form: {}, χ²/dof = {:.3g}): θ_rep = "
-      "{:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q Q = {:.4g} Q; θ = arctan(dh/dx)",
-      to_string(f->form), f->fit.chi2_per_dof(), p.theta_rep, p.gamma, p.v0, p.lambda, p.q);
+      "{:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q Q_fed = {:.4g} x {:.4g}; θ = arctan(dh/dx)",
+      to_string(f->form), f->fit.chi2_per_dof(), p.theta_rep, p.gamma, p.v0, p.lambda, p.q, fit.Q);
   return ov;
 }
 

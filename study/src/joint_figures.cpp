@@ -6,7 +6,7 @@
 //   fig3b  h(x)            the continuum's integral of tan(theta), matched to the lattice's mean over the
 //                          fit window (the co-moving frame fixes h only up to a constant)
 //   fig3c  theta(x)        degrees
-//   fig3d  the mass balance: the rolling flux J(x), Q x/L and the continuum's v R
+//   fig3d  the mass balance: the rolling flux J(x), J + JF with the fliers, Q x/L and the continuum's v R
 #include <fmt/format.h>
 
 #include <cmath>
@@ -131,10 +131,22 @@ FigureSpec fig3c(const JointFigures& j) {
 
 FigureSpec fig3d(const JointFigures& j) {
   FigureSpec f = base(j, "mass balance of the rolling layer");
-  f.main = {"leftward flux: the rolling layer's J(x) against Q x/L", kX,
+  f.main = {"leftward flux: the rolling layer's J(x), with the fliers' J + JF, against Q x/L", kX,
             "flux (particles per step)", {}, "bottom right"};
   f.main.series.push_back({"J, the rolling layer (mean +- standard error)", j.e.x, j.e.J, j.e.J_err, kPoints});
-  f.main.series.push_back({"Q x/L (the whole feed)", {0, j.st.L}, {0, j.st.Q}, {}, "lines lw 1 lc rgb 'black'"});
+  if (std::isfinite(j.st.mass.flier_share.value)) {
+    std::vector<double> all, all_err;
+    for (std::size_t i = 0; i < j.e.x.size(); ++i) {
+      all.push_back(j.e.J[i] + j.e.JF[i]);
+      all_err.push_back(std::hypot(j.e.J_err[i], j.e.JF_err[i]));
+    }
+    f.main.series.push_back(
+        {"J + JF, with the fliers", j.e.x, all, all_err, "points pt 6 ps 0.6 lc rgb '#2ca02c'"});
+  }
+  const double Qf = j.st.mass.Q_fed;
+  f.main.series.push_back({fmt::format("Q_fed x/L (the feed taken, Q_fed = {:.4g})", Qf), {0, j.st.L}, {0, Qf}, {},
+                           "lines lw 1 lc rgb 'black'"});
+  f.main.series.push_back({"Q x/L (nominal)", {0, j.st.L}, {0, j.st.Q}, {}, "lines lw 1 dt 2 lc rgb 'black'"});
   f.main.series.push_back({model_label(j) + fmt::format(", v R, fed with q Q, q = {:.3f}", j.fit.best.q),
                            j.fit.model.x, j.fit.model.J, {}, kModel});
   mark(f.main, j);

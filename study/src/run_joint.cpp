@@ -99,16 +99,27 @@ std::string correlation_text(const compare::JointFormFit& f) {
 
 std::string mass_text(const compare::MassBalance& m) {
   std::string md = fmt::format(
-      "\nMass balance on the fit window: the rolling layer's J = q Q x/L with q = {} (weighted least "
-      "squares of J = b x){}; its grains move at J/R = {} on average, where the balance v R = Q x/L of "
-      "the whole feed asks for Q x/(L R) = {} (fig3d).\n",
-      value_text(m.flux_share),
-      std::isfinite(m.flier_share.value)
-          ? fmt::format(", the fliers' JF = {} Q x/L, together {}", value_text(m.flier_share),
-                        value_text({m.flux_share.value + m.flier_share.value,
-                                    std::hypot(m.flux_share.error, m.flier_share.error)}))
-          : std::string(" (the fliers' flux was not measured)"),
-      value_text(m.v_kinematic), value_text(m.v_mass));
+      "\n## Mass balance of the rolling layer\n\nThe feed actually taken in the steady windows: Q_fed = {:.4g} "
+      "grains per step (nominal Q = {:.4g}; the rest found the entry slot full). On the profile window "
+      "(weighted least squares of flux = b x, shares of Q_fed x/L; fig3d):\n\n",
+      m.Q_fed, m.Q_nominal);
+  md += "| quantity | value |\n|---|---|\n";
+  md += fmt::format("| rolling layer's flux J, share q | {} |\n", value_text(m.flux_share));
+  md += fmt::format("| fliers' flux JF, share | {} |\n",
+                    std::isfinite(m.flier_share.value) ? value_text(m.flier_share)
+                                                       : std::string("— (no fliers: lattice.flight_rows = 0)"));
+  md += fmt::format("| mean J/R (R: every non-bulk grain within flight_rows of the top) | {} |\n",
+                    value_text(m.v_kinematic));
+  md += fmt::format("| mean Q_fed x/(L R), the speed v R = Q x/L asks for | {} |\n", value_text(m.v_mass));
+  md += fmt::format("| movers among R's grains, mean R_moving/R | {} |\n", value_text(m.moving_share));
+  md += fmt::format("| movers' horizontal speed, mean J/R_moving | {} |\n", value_text(m.v_moving));
+  md += fmt::format("| movers' speed along the surface, mean J/(R_moving cos θ) | {} |\n",
+                    value_text(m.v_moving_along));
+  md +=
+      "\nThe comparison uses today's R (every non-bulk grain of the rolling layer, resting ones included) "
+      "and its flux J: the continuum's R is the rolling phase, whose grains all exchange with the pile, and "
+      "the joint fit is fed with the flux that layer carries (q Q_fed), so R, J and θ are compared as the "
+      "lattice measures them. The paper's v0 = 0.9 is closest to the movers' speed along the surface.\n";
   return md;
 }
 

@@ -86,6 +86,7 @@ struct JointFormFit {
 };
 
 struct JointFit {
+  double Q = 0;               // the feed the model is fed a share q of (JointFitData::Q)
   double x_lo = 0, x_hi = 0;  // the window, lattice units
   int points_R = 0, points_theta = 0, points_J = 0;
   std::vector<JointFormFit> forms;  // in options.forms order

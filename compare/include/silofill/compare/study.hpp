@@ -118,12 +118,18 @@ struct ContinuumOverlay {
   ContinuumCost cost;  // when asked for and the overlay solved; empty points otherwise
 };
 
-// The numbers a figure or report needs beside the joint fit: the mass balance of the lattice's rolling layer.
+// The mass balance of the lattice's rolling layer (issue 34 item 2), on the profile window. The steady state
+// takes up the rate actually fed in the window, Q_fed (injected grains per step of the members' windows,
+// below the nominal Q where the entry slot was full), so the shares are of Q_fed.
 struct MassBalance {
-  Measurement flux_share;  // q of J = q Q x/L on the profile window (weighted least squares, members' errors)
-  Measurement flier_share;  // the same for the fliers' flux JF, when the lattice measured it (else NaN)
-  Measurement v_kinematic;  // weighted mean of J/R on the profile window
-  Measurement v_mass;       // weighted mean of Q x/(L R): the speed the mass balance v R = Q x/L asks for
+  double Q_nominal = 0, Q_fed = 0;
+  Measurement flux_share;   // q of J = q Q_fed x/L (weighted least squares of J = b x, the ensemble's errors)
+  Measurement flier_share;  // the same for the fliers' flux JF (NaN when the lattice has no fliers)
+  Measurement v_kinematic;  // weighted mean of J/R
+  Measurement v_mass;       // weighted mean of Q_fed x/(L R): the speed the mass balance v R = Q x/L asks for
+  Measurement moving_share;  // weighted mean of R_moving/R: the movers among the grains R counts
+  Measurement v_moving;      // weighted mean of J/R_moving: the movers' horizontal speed
+  Measurement v_moving_along;  // the same along the surface, J/(R_moving cos theta)
 };
 
 struct Study {
