@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -14,7 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using Clock = std::chrono::steady_clock;
 
 // Which column and which observable each fitted point is.
-enum class Observable { R, theta, J };
+enum class Observable { R, theta, J, f, phi };
 struct Point {
   Observable what;
   std::size_t column;
@@ -22,56 +24,107 @@ struct Point {
 
 bool usable(double y, double s) { return std::isfinite(y) && std::isfinite(s) && s > 0; }
 
-std::vector<Point> fitted_points(const JointFitData& d, double lo, double hi, int stride) {
+std::vector<Point> fitted_points(const JointFitData& d, double lo, double hi, int stride, bool mixture) {
   std::vector<Point> pts;
   const std::size_t n = d.x.size();
-  for (std::size_t b = 0; b < n; ++b)
-    if (d.x[b] >= lo && d.x[b] <= hi && usable(d.R[b], d.R_err[b])) pts.push_back({Observable::R, b});
+  auto every = [&](Observable what, const std::vector<double>& y, const std::vector<double>& s) {
+    for (std::size_t b = 0; b < n; ++b)
+      if (d.x[b] >= lo && d.x[b] <= hi && usable(y[b], s[b])) pts.push_back({what, b});
+  };
+  every(Observable::R, d.R, d.R_err);
   std::size_t first = n;
   for (std::size_t b = 0; b < n && first == n; ++b)
     if (d.x[b] >= lo) first = b;
   for (std::size_t b = first; b < n && d.x[b] <= hi; b += static_cast<std::size_t>(stride))
     if (usable(d.theta[b], d.theta_err[b])) pts.push_back({Observable::theta, b});
-  for (std::size_t b = 0; b < n; ++b)
-    if (d.x[b] >= lo && d.x[b] <= hi && usable(d.J[b], d.J_err[b])) pts.push_back({Observable::J, b});
+  every(Observable::J, d.J, d.J_err);
+  if (mixture) {
+    every(Observable::f, d.f, d.f_err);
+    every(Observable::phi, d.phi_dn, d.phi_dn_err);
+  }
   return pts;
 }
 
-double value_of(const Point& p, const std::vector<double>& R, const std::vector<double>& theta,
-                const std::vector<double>& J) {
-  switch (p.what) {
-    case Observable::R: return R[p.column];
-    case Observable::theta: return theta[p.column];
-    case Observable::J: return J[p.column];
-  }
-  return kNaN;
+// The five profiles a point can be read from: R, theta, J, f, phi_dn.
+using Profiles = std::array<const std::vector<double>*, 5>;
+
+double value_of(const Point& p, const Profiles& c) {
+  const std::vector<double>* v = c[static_cast<std::size_t>(p.what)];
+  return v && p.column < v->size() ? (*v)[p.column] : kNaN;
 }
+
+Profiles model_columns(const JointModelProfiles& m) { return {&m.R, &m.theta, &m.J, &m.f, &m.phi_dn}; }
 
 std::vector<std::string> names_of(VelocityForm form) {
   if (form == VelocityForm::constant) return {"theta_rep", "gamma", "v0", "q"};
   return {"theta_rep", "gamma", "v0", "q", "lambda"};
 }
 
-JointParams params_of(VelocityForm form, const Eigen::VectorXd& p) {
-  JointParams j{p(0), p(1), p(2), 0.0, p(3)};
-  if (form != VelocityForm::constant) j.lambda = p(4);
-  return j;
+// What one fit needs: the parameters' names, start and difference scale, and the model at a parameter
+// vector.
+struct Spec {
+  std::vector<std::string> names;
+  Eigen::VectorXd start, scale;
+  std::function<JointParams(const Eigen::VectorXd&)> params;
+  std::function<JointModelProfiles(const JointParams&)> profiles;
+};
+
+Spec one_species_spec(VelocityForm form, const JointParams& start, const JointFitData& d, int cells) {
+  Spec s;
+  s.names = names_of(form);
+  // The minus form's turning point: with lambda > 0 it has no solution below x*, which a start taken from
+  // the other forms can put inside the window; lambda = 0 (the constant form) has a solution everywhere.
+  const double lambda0 = form == VelocityForm::minus ? 0.0 : start.lambda;
+  s.start.resize(static_cast<Eigen::Index>(s.names.size()));
+  s.start << start.theta_rep, start.gamma, start.v0, start.q;
+  if (form != VelocityForm::constant) s.start(4) = lambda0;
+  // The difference steps' floor: the start's magnitude (lambda may start at 0; its scale is ~ v0).
+  s.scale = s.start.cwiseAbs();
+  if (form != VelocityForm::constant) s.scale(4) = std::max(std::abs(lambda0), 0.1 * start.v0);
+  s.params = [form](const Eigen::VectorXd& p) {
+    JointParams j{p(0), p(1), p(2), 0.0, p(3)};
+    if (form != VelocityForm::constant) j.lambda = p(4);
+    return j;
+  };
+  s.profiles = [form, &d, cells](const JointParams& j) { return joint_model(form, j, d.L, d.Q, d.x, cells); };
+  return s;
+}
+
+Spec mixture_spec(MixtureClosure closure, const JointParams& start, const JointFitData& d, int cells) {
+  Spec s;
+  s.names = {"theta_up", "theta_dn", "gamma", "v0", "q"};
+  s.start.resize(5);
+  s.start << start.theta_up, start.theta_dn, start.gamma, start.v0, start.q;
+  s.scale = s.start.cwiseAbs();
+  s.params = [](const Eigen::VectorXd& p) {
+    JointParams j;
+    j.theta_up = p(0);
+    j.theta_dn = p(1);
+    j.gamma = p(2);
+    j.v0 = p(3);
+    j.q = p(4);
+    return j;
+  };
+  s.profiles = [closure, &d, cells](const JointParams& j) {
+    return joint_mixture_model(closure, j, d.L, d.Q, d.feed_up, d.x, cells);
+  };
+  return s;
 }
 
 // The model at the fitted points, and the full profiles of the last evaluation (the Jacobian's base point
 // and the best fit are evaluated once).
 class Model {
  public:
-  Model(const JointFitData& d, const std::vector<Point>& pts, VelocityForm form, int cells)
-      : d_(d), pts_(pts), form_(form), cells_(cells) {}
+  Model(const JointFitData& d, const std::vector<Point>& pts, const Spec& spec) : d_(d), pts_(pts), spec_(spec) {}
 
   Eigen::VectorXd at(const Eigen::VectorXd& p) {
     if (has_last_ && p == last_p_) return last_m_;
     ++solves;
-    JointModelProfiles prof = joint_model(form_, params_of(form_, p), d_.L, d_.Q, d_.x, cells_);
+    JointModelProfiles prof = spec_.profiles(spec_.params(p));
+    const Profiles cols = model_columns(prof);
     Eigen::VectorXd m(static_cast<Eigen::Index>(pts_.size()));
     for (std::size_t i = 0; i < pts_.size(); ++i) {
-      m(static_cast<Eigen::Index>(i)) = value_of(pts_[i], prof.R, prof.theta, prof.J);
+      m(static_cast<Eigen::Index>(i)) = value_of(pts_[i], cols);
       if (!std::isfinite(m(static_cast<Eigen::Index>(i))))
         throw OutsideModelDomain(fmt::format("the model has no value at x = {}", d_.x[pts_[i].column]));
     }
@@ -82,14 +135,14 @@ class Model {
     return m;
   }
 
-  // Forward differences with step `rel` |p_j| (at least `rel` times the start's magnitude).
-  Eigen::MatrixXd jacobian(const Eigen::VectorXd& p, double rel, const Eigen::VectorXd& scale) {
+  // Forward differences with step `rel` max(|p_j|, scale_j).
+  Eigen::MatrixXd jacobian(const Eigen::VectorXd& p, double rel) {
     const Eigen::VectorXd base = at(p);
     const JointModelProfiles keep = last_profiles;
     Eigen::MatrixXd J(base.size(), p.size());
     for (Eigen::Index j = 0; j < p.size(); ++j) {
       Eigen::VectorXd q = p;
-      const double h = rel * std::max(std::abs(p(j)), scale(j));
+      const double h = rel * std::max(std::abs(p(j)), spec_.scale(j));
       q(j) += h;
       Eigen::VectorXd mq;
       try {
@@ -112,24 +165,38 @@ class Model {
  private:
   const JointFitData& d_;
   const std::vector<Point>& pts_;
-  VelocityForm form_;
-  int cells_;
+  const Spec& spec_;
   bool has_last_ = false;
   Eigen::VectorXd last_p_, last_m_;
 };
 
-// The members' covariance of the fitted points' ensemble means (empty with fewer than 3 members).
-Eigen::MatrixXd members_covariance(const JointFitData& d, const std::vector<Point>& pts) {
+// The members' covariance of the fitted points' ensemble means (empty with fewer than 3 members). A member
+// without a value at a point (a column without a deposit) counts there with the other members' mean: it
+// adds nothing to the spread.
+Eigen::MatrixXd members_covariance(const JointFitData& d, const std::vector<Point>& pts, bool mixture) {
   const std::size_t nm = d.R_members.size();
   if (nm < 3 || d.theta_members.size() != nm || d.J_members.size() != nm) return {};
+  if (mixture && (d.f_members.size() != nm || d.phi_dn_members.size() != nm)) return {};
   const auto k = static_cast<Eigen::Index>(pts.size());
   Eigen::MatrixXd D(static_cast<Eigen::Index>(nm), k);
-  for (std::size_t m = 0; m < nm; ++m)
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const double v = value_of(pts[i], d.R_members[m], d.theta_members[m], d.J_members[m]);
-      if (!std::isfinite(v)) return {};  // a member without that point: no covariance from members
-      D(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(i)) = v;
-    }
+  for (std::size_t m = 0; m < nm; ++m) {
+    const Profiles cols{&d.R_members[m], &d.theta_members[m], &d.J_members[m],
+                        mixture ? &d.f_members[m] : nullptr, mixture ? &d.phi_dn_members[m] : nullptr};
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      D(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(i)) = value_of(pts[i], cols);
+  }
+  for (Eigen::Index i = 0; i < k; ++i) {
+    double sum = 0;
+    int n = 0;
+    for (Eigen::Index m = 0; m < D.rows(); ++m)
+      if (std::isfinite(D(m, i))) {
+        sum += D(m, i);
+        ++n;
+      }
+    if (n < 2) return {};
+    for (Eigen::Index m = 0; m < D.rows(); ++m)
+      if (!std::isfinite(D(m, i))) D(m, i) = sum / n;
+  }
   const Eigen::RowVectorXd mean = D.colwise().mean();
   const Eigen::MatrixXd C = D.rowwise() - mean;
   return (C.transpose() * C) / (static_cast<double>(nm) * static_cast<double>(nm - 1));
@@ -142,57 +209,43 @@ Eigen::MatrixXd correlation_of(const Eigen::MatrixXd& c) {
   return r;
 }
 
-void fill_pulls(const JointFitData& d, const std::vector<Point>& pts, const Eigen::VectorXd& y,
-                const Eigen::VectorXd& s, JointFormFit& f) {
-  const std::size_t n = d.x.size();
-  f.pull_R.assign(n, kNaN);
-  f.pull_theta.assign(n, kNaN);
-  f.pull_J.assign(n, kNaN);
-  for (std::size_t b = 0; b < n; ++b) {
-    if (usable(d.R[b], d.R_err[b])) f.pull_R[b] = (d.R[b] - f.model.R[b]) / d.R_err[b];
-    if (usable(d.theta[b], d.theta_err[b])) f.pull_theta[b] = (d.theta[b] - f.model.theta[b]) / d.theta_err[b];
-    if (usable(d.J[b], d.J_err[b])) f.pull_J[b] = (d.J[b] - f.model.J[b]) / d.J_err[b];
-  }
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto k = static_cast<Eigen::Index>(i);
-    const double m = value_of(pts[i], f.model.R, f.model.theta, f.model.J);
-    const double c = ((y(k) - m) / s(k)) * ((y(k) - m) / s(k));
-    (pts[i].what == Observable::R ? f.chi2_R : pts[i].what == Observable::theta ? f.chi2_theta : f.chi2_J) += c;
-  }
-}
-
-Eigen::VectorXd start_vector(VelocityForm form, const JointParams& s) {
-  Eigen::VectorXd p(form == VelocityForm::constant ? 4 : 5);
-  p(0) = s.theta_rep;
-  p(1) = s.gamma;
-  p(2) = s.v0;
-  p(3) = s.q;
-  if (form != VelocityForm::constant) p(4) = s.lambda;
+std::vector<double> pulls(const std::vector<double>& data, const std::vector<double>& err,
+                          const std::vector<double>& model) {
+  std::vector<double> p(data.size(), kNaN);
+  for (std::size_t b = 0; b < data.size() && b < model.size() && b < err.size(); ++b)
+    if (usable(data[b], err[b])) p[b] = (data[b] - model[b]) / err[b];
   return p;
 }
 
-JointFormFit fit_form(const JointFitData& d, const std::vector<Point>& pts, const Eigen::VectorXd& y,
-                      const Eigen::VectorXd& s, VelocityForm form, const JointParams& start,
-                      const JointFitOptions& o) {
+void fill_pulls(const JointFitData& d, const std::vector<Point>& pts, const Eigen::VectorXd& y,
+                const Eigen::VectorXd& s, JointFormFit& f) {
+  f.pull_R = pulls(d.R, d.R_err, f.model.R);
+  f.pull_theta = pulls(d.theta, d.theta_err, f.model.theta);
+  f.pull_J = pulls(d.J, d.J_err, f.model.J);
+  if (f.mixture) {
+    f.pull_f = pulls(d.f, d.f_err, f.model.f);
+    f.pull_phi = pulls(d.phi_dn, d.phi_dn_err, f.model.phi_dn);
+  }
+  const Profiles cols = model_columns(f.model);
+  double* parts[] = {&f.chi2_R, &f.chi2_theta, &f.chi2_J, &f.chi2_f, &f.chi2_phi};
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const double r = (y(k) - value_of(pts[i], cols)) / s(k);
+    *parts[static_cast<std::size_t>(pts[i].what)] += r * r;
+  }
+}
+
+JointFormFit fit_spec(const JointFitData& d, const std::vector<Point>& pts, const Eigen::VectorXd& y,
+                      const Eigen::VectorXd& s, const Spec& spec, JointFormFit f, const JointFitOptions& o) {
   const auto t0 = Clock::now();
-  JointFormFit f;
-  f.form = form;
-  Model model(d, pts, form, o.cells_per_column);
-  // The minus form's turning point: with lambda > 0 it has no solution below x*, which a start taken from the
-  // other forms can put inside the window; lambda = 0 (the constant form) has a solution everywhere.
-  JointParams from = start;
-  if (form == VelocityForm::minus) from.lambda = 0.0;
-  const Eigen::VectorXd p0 = start_vector(form, from);
-  // The difference steps' floor: the start's magnitude (lambda may start at 0; its scale is gamma c ~ v0).
-  Eigen::VectorXd scale = p0.cwiseAbs();
-  if (form != VelocityForm::constant) scale(4) = std::max(std::abs(p0(4)), 0.1 * start.v0);
+  Model model(d, pts, spec);
   NonlinearProblem pb;
   pb.y = y;
   pb.sigma = s;
-  pb.start = p0;
-  pb.names = names_of(form);
+  pb.start = spec.start;
+  pb.names = spec.names;
   pb.model = [&](const Eigen::VectorXd& p) { return model.at(p); };
-  pb.jacobian = [&](const Eigen::VectorXd& p) { return model.jacobian(p, o.jacobian_step, scale); };
+  pb.jacobian = [&](const Eigen::VectorXd& p) { return model.jacobian(p, o.jacobian_step); };
   FitOptions fo;
   fo.max_iterations = o.max_iterations;
   fo.xtol = 1e-8;
@@ -207,13 +260,13 @@ JointFormFit fit_form(const JointFitData& d, const std::vector<Point>& pts, cons
     return f;
   }
   const Eigen::VectorXd& p = f.fit.parameters;
-  f.best = params_of(form, p);
-  const Eigen::MatrixXd Jm = model.jacobian(p, o.jacobian_step, scale);
+  f.best = spec.params(p);
+  const Eigen::MatrixXd Jm = model.jacobian(p, o.jacobian_step);
   f.model = model.last_profiles;
   const Eigen::VectorXd w = s.cwiseInverse().cwiseAbs2();
   const Eigen::MatrixXd A = Jm.transpose() * w.asDiagonal() * Jm;
   const Eigen::MatrixXd Ainv = A.completeOrthogonalDecomposition().pseudoInverse();
-  const Eigen::MatrixXd S = members_covariance(d, pts);
+  const Eigen::MatrixXd S = members_covariance(d, pts, f.mixture);
   if (S.size() > 0) {
     const Eigen::MatrixXd B = Jm.transpose() * w.asDiagonal() * S * w.asDiagonal() * Jm;
     f.covariance = Ainv * B * Ainv;
@@ -230,57 +283,105 @@ JointFormFit fit_form(const JointFitData& d, const std::vector<Point>& pts, cons
   return f;
 }
 
-}  // namespace
+struct Prepared {
+  std::vector<Point> pts;
+  Eigen::VectorXd y, s;
+};
 
-Measurement JointFormFit::parameter(std::string_view name) const {
-  for (std::size_t i = 0; i < fit.names.size(); ++i)
-    if (fit.names[i] == name) {
-      const auto k = static_cast<Eigen::Index>(i);
-      return {fit.parameters(k), covariance.size() ? std::sqrt(covariance(k, k)) : kNaN};
-    }
-  return {name == "lambda" ? 0.0 : kNaN, kNaN};
-}
-
-JointFit fit_joint(const JointFitData& d, const JointParams& start, const JointFitOptions& o) {
+Prepared prepare(const JointFitData& d, const JointFitOptions& o, bool mixture, JointFit& out) {
   const std::size_t n = d.x.size();
   for (const auto* v : {&d.R, &d.R_err, &d.theta, &d.theta_err, &d.J, &d.J_err})
     if (v->size() != n) throw std::invalid_argument("fit_joint: profiles of mismatched length");
+  if (mixture)
+    for (const auto* v : {&d.f, &d.f_err, &d.phi_dn, &d.phi_dn_err})
+      if (v->size() != n) throw std::invalid_argument("fit_joint_mixture: profiles of mismatched length");
   if (!(d.L > 0 && d.Q > 0)) throw std::invalid_argument("fit_joint: L and Q must be positive");
   if (o.theta_stride < 1 || o.cells_per_column < 1)
     throw std::invalid_argument("fit_joint: theta_stride and cells_per_column must be at least 1");
-  const auto t0 = Clock::now();
-  JointFit out;
   out.Q = d.Q;
+  out.feed_up = d.feed_up;
   out.x_lo = o.lo * d.L;
   out.x_hi = o.hi * d.L;
-  const std::vector<Point> pts = fitted_points(d, out.x_lo, out.x_hi, o.theta_stride);
-  Eigen::VectorXd y(static_cast<Eigen::Index>(pts.size())), s(y.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
+  Prepared pr;
+  pr.pts = fitted_points(d, out.x_lo, out.x_hi, o.theta_stride, mixture);
+  pr.y.resize(static_cast<Eigen::Index>(pr.pts.size()));
+  pr.s.resize(pr.y.size());
+  const Profiles data{&d.R, &d.theta, &d.J, &d.f, &d.phi_dn};
+  const Profiles errs{&d.R_err, &d.theta_err, &d.J_err, &d.f_err, &d.phi_dn_err};
+  int* counts[] = {&out.points_R, &out.points_theta, &out.points_J, &out.points_f, &out.points_phi};
+  for (std::size_t i = 0; i < pr.pts.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
-    y(k) = value_of(pts[i], d.R, d.theta, d.J);
-    s(k) = value_of(pts[i], d.R_err, d.theta_err, d.J_err);
-    (pts[i].what == Observable::R ? out.points_R : pts[i].what == Observable::theta ? out.points_theta
-                                                                                     : out.points_J)++;
+    pr.y(k) = value_of(pr.pts[i], data);
+    pr.s(k) = value_of(pr.pts[i], errs);
+    ++*counts[static_cast<std::size_t>(pr.pts[i].what)];
   }
-  if (out.points_R < 3 || out.points_theta < 3 || out.points_J < 3)
+  if (out.points_R < 3 || out.points_theta < 3 || out.points_J < 3 ||
+      (mixture && (out.points_f < 3 || out.points_phi < 3)))
     throw std::invalid_argument(fmt::format(
-        "fit_joint: the window [{:.4g}, {:.4g}] holds {} R, {} theta and {} J points (at least 3 each)",
-        out.x_lo, out.x_hi, out.points_R, out.points_theta, out.points_J));
+        "fit_joint: the window [{:.4g}, {:.4g}] holds {} R, {} theta, {} J{} points (at least 3 each)", out.x_lo,
+        out.x_hi, out.points_R, out.points_theta, out.points_J,
+        mixture ? fmt::format(", {} f and {} Phi_dn", out.points_f, out.points_phi) : std::string()));
+  return pr;
+}
+
+ModelCandidate candidate_of(const JointFormFit& f, int k, int points) {
+  if (f.ok) return candidate(f.name, f.fit);
+  ModelCandidate c;
+  c.name = f.name;
+  c.k = k;
+  c.dof = points - k;
+  c.valid = false;
+  c.note = f.note;
+  return c;
+}
+
+}  // namespace
+
+Measurement JointFormFit::parameter(std::string_view which) const {
+  for (std::size_t i = 0; i < fit.names.size(); ++i)
+    if (fit.names[i] == which) {
+      const auto k = static_cast<Eigen::Index>(i);
+      return {fit.parameters(k), covariance.size() ? std::sqrt(covariance(k, k)) : kNaN};
+    }
+  return {which == "lambda" ? 0.0 : kNaN, kNaN};
+}
+
+JointFit fit_joint(const JointFitData& d, const JointParams& start, const JointFitOptions& o) {
+  const auto t0 = Clock::now();
+  JointFit out;
+  const Prepared pr = prepare(d, o, false, out);
   std::vector<ModelCandidate> candidates;
   for (VelocityForm form : o.forms) {
-    out.forms.push_back(fit_form(d, pts, y, s, form, start, o));
-    const JointFormFit& f = out.forms.back();
-    out.solves += f.solves;
-    ModelCandidate c;
-    if (f.ok) c = candidate(std::string(to_string(form)), f.fit);
-    else {
-      c.name = std::string(to_string(form));
-      c.k = static_cast<int>(names_of(form).size());
-      c.dof = static_cast<int>(pts.size()) - c.k;
-      c.valid = false;
-      c.note = f.note;
-    }
-    candidates.push_back(c);
+    JointFormFit f;
+    f.name = std::string(to_string(form));
+    f.form = form;
+    const Spec spec = one_species_spec(form, start, d, o.cells_per_column);
+    out.forms.push_back(fit_spec(d, pr.pts, pr.y, pr.s, spec, f, o));
+    out.solves += out.forms.back().solves;
+    candidates.push_back(
+        candidate_of(out.forms.back(), static_cast<int>(spec.names.size()), static_cast<int>(pr.pts.size())));
+  }
+  out.selection = select_model(candidates);
+  out.best = out.selection.best;
+  out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+JointFit fit_joint_mixture(const JointFitData& d, const JointParams& start,
+                           const std::vector<MixtureClosure>& closures, const JointFitOptions& o) {
+  const auto t0 = Clock::now();
+  JointFit out;
+  const Prepared pr = prepare(d, o, true, out);
+  std::vector<ModelCandidate> candidates;
+  for (MixtureClosure closure : closures) {
+    JointFormFit f;
+    f.name = std::string(to_string(closure));
+    f.mixture = true;
+    f.closure = closure;
+    const Spec spec = mixture_spec(closure, start, d, o.cells_per_column);
+    out.forms.push_back(fit_spec(d, pr.pts, pr.y, pr.s, spec, f, o));
+    out.solves += out.forms.back().solves;
+    candidates.push_back(candidate_of(out.forms.back(), 5, static_cast<int>(pr.pts.size())));
   }
   out.selection = select_model(candidates);
   out.best = out.selection.best;

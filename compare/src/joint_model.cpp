@@ -117,6 +117,59 @@ JointModelProfiles rt_model(VelocityForm form, const JointParams& p, double L, d
 
 }  // namespace
 
+std::string_view to_string(MixtureClosure c) { return c == MixtureClosure::A ? "closure A" : "closure B"; }
+
+JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams& p, double L, double Q,
+                                       double feed_up, const std::vector<double>& x, int cells_per_column) {
+  for (double v : {p.theta_up, p.theta_dn, p.gamma, p.v0, p.q})
+    if (!std::isfinite(v)) throw OutsideModelDomain("a parameter is not finite");
+  if (!(p.gamma > 0 && p.v0 > 0 && p.q > 0))
+    throw OutsideModelDomain(
+        fmt::format("gamma = {:.4g}, v0 = {:.4g} and q = {:.4g} must be positive", p.gamma, p.v0, p.q));
+  if (!(p.theta_up > p.theta_dn && p.theta_dn > 0 && p.theta_up < kHalfPi))
+    throw OutsideModelDomain(fmt::format("theta_up = {:.4g} > theta_dn = {:.4g} > 0 rad does not hold",
+                                         p.theta_up, p.theta_dn));
+  continuum::TheoryParams th;
+  th.L = L;
+  th.Q = p.q * Q;
+  th.v0 = p.v0;
+  th.gamma = p.gamma;
+  th.theta_rep = p.theta_up;
+  th.slope = continuum::SlopeModel::linear;  // theta is the solve's own variable, as for one species
+  th.mixture = continuum::MixtureParams{th.Q * feed_up, th.Q * (1 - feed_up), p.theta_up, p.theta_dn, {}};
+  continuum::pde::PdeParams pde;
+  pde.method = continuum::pde::Method::newton;
+  pde.advection = continuum::pde::Advection::conservative;
+  pde.closure = closure == MixtureClosure::A ? continuum::pde::Closure::A : continuum::pde::Closure::B;
+  pde.N = static_cast<int>(std::lround(cells_per_column * L));
+  continuum::pde::SteadyResult r;
+  try {
+    r = continuum::pde::solve_steady(th, pde);
+  } catch (const std::exception& e) {
+    throw OutsideModelDomain(fmt::format("the steady solve failed: {}", e.what()));
+  }
+  if (!r.run.steady) throw OutsideModelDomain("the steady solve did not reach a steady state");
+  const continuum::pde::PdeProfiles prof = continuum::pde::profiles(r.run.problem, r.run.y);
+  JointModelProfiles m;
+  m.x = x;
+  m.R_up = resample(prof.x, prof.R_up, x);
+  m.R_dn = resample(prof.x, prof.R_dn, x);
+  m.theta = resample(prof.x, prof.theta, x);
+  m.v = resample(prof.x, prof.v, x);
+  m.phi_dn = resample(prof.x, prof.phi_dn, x);
+  const std::size_t n = x.size();
+  m.R.resize(n);
+  m.f.resize(n);
+  m.J.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.R[i] = m.R_up[i] + m.R_dn[i];
+    m.f[i] = m.R[i] > 0 ? m.R_up[i] / m.R[i] : kNaN;
+    m.J[i] = m.v[i] * m.R[i];
+  }
+  m.h = height_of(x, m.theta);
+  return m;
+}
+
 std::string_view to_string(VelocityForm f) {
   switch (f) {
     case VelocityForm::constant: return "constant";

@@ -596,13 +596,31 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
     } catch (const std::exception& ex) {
       st.joint_note = ex.what();
     }
-  } else if (e.two_species) {
-    st.joint_note = "the two-species joint fit is not implemented yet (the overlay is closure A with gamma from r)";
+  } else if (options.run_continuum && options.joint_fit && e.two_species) {
+    try {
+      JointFitOptions jo;
+      jo.lo = options.profile_lo;
+      jo.hi = options.profile_hi;
+      jo.theta_stride = std::max(1, options.slope_window);
+      jo.cells_per_column = options.joint_cells_per_column;
+      JointFitData d = joint_data(e, theta_m, R_m, J_m, theory.L, st.mass.Q_fed);
+      add_mixture_data(d, e, R_up_m, theory.mixture->Q_up / theory.Q);
+      st.joint = fit_joint_mixture(d, joint_mixture_start(st, theory), {MixtureClosure::A, MixtureClosure::B}, jo);
+      d.R_members.clear();
+      d.theta_members.clear();
+      d.J_members.clear();
+      d.f_members.clear();
+      d.phi_dn_members.clear();
+      st.joint_data = std::move(d);
+      if (st.joint.best < 0) st.joint_note = "no closure of the joint fit converged";
+    } catch (const std::exception& ex) {
+      st.joint_note = ex.what();
+    }
   }
   st.consistency = consistency_rows(st);
   if (options.run_continuum) {
     st.overlay = st.joint.best >= 0 ? overlay_from_joint(st.joint, theory) : overlay(st, theory, pde);
-    if (!e.two_species && st.joint.best < 0)
+    if (st.joint.best < 0 && options.joint_fit)
       st.overlay.note = "no joint fit (" + st.joint_note + "), so the one-by-one fits instead: " + st.overlay.note;
     if (options.continuum_cost && st.overlay.ok) {
       try {

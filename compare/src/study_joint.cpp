@@ -59,6 +59,43 @@ Measurement gamma_per_share(const JointFormFit& f) {
   return {g / q, std::sqrt(grad.dot(f.covariance * grad))};
 }
 
+// r from the deposit: Eq. 7, Phi_dn = (1 - r f)(1 - f), is linear in r given the measured f = R_up/R per
+// column: weighted least squares of (1 - f) - Phi_dn = r f (1 - f) over the r range (Phi's errors).
+Measurement r_from_phi(const MixtureStudy& m) {
+  const MixtureProfile& p = m.profile;
+  double sxx = 0, sxy = 0;
+  for (int i = m.exponent.range.first; i >= 0 && i <= m.exponent.range.last; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (k >= p.phi_up.size() || !usable(p.phi_up[k], p.phi_up_err[k]) || !(p.R[k] > 0)) continue;
+    const double f = p.R_up[k] / p.R[k], X = f * (1 - f), y = (1 - f) - (1 - p.phi_up[k]);
+    const double w = 1 / (p.phi_up_err[k] * p.phi_up_err[k]);
+    sxx += w * X * X;
+    sxy += w * X * y;
+  }
+  if (!(sxx > 0)) return {kNaN, kNaN};
+  return {sxy / sxx, 1 / std::sqrt(sxx)};
+}
+
+// Closure A's gamma from r: r = gamma psi L/(q Q_fed), with psi of the joint fit (its error ignored).
+Measurement gamma_from_r(const Study& st, const JointFormFit& a) {
+  const double psi = a.best.theta_up - a.best.theta_dn, Qr = a.best.q * st.joint.Q;
+  if (!(st.mix.ok && psi > 0)) return {kNaN, kNaN};
+  return {st.mix.exponent.r.value * Qr / (psi * st.L), st.mix.exponent.r.error * Qr / (psi * st.L)};
+}
+
+void mixture_rows(const Study& st, std::vector<ConsistencyRow>& rows) {
+  const Measurement none{kNaN, kNaN};
+  rows.push_back(consistency_row("r: ln(R_up/R_dn) = a + r ln(x/L) against Eq. 7 fitted to Φ_dn (the r range)",
+                                 "r (R_up/R_dn)", st.mix.ok ? st.mix.exponent.r : none, "r (Φ_dn, Eq. 7)",
+                                 st.mix.ok ? r_from_phi(st.mix) : none));
+  const JointFormFit* a = nullptr;
+  for (const JointFormFit& f : st.joint.forms)
+    if (f.ok && f.fit.ok() && f.mixture && f.closure == MixtureClosure::A) a = &f;
+  rows.push_back(consistency_row("closure A: r = γ ψ L/(q Q) against the joint fit's γ", "γ from r (ψ, q of the fit)",
+                                 a ? gamma_from_r(st, *a) : none, "γ (joint fit, closure A)",
+                                 a ? a->parameter("gamma") : none));
+}
+
 }  // namespace
 
 JointFitData joint_data(const lattice::EnsembleProfiles& e, const MemberColumns& theta_m,
@@ -86,6 +123,58 @@ double fed_rate(const lattice::EnsembleProfiles& e, double Q) {
     steps += static_cast<double>(m.window_steps);
   }
   return steps > 0 && injected > 0 ? injected / steps : Q;
+}
+
+void add_mixture_data(JointFitData& d, const lattice::EnsembleProfiles& e, const MemberColumns& R_up_m,
+                      double feed_up) {
+  const std::size_t n = e.x.size(), nm = R_up_m.size();
+  d.feed_up = feed_up;
+  d.f.assign(n, kNaN);
+  d.f_err.assign(n, kNaN);
+  d.f_members.assign(nm, std::vector<double>(n, kNaN));
+  for (std::size_t b = 0; b < n; ++b) {
+    const double U = e.species.R_up[b], R = e.R[b];
+    if (!(R > 0) || nm < 2) continue;
+    const double f = U / R;
+    d.f[b] = f;
+    double ss = 0;
+    for (std::size_t m = 0; m < nm; ++m) {
+      // f + df: df = (dU R - U dR)/R^2 with the member's deviations from the means
+      const double lin = f + ((R_up_m[m][b] - U) * R - U * (d.R_members[m][b] - R)) / (R * R);
+      d.f_members[m][b] = lin;
+      ss += (lin - f) * (lin - f);
+    }
+    d.f_err[b] = std::sqrt(ss / static_cast<double>(nm - 1) / static_cast<double>(nm));
+  }
+  d.phi_dn = e.species.phi_dn;
+  d.phi_dn_err = e.species.phi_dn_err;
+  d.phi_dn_members.assign(nm, std::vector<double>(n, kNaN));
+  for (std::size_t m = 0; m < nm; ++m)
+    for (std::size_t b = 0; b < n; ++b) {
+      const lattice::MemberProfiles& mp = e.members[m];
+      if (b < mp.deposited.size() && mp.deposited[b] > 0)
+        d.phi_dn_members[m][b] =
+            1.0 - static_cast<double>(mp.deposited_up[b]) / static_cast<double>(mp.deposited[b]);
+    }
+}
+
+JointParams joint_mixture_start(const Study& st, const continuum::TheoryParams& theory) {
+  JointParams p;
+  p.theta_up = theory.mixture->theta_up;
+  p.theta_dn = theory.mixture->theta_dn;
+  p.q = std::isfinite(st.mass.flux_share.value) && st.mass.flux_share.value > 0 ? st.mass.flux_share.value : 1.0;
+  const double psi = p.theta_up - p.theta_dn;
+  if (st.one.gamma.value > 0)
+    p.gamma = st.one.gamma.value;
+  else if (st.mix.ok && psi > 0 && st.mix.exponent.r.value > 0)
+    p.gamma = st.mix.exponent.r.value * p.q * st.mass.Q_fed / (psi * theory.L);
+  else
+    p.gamma = 0.02;
+  const OneSpeciesStudy& o = st.one;
+  p.v0 = o.velocity.fit.points > 0 && o.velocity.v0.value > 0 ? o.velocity.v0.value
+         : st.mass.v_kinematic.value > 0                       ? st.mass.v_kinematic.value
+                                                               : 0.3;
+  return p;
 }
 
 MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q, double lo, double hi) {
@@ -172,6 +261,7 @@ std::vector<ConsistencyRow> consistency_rows(const Study& st) {
                                  best ? best->parameter("v0") : none));
   rows.push_back(consistency_row("the mass balance v R = Q x/L: the rolling grains' speed against it",
                                  "mean J/R", st.mass.v_kinematic, "mean Q_fed x/(L R)", st.mass.v_mass));
+  if (st.mixture) mixture_rows(st, rows);
   if (std::isfinite(st.mass.flier_share.value))
     rows.push_back(consistency_row(
         "the whole flux: the rolling layer and the fliers carry the feed, J + JF = Q_fed x/L", "q + q_fliers",
@@ -190,6 +280,34 @@ ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::Theory
     return ov;
   }
   const JointParams& p = f->best;
+  if (f->mixture) {
+    ov.theory.gamma = p.gamma;
+    ov.theory.v0 = p.v0;
+    ov.theory.lambda = 0;
+    ov.theory.Q = p.q * fit.Q;
+    ov.theory.theta_rep = p.theta_up;
+    ov.theory.slope = continuum::SlopeModel::tangent;
+    ov.theory.mixture = continuum::MixtureParams{ov.theory.Q * fit.feed_up, ov.theory.Q * (1 - fit.feed_up),
+                                                 p.theta_up, p.theta_dn, {}};
+    ov.profiles.located = "the lattice's column centres";
+    ov.profiles.x = f->model.x;
+    ov.profiles.R = f->model.R;
+    ov.profiles.R_up = f->model.R_up;
+    ov.profiles.R_dn = f->model.R_dn;
+    ov.profiles.theta = f->model.theta;
+    ov.profiles.v = f->model.v;
+    ov.profiles.h = f->model.h;
+    ov.profiles.phi_dn = f->model.phi_dn;
+    for (double v : f->model.phi_dn) ov.profiles.phi_up.push_back(1 - v);
+    ov.ok = ov.steady = true;
+    ov.seconds = fit.seconds;
+    ov.note = fmt::format(
+        "the continuum fitted to R, θ, J, f = R_up/R and Φ_dn together (joint fit, AIC-best: {}, χ²/dof = "
+        "{:.3g}): θ_up = {:.4g} rad, θ_dn = {:.4g} rad, γ = {:.4g}, v0 = {:.4g}, fed with q Q_fed = {:.4g} x "
+        "{:.4g}; θ = arctan(dh/dx)",
+        f->name, f->fit.chi2_per_dof(), p.theta_up, p.theta_dn, p.gamma, p.v0, p.q, fit.Q);
+    return ov;
+  }
   ov.theory.theta_rep = p.theta_rep;
   ov.theory.gamma = p.gamma;
   ov.theory.v0 = p.v0;

@@ -13,6 +13,15 @@ using MemberColumns = std::vector<std::vector<double>>;  // [member][column]
 JointFitData joint_data(const lattice::EnsembleProfiles& e, const MemberColumns& theta_m,
                         const MemberColumns& R_m, const MemberColumns& J_m, double L, double Q);
 
+// Two species: f = R_up/R as the ratio of the ensemble means, its error and members' values by the delta
+// method (each member's linearised ratio), and Phi_dn with the members' own values.
+void add_mixture_data(JointFitData& d, const lattice::EnsembleProfiles& e, const MemberColumns& R_up_m,
+                      double feed_up);
+
+// The start of the two-species fit: the scene's angles (the calibrated theta_up, theta_dn), gamma of the
+// outer theta(x) fit (else r Q/(psi L) of closure A), v0 of v(x), q of the mass balance.
+JointParams joint_mixture_start(const Study& st, const continuum::TheoryParams& theory);
+
 // Weighted means and least squares on [lo, hi] (lattice units).
 MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q, double lo, double hi);
 

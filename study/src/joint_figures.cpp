@@ -7,6 +7,7 @@
 //                          fit window (the co-moving frame fixes h only up to a constant)
 //   fig3c  theta(x)        degrees
 //   fig3d  the mass balance: the rolling flux J(x), J + JF with the fliers, Q x/L and the continuum's v R
+//   fig4c, fig4d  two species: f = R_up/R and the deposit's Phi_dn
 #include <fmt/format.h>
 
 #include <cmath>
@@ -37,15 +38,17 @@ struct JointFigures {
 };
 
 std::string model_label(const JointFigures& j) {
-  return fmt::format("continuum, joint fit ({} form, chi2/dof = {:.3g})", compare::to_string(j.fit.form),
+  return fmt::format("continuum, joint fit ({}{}, chi2/dof = {:.3g})", j.fit.name, j.fit.mixture ? "" : " form",
                      j.fit.fit.chi2_per_dof());
 }
 
 // The window, the inner zone and the top of the pile, on a panel.
 void mark(PlotPanel& p, const JointFigures& j) {
   p.shaded.push_back({j.st.joint.x_lo, j.st.joint.x_hi});
+  // The thin-flow inner zone (one species, closure B); closure A's deficit is uniform.
   const double c = j.fit.best.v0 / j.fit.best.gamma;
-  if (c > 0 && c < j.st.L) p.marks.push_back({c, fmt::format("c = v0/gamma = {:.3g}", c)});
+  const bool thin = !j.fit.mixture || j.fit.closure == compare::MixtureClosure::B;
+  if (thin && c > 0 && c < j.st.L) p.marks.push_back({c, fmt::format("c = v0/gamma = {:.3g}", c)});
   p.marks.push_back({0.9 * j.st.L, "top of the pile"});
 }
 
@@ -55,7 +58,7 @@ PlotPanel pull_panel(const JointFigures& j, const std::vector<double>& pulls, co
               "pull",
               {},
               "off"};
-  p.extra = "set yrange [-8:8]";
+  p.extra = "set yrange [-30<*<-4:4<*<30]";  // at least +-4, at most +-30 (the inner zone's pulls are larger)
   p.series.push_back({"pull", j.e.x, pulls, {}, "points pt 7 ps 0.5 lc rgb 'black'"});
   p.series.push_back({"+3", {0, j.st.L}, {3, 3}, {}, "lines lw 1 dt 2 lc rgb '#888888'"});
   p.series.push_back({"-3", {0, j.st.L}, {-3, -3}, {}, "lines lw 1 dt 2 lc rgb '#888888'"});
@@ -121,9 +124,17 @@ FigureSpec fig3c(const JointFigures& j) {
   f.main.extra = "set yrange [0:*]";
   f.main.series.push_back({"lattice (mean +- standard error)", j.e.x, t, te, kPoints});
   f.main.series.push_back({model_label(j), j.e.x, tc, {}, kModel});
-  const double rep = degrees(j.fit.best.theta_rep);
-  f.main.series.push_back({fmt::format("theta_rep = {:.2f} deg (joint fit)", rep), {0, j.st.L}, {rep, rep}, {},
-                           "lines lw 1 dt 2 lc rgb 'black'"});
+  auto level = [&](const char* name, double rad) {
+    const double deg = degrees(rad);
+    f.main.series.push_back({fmt::format("{} = {:.2f} deg (joint fit)", name, deg), {0, j.st.L}, {deg, deg}, {},
+                             "lines lw 1 dt 2 lc rgb 'black'"});
+  };
+  if (j.fit.mixture) {
+    level("theta_up", j.fit.best.theta_up);
+    level("theta_dn", j.fit.best.theta_dn);
+  } else {
+    level("theta_rep", j.fit.best.theta_rep);
+  }
   mark(f.main, j);
   f.residual = pull_panel(j, j.fit.pull_theta, "theta (every slope-window-th column is fitted)");
   return f;
@@ -154,12 +165,37 @@ FigureSpec fig3d(const JointFigures& j) {
   return f;
 }
 
+// Two species: f = R_up/R (fig4c) and the deposit's Phi_dn (fig4d) against the jointly fitted continuum.
+FigureSpec fig4c(const JointFigures& j, const compare::JointFitData& d) {
+  FigureSpec f = base(j, "composition of the rolling layer f = R_up/R");
+  f.main = {"f(x) = R_up/R: lattice (ratio of the means) and the jointly fitted continuum", kX, "f", {}, "bottom right"};
+  f.main.extra = "set yrange [0:1]";
+  f.main.series.push_back({"lattice (mean +- standard error)", j.e.x, d.f, d.f_err, kPoints});
+  f.main.series.push_back({model_label(j), j.fit.model.x, j.fit.model.f, {}, kModel});
+  mark(f.main, j);
+  f.residual = pull_panel(j, j.fit.pull_f, "f");
+  return f;
+}
+
+FigureSpec fig4d(const JointFigures& j) {
+  FigureSpec f = base(j, "composition of the deposit Phi_dn");
+  f.main = {"Phi_dn(x): lattice and the jointly fitted continuum (Gamma_dn / sum Gamma; < 0 where dn is eroded)", kX,
+            "Phi_dn", {}, "top right"};
+  f.main.extra = "set yrange [-0.1:1.05]";
+  f.main.series.push_back({"lattice (mean +- standard error)", j.e.x, j.e.species.phi_dn, j.e.species.phi_dn_err, kPoints});
+  f.main.series.push_back({model_label(j), j.fit.model.x, j.fit.model.phi_dn, {}, kModel});
+  mark(f.main, j);
+  f.residual = pull_panel(j, j.fit.pull_phi, "Phi_dn");
+  return f;
+}
+
 }  // namespace
 
 std::vector<fs::path> write_joint_figures(const fs::path& dir, const scene::Scene& scene,
                                           const lattice::EnsembleProfiles& e, const compare::Study& st,
                                           const std::vector<std::string>& provenance,
-                                          const std::optional<compare::PlotPanel>& rt_inset) {
+                                          const std::optional<compare::PlotPanel>& rt_inset,
+                                          const compare::JointFitData* mixture) {
   const JointFigures j{scene, e, st, *st.joint.best_fit(), provenance};
   std::vector<fs::path> files;
   auto add = [&](const std::vector<fs::path>& f) { files.insert(files.end(), f.begin(), f.end()); };
@@ -167,6 +203,10 @@ std::vector<fs::path> write_joint_figures(const fs::path& dir, const scene::Scen
   add(compare::write_figure(dir, "fig3b", fig3b(j)));
   add(compare::write_figure(dir, "fig3c", fig3c(j)));
   add(compare::write_figure(dir, "fig3d", fig3d(j)));
+  if (j.fit.mixture && mixture) {
+    add(compare::write_figure(dir, "fig4c", fig4c(j, *mixture)));
+    add(compare::write_figure(dir, "fig4d", fig4d(j)));
+  }
   return files;
 }
 

@@ -299,8 +299,7 @@ ordered_json run_timing_json(const RunRecord& run, const RunEnsemble& ens, int t
   if (!st.joint.forms.empty()) {
     timing["joint_fit_forms"] = ordered_json::object();
     for (const compare::JointFormFit& f : st.joint.forms)
-      timing["joint_fit_forms"][std::string(compare::to_string(f.form))] = {{"seconds", f.seconds},
-                                                                            {"solves", f.solves}};
+      timing["joint_fit_forms"][f.name] = {{"seconds", f.seconds}, {"solves", f.solves}};
   }
   if (!st.overlay.cost.points.empty()) {
     timing["continuum_cost"] = ordered_json::array();

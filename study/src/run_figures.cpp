@@ -375,12 +375,13 @@ std::vector<fs::path> write_run_figures(const fs::path& dir, const Scene& scene,
   const RunFigures from{scene, e, st, provenance};
   std::vector<fs::path> files = write_snapshots(dir, from, columns, particles);
   auto add = [&](const std::vector<fs::path>& f) { files.insert(files.end(), f.begin(), f.end()); };
-  if (!e.two_species && st.joint.best_fit()) {
-    add(write_joint_figures(dir, scene, e, st, provenance, rt_transform_inset(st.one)));
-    return files;
+  if (st.joint.best_fit()) {
+    add(write_joint_figures(dir, scene, e, st, provenance, rt_transform_inset(st.one),
+                            e.two_species ? &st.joint_data : nullptr));
+  } else {
+    add(compare::write_figure(dir, "fig3a", fig3a_spec(from)));
+    add(compare::write_figure(dir, "fig3b", fig3b_spec(from)));
   }
-  add(compare::write_figure(dir, "fig3a", fig3a_spec(from)));
-  add(compare::write_figure(dir, "fig3b", fig3b_spec(from)));
   if (!e.two_species) return files;
   add(compare::write_figure(dir, "fig4a", fig4a_spec(from)));
   add(compare::write_figure(dir, "fig4b", fig4b_spec(from)));

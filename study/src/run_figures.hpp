@@ -29,12 +29,14 @@ std::vector<std::filesystem::path> write_run_figures(const std::filesystem::path
                                                      const std::vector<std::string>& provenance, int columns,
                                                      std::int64_t particles);
 
-// fig3a-fig3d of a one-species run with a joint fit (joint_figures.cpp); rt_inset: fig3a's R_t transform.
+// fig3a-fig3d of a run with a joint fit (joint_figures.cpp); rt_inset: fig3a's R_t transform; mixture: the
+// fitted f and Phi_dn data of a two-species fit (fig4c, fig4d), else null.
 std::vector<std::filesystem::path> write_joint_figures(const std::filesystem::path& dir,
                                                        const scene::Scene& scene,
                                                        const lattice::EnsembleProfiles& ensemble,
                                                        const compare::Study& study,
                                                        const std::vector<std::string>& provenance,
-                                                       const std::optional<compare::PlotPanel>& rt_inset);
+                                                       const std::optional<compare::PlotPanel>& rt_inset,
+                                                       const compare::JointFitData* mixture);
 
 }  // namespace silofill::study

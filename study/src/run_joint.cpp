@@ -57,25 +57,31 @@ std::string value_text(const compare::Measurement& m) {
   return std::isfinite(m.error) ? fmt::format("{:.4g} ± {:.2g}", m.value, m.error) : fmt::format("{:.4g}", m.value);
 }
 
+// A parameter as the report shows it: angles in degrees.
+std::string parameter_text(const compare::JointFormFit& f, const std::string& name) {
+  const compare::Measurement m = f.parameter(name);
+  if (name.rfind("theta", 0) == 0) return fmt::format("{} = {}°", name, value_text({degrees(m.value), degrees(m.error)}));
+  return fmt::format("{} = {}", name, value_text(m));
+}
+
 std::string forms_table(const compare::JointFit& j) {
-  std::string md =
-      "| form | θ_rep (deg) | γ | v0 | λ | q | χ² R / θ / J | χ²/dof | ΔAIC | solves | status |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const bool mixture = !j.forms.empty() && j.forms.front().mixture;
+  std::string md = fmt::format("| {} | parameters | χ² R / θ / J{} | χ²/dof | ΔAIC | solves | status |\n",
+                               mixture ? "closure" : "velocity form", mixture ? " / f / Φ_dn" : "");
+  md += "|---|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < j.forms.size(); ++k) {
     const compare::JointFormFit& f = j.forms[k];
     if (!f.ok) {
-      md += fmt::format("| {} | — | — | — | — | — | — | — | — | {} | did not run: {} |\n",
-                        compare::to_string(f.form), f.solves, f.note);
+      md += fmt::format("| {} | — | — | — | — | {} | did not run: {} |\n", f.name, f.solves, f.note);
       continue;
     }
-    const compare::Measurement t = f.parameter("theta_rep");
+    std::string params;
+    for (const std::string& n : f.fit.names) params += (params.empty() ? "" : ", ") + parameter_text(f, n);
+    if (!mixture && f.form == compare::VelocityForm::constant) params += ", lambda = 0 (fixed)";
+    std::string chi2 = fmt::format("{:.1f} / {:.1f} / {:.1f}", f.chi2_R, f.chi2_theta, f.chi2_J);
+    if (mixture) chi2 += fmt::format(" / {:.1f} / {:.1f}", f.chi2_f, f.chi2_phi);
     const double dA = k < j.selection.rows.size() ? j.selection.rows[k].delta_aic : kNaN;
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {:.1f} / {:.1f} / {:.1f} | {:.3g} | {} | {} | {} |\n",
-                      compare::to_string(f.form), value_text({degrees(t.value), degrees(t.error)}),
-                      value_text(f.parameter("gamma")), value_text(f.parameter("v0")),
-                      f.form == compare::VelocityForm::constant ? std::string("0 (fixed)")
-                                                                : value_text(f.parameter("lambda")),
-                      value_text(f.parameter("q")), f.chi2_R, f.chi2_theta, f.chi2_J, f.fit.chi2_per_dof(),
+    md += fmt::format("| {} | {} | {} | {:.3g} | {} | {} | {} |\n", f.name, params, chi2, f.fit.chi2_per_dof(),
                       std::isfinite(dA) ? fmt::format("{:.1f}", dA) : "—", f.solves,
                       compare::to_string(f.fit.status));
   }
@@ -136,13 +142,19 @@ std::string joint_fit_section(const compare::Study& st, const lattice::EnsembleP
   std::string md = "\n## The continuum fitted to the lattice (joint fit)\n\n";
   if (st.joint.forms.empty()) return md + "Not run: " + st.joint_note + "\n" + mass_text(st.mass) + consistency_text(st);
   const compare::JointFit& j = st.joint;
+  const bool mixture = j.forms.front().mixture;
   md += fmt::format(
-      "One model fitted once: the continuum's steady state (Newton for the constant and conservative "
-      "forms, the R_t equation with the pinned exchange for paper and minus) fitted to R ({} columns), θ "
-      "({} columns, every slope-window-th) and J ({} columns) together on x ∈ [{:.1f}, {:.1f}], θ = "
-      "arctan(dh/dx) on both sides, fed with the flux q Q its rolling layer carries (docs/compare.md). "
-      "{} model solves (their wall time: timing.json).\n\n",
-      j.points_R, j.points_theta, j.points_J, j.x_lo, j.x_hi, j.solves);
+      "One model fitted once: the continuum's steady state ({}) fitted to R ({} columns), θ ({} columns, "
+      "every slope-window-th) and J ({} columns){} together on x ∈ [{:.1f}, {:.1f}], θ = arctan(dh/dx) on "
+      "both sides, fed with the flux q Q_fed its rolling layer carries (docs/compare.md). {} model solves "
+      "(their wall time: timing.json).\n\n",
+      mixture ? "Newton, closures A and B with constant angles θ_up, θ_dn and constant v"
+              : "Newton for the constant and conservative forms, the R_t equation with the pinned exchange for "
+                "paper and minus",
+      j.points_R, j.points_theta, j.points_J,
+      mixture ? fmt::format(", f = R_up/R ({} columns) and Φ_dn ({} columns)", j.points_f, j.points_phi)
+              : std::string(),
+      j.x_lo, j.x_hi, j.solves);
   md += forms_table(j);
   const compare::JointFormFit* b = j.best_fit();
   if (!b) return md + "\nNo form converged.\n" + mass_text(st.mass) + consistency_text(st);
@@ -155,6 +167,10 @@ std::string joint_fit_section(const compare::Study& st, const lattice::EnsembleP
   md += agreement_line("R", agreement(e.x, e.R, b->model.R, b->pull_R, 0.5 * st.L, 0.9 * st.L));
   md += agreement_line("θ", agreement(e.x, e.theta, b->model.theta, b->pull_theta, 0.5 * st.L, 0.9 * st.L));
   md += agreement_line("J", agreement(e.x, e.J, b->model.J, b->pull_J, 0.5 * st.L, 0.9 * st.L));
+  if (b->mixture) {
+    md += agreement_line("f", agreement(e.x, st.joint_data.f, b->model.f, b->pull_f, 0.5 * st.L, 0.9 * st.L));
+    md += agreement_line("Φ_dn", agreement(e.x, e.species.phi_dn, b->model.phi_dn, b->pull_phi, 0.5 * st.L, 0.9 * st.L));
+  }
   return md + mass_text(st.mass) + consistency_text(st);
 }
 
@@ -162,13 +178,14 @@ nlohmann::ordered_json joint_fit_json(const compare::Study& st) {
   ordered_json j = ordered_json::object();
   j["note"] = st.joint_note;
   j["window"] = ordered_json::array({st.joint.x_lo, st.joint.x_hi});
-  j["points"] = {{"R", st.joint.points_R}, {"theta", st.joint.points_theta}, {"J", st.joint.points_J}};
+  j["points"] = {{"R", st.joint.points_R}, {"theta", st.joint.points_theta}, {"J", st.joint.points_J},
+                 {"f", st.joint.points_f}, {"phi_dn", st.joint.points_phi}};
+  j["Q_fed"] = st.joint.Q;
   j["solves"] = st.joint.solves;
-  j["best"] = st.joint.best_fit() ? ordered_json(std::string(compare::to_string(st.joint.best_fit()->form)))
-                                  : ordered_json(nullptr);
+  j["best"] = st.joint.best_fit() ? ordered_json(st.joint.best_fit()->name) : ordered_json(nullptr);
   ordered_json forms = ordered_json::array();
   for (const compare::JointFormFit& f : st.joint.forms) {
-    ordered_json r = {{"form", std::string(compare::to_string(f.form))}, {"ran", f.ok}, {"note", f.note}};
+    ordered_json r = {{"model", f.name}, {"ran", f.ok}, {"note", f.note}};
     if (f.ok) {
       ordered_json p = ordered_json::object();
       for (const std::string& n : f.fit.names) {
@@ -179,6 +196,10 @@ nlohmann::ordered_json joint_fit_json(const compare::Study& st) {
       r["errors_from"] = f.errors_from;
       r["status"] = std::string(compare::to_string(f.fit.status));
       r["chi2"] = {{"R", f.chi2_R}, {"theta", f.chi2_theta}, {"J", f.chi2_J}};
+      if (f.mixture) {
+        r["chi2"]["f"] = f.chi2_f;
+        r["chi2"]["phi_dn"] = f.chi2_phi;
+      }
       r["chi2_per_dof"] = finite_or_null(f.fit.chi2_per_dof());
       r["aic"] = finite_or_null(f.fit.aic);
       ordered_json c = ordered_json::array();

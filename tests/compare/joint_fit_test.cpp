@@ -188,6 +188,96 @@ TEST(JointFit, MembersCovarianceGivesCoverageToo) {
   expect_coverage(VelocityForm::conservative, 20, 50, 43);
 }
 
+// Closure A's steady state is the paper's Eqs. 4-7 with r = gamma psi L/(q Q) (physics.md §2.3).
+TEST(JointMixtureModel, ClosureAIsThePapersPowerLaw) {
+  JointParams p;
+  p.theta_up = 1.0;
+  p.theta_dn = 0.6;
+  p.gamma = 0.01;
+  p.v0 = 0.4;
+  p.q = 0.7;
+  const double Qr = p.q * kQ, psi = p.theta_up - p.theta_dn, r = p.gamma * psi * kL / Qr;
+  const std::vector<double> x = columns(kL);
+  const JointModelProfiles m = joint_mixture_model(MixtureClosure::A, p, kL, kQ, 0.5, x, 2);
+  for (std::size_t b = 10; b < x.size(); b += 7) {
+    const double f = 1 / (1 + std::pow(kL / x[b], r));
+    EXPECT_NEAR(m.f[b], f, 2e-3) << "x = " << x[b];
+    EXPECT_NEAR(m.theta[b], p.theta_dn + psi * m.f[b] - Qr / (p.gamma * kL), 1e-6) << "x = " << x[b];
+    EXPECT_NEAR(m.R[b], Qr * x[b] / (p.v0 * kL), 1e-6) << "x = " << x[b];
+    EXPECT_NEAR(m.phi_dn[b], (1 - r * m.f[b]) * (1 - m.f[b]), 5e-3) << "x = " << x[b];
+  }
+}
+
+JointFitData synthetic_mixture(MixtureClosure c, const JointParams& p, std::uint64_t seed) {
+  JointFitData d;
+  d.L = kL;
+  d.Q = kQ;
+  d.feed_up = 0.5;
+  d.x = columns(kL);
+  const JointModelProfiles m = joint_mixture_model(c, p, kL, kQ, 0.5, d.x, 1);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> z(0.0, 1.0);
+  for (std::size_t b = 0; b < d.x.size(); ++b) {
+    auto add = [&](std::vector<double>& y, std::vector<double>& e, double v, double s) {
+      e.push_back(s);
+      y.push_back(v + s * z(rng));
+    };
+    add(d.R, d.R_err, m.R[b], 0.02 * m.R[b] + 1e-3);
+    add(d.theta, d.theta_err, m.theta[b], 0.01);
+    add(d.J, d.J_err, m.J[b], 0.02 * m.J[b] + 1e-3);
+    add(d.f, d.f_err, m.f[b], 0.02);
+    add(d.phi_dn, d.phi_dn_err, m.phi_dn[b], 0.03);
+  }
+  return d;
+}
+
+// The closures' round trip: each parameter within 2 sigma in at least 45 of 50 seeds (as above).
+void expect_mixture_coverage(MixtureClosure c, int seeds, int need) {
+  JointParams p;
+  p.theta_up = 1.0;
+  p.theta_dn = 0.6;
+  p.gamma = c == MixtureClosure::A ? 0.01 : 0.04;
+  p.v0 = 0.4;
+  p.q = 0.7;
+  JointParams start = p;
+  start.theta_up *= 1.05;
+  start.theta_dn *= 0.95;
+  start.gamma *= 0.7;
+  start.v0 *= 1.2;
+  start.q *= 0.9;
+  JointFitOptions o;
+  o.cells_per_column = 1;
+  o.theta_stride = 1;
+  std::map<std::string, int> inside;
+  int fitted = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const JointFit fit = fit_joint_mixture(synthetic_mixture(c, p, 500 + static_cast<std::uint64_t>(seed)), start, {c}, o);
+    const JointFormFit& f = fit.forms.front();
+    ASSERT_TRUE(f.ok) << f.note;
+    if (!f.fit.ok()) continue;
+    ++fitted;
+    const std::map<std::string, double> want{
+        {"theta_up", p.theta_up}, {"theta_dn", p.theta_dn}, {"gamma", p.gamma}, {"v0", p.v0}, {"q", p.q}};
+    for (const std::string& name : f.fit.names) {
+      const Measurement m = f.parameter(name);
+      if (std::abs(m.value - want.at(name)) <= 2 * m.error) ++inside[name];
+    }
+  }
+  EXPECT_GE(fitted, need) << to_string(c);
+  EXPECT_EQ(inside.size(), 5u) << "a parameter never covered";
+  for (const auto& [name, count] : inside)
+    EXPECT_GE(count, need) << to_string(c) << " " << name << ": " << count << " of " << seeds;
+}
+
+TEST(JointFit, RecoversKnownParametersWithinTwoSigmaClosureA) {
+  expect_mixture_coverage(MixtureClosure::A, 50, 45);
+}
+// 100 seeds: with the first 50, theta_dn was inside 44 times (P = 2.7 % for a correct fit, binomial); over
+// 150 seeds every parameter was inside in at least 90 %. 90 of 100 fails a correct fit with P = 0.5 %.
+TEST(JointFit, RecoversKnownParametersWithinTwoSigmaClosureB) {
+  expect_mixture_coverage(MixtureClosure::B, 100, 90);
+}
+
 TEST(JointFit, SelectsTheFormThatMadeTheData) {
   const JointParams p = truth(VelocityForm::paper);
   const JointFitData d = synthetic(VelocityForm::paper, p, 7, 0);

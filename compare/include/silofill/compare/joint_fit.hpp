@@ -47,11 +47,20 @@ struct JointFitData {
   std::vector<double> x;
   std::vector<double> R, R_err, theta, theta_err, J, J_err;
   std::vector<std::vector<double>> R_members, theta_members, J_members;
+  // Two species (fit_joint_mixture): the feed's up fraction Q_up/Q, f = R_up/R and the deposit's Phi_dn
+  // per column, with the members' values (a member without a deposit in a column: NaN there).
+  double feed_up = 0.5;
+  std::vector<double> f, f_err, phi_dn, phi_dn_err;
+  std::vector<std::vector<double>> f_members, phi_dn_members;
 };
 
 struct JointParams {
   double theta_rep = 0, gamma = 0, v0 = 0, lambda = 0, q = 1;
+  double theta_up = 0, theta_dn = 0;  // two species (theta_rep unused there)
 };
+
+enum class MixtureClosure { A, B };
+std::string_view to_string(MixtureClosure);
 
 struct JointFitOptions {
   double lo = 0.1, hi = 0.9;  // the fit window, fractions of L
@@ -67,28 +76,35 @@ struct JointFitOptions {
 // turning point).
 struct JointModelProfiles {
   std::vector<double> x, R, theta, J, v, h;
+  std::vector<double> R_up, R_dn, f, phi_dn;  // two species
 };
 
 struct JointFormFit {
+  std::string name;  // the velocity form, or "closure A" / "closure B"
   VelocityForm form = VelocityForm::constant;
+  bool mixture = false;
+  MixtureClosure closure = MixtureClosure::A;
   bool ok = false;   // the fit ran (FitResult::status says how it stopped)
   std::string note;  // why it did not run, or what to know about it
   FitResult fit;     // parameters named theta_rep, gamma, v0, q(, lambda)
   Eigen::MatrixXd covariance, correlation;
   std::string errors_from;  // "members' covariance (sandwich), n members" or "Jacobian, (J^T W J)^-1"
   JointParams best;
-  Measurement parameter(std::string_view name) const;  // value and error; NaN error when not fitted
+  Measurement parameter(std::string_view which) const;  // value and error; NaN error when not fitted
   JointModelProfiles model;                            // at every column
   std::vector<double> pull_R, pull_theta, pull_J;      // (lattice - model)/sigma at every column
+  std::vector<double> pull_f, pull_phi;                 // two species
   double chi2_R = 0, chi2_theta = 0, chi2_J = 0;       // the fitted points' contributions
+  double chi2_f = 0, chi2_phi = 0;
   int solves = 0;                                      // model evaluations (continuum solves)
   double seconds = 0;
 };
 
 struct JointFit {
   double Q = 0;               // the feed the model is fed a share q of (JointFitData::Q)
+  double feed_up = 0.5;       // two species: Q_up/Q
   double x_lo = 0, x_hi = 0;  // the window, lattice units
-  int points_R = 0, points_theta = 0, points_J = 0;
+  int points_R = 0, points_theta = 0, points_J = 0, points_f = 0, points_phi = 0;
   std::vector<JointFormFit> forms;  // in options.forms order
   ModelTable selection;             // AIC over the forms that ran
   int best = -1;                    // index into forms (-1: none ran)
@@ -102,8 +118,20 @@ struct JointFit {
 JointModelProfiles joint_model(VelocityForm form, const JointParams& p, double L, double Q,
                                const std::vector<double>& x, int cells_per_column);
 
+// Two species, constant angles theta_up > theta_dn and constant v (physics.md §2.3): the Newton steady state
+// of closure A (thick, Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)) or B (thin) with the feed
+// q Q split as feed_up : 1 - feed_up; f = R_up/R and phi_dn = Gamma_dn / sum Gamma as the PDE gives them.
+JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams& p, double L, double Q,
+                                       double feed_up, const std::vector<double>& x, int cells_per_column);
+
 // Throws std::invalid_argument for profiles of mismatched length or a window with too few points; a form
 // whose fit cannot run is kept with ok = false and a note.
 JointFit fit_joint(const JointFitData& data, const JointParams& start, const JointFitOptions& options = {});
+
+// Two species: theta_up, theta_dn, gamma, v0 and q fitted to R, theta, J, f and Phi_dn for each closure
+// (f and Phi_dn on the window's columns where they have an error), AIC over the closures.
+JointFit fit_joint_mixture(const JointFitData& data, const JointParams& start,
+                           const std::vector<MixtureClosure>& closures = {MixtureClosure::A, MixtureClosure::B},
+                           const JointFitOptions& options = {});
 
 }  // namespace silofill::compare

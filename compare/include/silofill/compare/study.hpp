@@ -140,7 +140,8 @@ struct Study {
   MixtureStudy mix;
   BootstrapResult bootstrap;  // estimates in headline_names() order (empty: not run)
   ContinuumOverlay overlay;
-  JointFit joint;                            // one species: the continuum fitted to the lattice
+  JointFit joint;                            // the continuum fitted to the lattice
+  JointFitData joint_data;                   // what it was fitted to (the members' values dropped)
   std::string joint_note;                    // why there is no joint fit (empty when there is one)
   MassBalance mass;
   std::vector<ConsistencyRow> consistency;   // the theory's relations, both estimates and the pull
