@@ -617,7 +617,7 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
       st.joint_note = ex.what();
     }
   }
-  st.consistency = consistency_rows(st);
+  st.consistency = consistency_rows(st, e);
   if (options.run_continuum) {
     st.overlay = st.joint.best >= 0 ? overlay_from_joint(st.joint, theory) : overlay(st, theory, pde);
     if (st.joint.best < 0 && options.joint_fit)

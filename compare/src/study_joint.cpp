@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace silofill::compare {
 namespace {
@@ -235,7 +236,20 @@ JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass) {
   return p;
 }
 
-std::vector<ConsistencyRow> consistency_rows(const Study& st) {
+// v0 - a/x fitted to the joint fit's own v(x) the way the lattice's v(x) is fitted (same window, the
+// lattice's errors as weights): the like-with-like counterpart of the lattice's v0 and a, where the
+// continuum's exact v(x) (v0 x/(x + lambda/gamma) for the conservative form) is not 1/x in the window.
+std::optional<VelocityFit> model_velocity_fit(const Study& st, const lattice::EnsembleProfiles& e) {
+  const JointFormFit* b = st.joint.best_fit();
+  if (!b || b->model.v.size() != e.x.size() || st.one.velocity.fit.points == 0) return std::nullopt;
+  try {
+    return fit_velocity(e.x, b->model.v, e.v_err, st.one.velocity.x_lo, st.one.velocity.x_hi);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::vector<ConsistencyRow> consistency_rows(const Study& st, const lattice::EnsembleProfiles& e) {
   std::vector<ConsistencyRow> rows;
   const OneSpeciesStudy& o = st.one;
   const JointFormFit* best = st.joint.best_fit();
@@ -259,6 +273,15 @@ std::vector<ConsistencyRow> consistency_rows(const Study& st) {
   rows.push_back(consistency_row("v0: v(x) = J/R = v0 − a/x against the joint fit", "v0 (J/R fit)",
                                  o.velocity.fit.points > 0 ? o.velocity.v0 : none, "v0 (joint fit)",
                                  best ? best->parameter("v0") : none));
+  const std::optional<VelocityFit> mv = model_velocity_fit(st, e);
+  const Measurement model_a = mv ? Measurement{mv->a.value, 0.0} : none;
+  const Measurement model_v0 = mv ? Measurement{mv->v0.value, 0.0} : none;
+  rows.push_back(consistency_row(
+      "a: v0 − a/x fitted to the lattice's v(x) and to the jointly fitted continuum's, same window and weights "
+      "(like with like; the pull is against the lattice's error alone)",
+      "a (lattice)", o.velocity.fit.points > 0 ? o.velocity.a : none, "a (continuum)", model_a));
+  rows.push_back(consistency_row("v0: the same fit, lattice against continuum", "v0 (lattice)",
+                                 o.velocity.fit.points > 0 ? o.velocity.v0 : none, "v0 (continuum)", model_v0));
   rows.push_back(consistency_row("the mass balance v R = Q x/L: the rolling grains' speed against it",
                                  "mean J/R", st.mass.v_kinematic, "mean Q_fed x/(L R)", st.mass.v_mass));
   if (st.mixture) mixture_rows(st, rows);

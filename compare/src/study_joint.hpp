@@ -30,7 +30,7 @@ MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q,
 JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass);
 
 // The theory's relations on this run (consistency.hpp).
-std::vector<ConsistencyRow> consistency_rows(const Study& st);
+std::vector<ConsistencyRow> consistency_rows(const Study& st, const lattice::EnsembleProfiles& e);
 
 // The overlay of a one-species run: the joint fit's AIC-best form at the lattice's columns.
 ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::TheoryParams& theory);
