@@ -50,14 +50,15 @@ Measurement a_from_joint(const JointFormFit& f) {
   return {l * v / g, std::sqrt(grad.dot(f.covariance * grad))};
 }
 
-// gamma/q from the joint fit: the exchange law's rate for the uptake Q/L of the whole feed.
-Measurement gamma_per_share(const JointFormFit& f) {
+// The joint fit's gamma as the exchange law sees it: the law takes the uptake as the nominal Q/L, the fit's
+// rolling layer takes up q Q_fed/L, so the law's rate is gamma Q/(q Q_fed).
+Measurement gamma_per_share(const JointFormFit& f, double Q, double Q_fed) {
   const int ig = f.fit.index_of("gamma"), iq = f.fit.index_of("q");
-  const double g = f.best.gamma, q = f.best.q;
+  const double g = f.best.gamma, q = f.best.q, k = Q / Q_fed;
   Eigen::VectorXd grad = Eigen::VectorXd::Zero(f.fit.parameters.size());
-  grad(ig) = 1 / q;
-  grad(iq) = -g / (q * q);
-  return {g / q, std::sqrt(grad.dot(f.covariance * grad))};
+  grad(ig) = k / q;
+  grad(iq) = -k * g / (q * q);
+  return {k * g / q, std::sqrt(grad.dot(f.covariance * grad))};
 }
 
 // r from the deposit: Eq. 7, Phi_dn = (1 - r f)(1 - f), is linear in r given the measured f = R_up/R per
@@ -260,7 +261,8 @@ std::vector<ConsistencyRow> consistency_rows(const Study& st, const lattice::Ens
   if (o.law.fit)
     rows.push_back(consistency_row("γ: the exchange law θ = θ_rep − (Q/L)/(γ R) against the joint fit",
                                    "γ (exchange law, uptake Q/L)", o.law.fit->gamma,
-                                   "γ/q (joint fit, uptake q Q/L)", best ? gamma_per_share(*best) : none));
+                                   "γ Q/(q Q_fed) (joint fit, uptake q Q_fed/L)",
+                                   best ? gamma_per_share(*best, st.mass.Q_nominal, st.mass.Q_fed) : none));
   const JointFormFit* with_lambda = nullptr;
   for (const JointFormFit& f : st.joint.forms)
     if (f.ok && f.fit.ok() && f.form == VelocityForm::conservative) with_lambda = &f;
