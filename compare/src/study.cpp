@@ -583,39 +583,9 @@ Study analyse(const lattice::EnsembleProfiles& e, const continuum::TheoryParams&
                           st.mix);
   }
   st.mass = mass_balance(e, theory.L, theory.Q, s.lo, s.hi);
-  if (options.run_continuum && options.joint_fit && !e.two_species) {
-    try {
-      JointFitOptions jo;
-      jo.lo = options.profile_lo;
-      jo.hi = options.profile_hi;
-      jo.theta_stride = std::max(1, options.slope_window);
-      jo.cells_per_column = options.joint_cells_per_column;
-      st.joint = fit_joint(joint_data(e, theta_m, R_m, J_m, theory.L, st.mass.Q_fed),
-                           joint_start(st.one, st.mass), jo);
-      if (st.joint.best < 0) st.joint_note = "no form of the joint fit converged";
-    } catch (const std::exception& ex) {
-      st.joint_note = ex.what();
-    }
-  } else if (options.run_continuum && options.joint_fit && e.two_species) {
-    try {
-      JointFitOptions jo;
-      jo.lo = options.profile_lo;
-      jo.hi = options.profile_hi;
-      jo.theta_stride = std::max(1, options.slope_window);
-      jo.cells_per_column = options.joint_cells_per_column;
-      JointFitData d = joint_data(e, theta_m, R_m, J_m, theory.L, st.mass.Q_fed);
-      add_mixture_data(d, e, R_up_m, theory.mixture->Q_up / theory.Q);
-      st.joint = fit_joint_mixture(d, joint_mixture_start(st, theory), {MixtureClosure::A, MixtureClosure::B}, jo);
-      d.R_members.clear();
-      d.theta_members.clear();
-      d.J_members.clear();
-      d.f_members.clear();
-      d.phi_dn_members.clear();
-      st.joint_data = std::move(d);
-      if (st.joint.best < 0) st.joint_note = "no closure of the joint fit converged";
-    } catch (const std::exception& ex) {
-      st.joint_note = ex.what();
-    }
+  if (options.run_continuum && options.joint_fit) {
+    const MemberColumns no_species;
+    run_joint_fit(st, e, {&theta_m, &R_m, &J_m, e.two_species ? &R_up_m : &no_species}, theory, options);
   }
   st.consistency = consistency_rows(st, e);
   if (options.run_continuum) {

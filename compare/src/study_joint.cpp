@@ -296,6 +296,29 @@ std::vector<ConsistencyRow> consistency_rows(const Study& st, const lattice::Ens
   return rows;
 }
 
+void run_joint_fit(Study& st, const lattice::EnsembleProfiles& e, const MemberData& members,
+                   const continuum::TheoryParams& theory, const StudyOptions& options) {
+  JointFitOptions jo;
+  jo.lo = options.profile_lo;
+  jo.hi = options.profile_hi;
+  jo.theta_stride = std::max(1, options.slope_window);
+  jo.cells_per_column = options.joint_cells_per_column;
+  try {
+    JointFitData d = joint_data(e, *members.theta, *members.R, *members.J, theory.L, st.mass.Q_fed);
+    if (!e.two_species) {
+      st.joint = fit_joint(d, joint_start(st.one, st.mass), jo);
+    } else {
+      add_mixture_data(d, e, *members.R_up, theory.mixture->Q_up / theory.Q);
+      st.joint = fit_joint_mixture(d, joint_mixture_start(st, theory), {MixtureClosure::A, MixtureClosure::B}, jo);
+    }
+    for (auto* m : {&d.R_members, &d.theta_members, &d.J_members, &d.f_members, &d.phi_dn_members}) m->clear();
+    st.joint_data = std::move(d);
+    if (st.joint.best < 0) st.joint_note = "no model of the joint fit converged";
+  } catch (const std::exception& ex) {
+    st.joint_note = ex.what();
+  }
+}
+
 ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::TheoryParams& theory) {
   ContinuumOverlay ov;
   ov.theory = theory;

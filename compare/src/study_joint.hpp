@@ -29,6 +29,16 @@ MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q,
 // v(x) = v0 - a/x, lambda from the AIC-best R_t form, q from the mass balance.
 JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass);
 
+// The members' profiles the fit's covariance and f's errors are taken from.
+struct MemberData {
+  const MemberColumns *theta, *R, *J, *R_up;  // R_up: empty for one species
+};
+
+// The joint fit of st (one species or two) on the profile window into st.joint (and st.joint_data for two
+// species); why it did not run into st.joint_note. Needs st.one, st.mix and st.mass.
+void run_joint_fit(Study& st, const lattice::EnsembleProfiles& e, const MemberData& members,
+                   const continuum::TheoryParams& theory, const StudyOptions& options);
+
 // The theory's relations on this run (consistency.hpp).
 std::vector<ConsistencyRow> consistency_rows(const Study& st, const lattice::EnsembleProfiles& e);
 
