@@ -88,8 +88,7 @@ FigureSpec fig3a(const JointFigures& j, const std::optional<PlotPanel>& inset) {
 
 FigureSpec fig3b(const JointFigures& j) {
   FigureSpec f = base(j, "pile height h(x) (paper Fig. 3b)");
-  f.main = {"h(x): lattice (rows x sqrt(3)/2, mean over the columns subtracted) and the continuum's integral of "
-            "tan(theta), matched over the fit window",
+  f.main = {"h(x): lattice (rows x sqrt(3)/2) and the continuum's integral of tan(theta), matched on the window",
             kX, "h (lattice constants)", {}, "top left"};
   // The continuum's constant: its mean over the fit window's columns equals the lattice's there.
   double dm = 0;
