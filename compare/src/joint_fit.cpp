@@ -92,10 +92,13 @@ Spec one_species_spec(VelocityForm form, const JointParams& start, const JointFi
 
 Spec mixture_spec(MixtureClosure closure, const JointParams& start, const JointFitData& d, int cells) {
   Spec s;
-  s.names = {"theta_up", "theta_dn", "gamma", "v0", "q"};
-  s.start.resize(5);
-  s.start << start.theta_up, start.theta_dn, start.gamma, start.v0, start.q;
+  // lambda: the velocity correction v = v0 + lambda (theta - theta_up), which lets R(x) have the offset
+  // lambda/gamma that the lattice's R shows (the conservative form of one species).
+  s.names = {"theta_up", "theta_dn", "gamma", "v0", "q", "lambda"};
+  s.start.resize(6);
+  s.start << start.theta_up, start.theta_dn, start.gamma, start.v0, start.q, start.lambda;
   s.scale = s.start.cwiseAbs();
+  s.scale(5) = std::max(std::abs(start.lambda), 0.1 * start.v0);
   s.params = [](const Eigen::VectorXd& p) {
     JointParams j;
     j.theta_up = p(0);
@@ -103,6 +106,7 @@ Spec mixture_spec(MixtureClosure closure, const JointParams& start, const JointF
     j.gamma = p(2);
     j.v0 = p(3);
     j.q = p(4);
+    j.lambda = p(5);
     return j;
   };
   s.profiles = [closure, &d, cells](const JointParams& j) {
@@ -381,7 +385,7 @@ JointFit fit_joint_mixture(const JointFitData& d, const JointParams& start,
     const Spec spec = mixture_spec(closure, start, d, o.cells_per_column);
     out.forms.push_back(fit_spec(d, pr.pts, pr.y, pr.s, spec, f, o));
     out.solves += out.forms.back().solves;
-    candidates.push_back(candidate_of(out.forms.back(), 5, static_cast<int>(pr.pts.size())));
+    candidates.push_back(candidate_of(out.forms.back(), 6, static_cast<int>(pr.pts.size())));
   }
   out.selection = select_model(candidates);
   out.best = out.selection.best;

@@ -15,6 +15,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kHalfPi = 1.57079632679489661923;
+// A model solve whose Newton fails falls back on pseudo-transient and transient starts (steady.hpp); at a
+// wild trial point of the fit those can take millions of steps to settle or never do. The budget ends
+// them: the point is then outside the model's domain and the fit's step is rejected.
+constexpr long kSolveStepBudget = 500;
 
 // Linear interpolation of (xs, ys), ascending xs, at each x (NaN outside [xs.front(), xs.back()]).
 std::vector<double> resample(const std::vector<double>& xs, const std::vector<double>& ys,
@@ -64,6 +68,7 @@ JointModelProfiles newton_model(VelocityForm form, const JointParams& p, double 
   pde.method = continuum::pde::Method::newton;
   pde.advection = continuum::pde::Advection::conservative;
   pde.N = static_cast<int>(std::lround(cells_per_column * L));
+  pde.max_steps = kSolveStepBudget;
   continuum::pde::SteadyResult r;
   try {
     r = continuum::pde::solve_steady(th, pde);
@@ -121,7 +126,7 @@ std::string_view to_string(MixtureClosure c) { return c == MixtureClosure::A ? "
 
 JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams& p, double L, double Q,
                                        double feed_up, const std::vector<double>& x, int cells_per_column) {
-  for (double v : {p.theta_up, p.theta_dn, p.gamma, p.v0, p.q})
+  for (double v : {p.theta_up, p.theta_dn, p.gamma, p.v0, p.q, p.lambda})
     if (!std::isfinite(v)) throw OutsideModelDomain("a parameter is not finite");
   if (!(p.gamma > 0 && p.v0 > 0 && p.q > 0))
     throw OutsideModelDomain(
@@ -134,7 +139,8 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
   th.Q = p.q * Q;
   th.v0 = p.v0;
   th.gamma = p.gamma;
-  th.theta_rep = p.theta_up;
+  th.theta_rep = p.theta_up;  // the velocity's reference angle: v = v0 + lambda (theta - theta_up)
+  th.lambda = p.lambda;
   th.slope = continuum::SlopeModel::linear;  // theta is the solve's own variable, as for one species
   th.mixture = continuum::MixtureParams{th.Q * feed_up, th.Q * (1 - feed_up), p.theta_up, p.theta_dn, {}};
   continuum::pde::PdeParams pde;
@@ -142,6 +148,7 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
   pde.advection = continuum::pde::Advection::conservative;
   pde.closure = closure == MixtureClosure::A ? continuum::pde::Closure::A : continuum::pde::Closure::B;
   pde.N = static_cast<int>(std::lround(cells_per_column * L));
+  pde.max_steps = kSolveStepBudget;
   continuum::pde::SteadyResult r;
   try {
     r = continuum::pde::solve_steady(th, pde);

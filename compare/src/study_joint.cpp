@@ -176,6 +176,11 @@ JointParams joint_mixture_start(const Study& st, const continuum::TheoryParams& 
   p.v0 = o.velocity.fit.points > 0 && o.velocity.v0.value > 0 ? o.velocity.v0.value
          : st.mass.v_kinematic.value > 0                       ? st.mass.v_kinematic.value
                                                                : 0.3;
+  // lambda = ell gamma from the conservative R_t form of the total R (R = Q (x + ell)/(v0 L)), else 0.
+  p.lambda = 0.0;
+  for (const RtFormFit& r : o.rt)
+    if (r.form == continuum::RtForm::conservative && r.status == RtFitStatus::ok && r.ell.value > 0)
+      p.lambda = r.ell.value * p.gamma;
   return p;
 }
 
@@ -308,6 +313,10 @@ void run_joint_fit(Study& st, const lattice::EnsembleProfiles& e, const MemberDa
     if (!e.two_species) {
       st.joint = fit_joint(d, joint_start(st.one, st.mass), jo);
     } else {
+      // One cell per column for two species: three unknowns per cell make each solve dearer, and the faces
+      // (integer x) are then half a column from the lattice's centres, where linear interpolation is exact
+      // for R = b x and second order for theta and f.
+      jo.cells_per_column = std::max(1, options.joint_cells_per_column / 2);
       add_mixture_data(d, e, *members.R_up, theory.mixture->Q_up / theory.Q);
       st.joint = fit_joint_mixture(d, joint_mixture_start(st, theory), {MixtureClosure::A, MixtureClosure::B}, jo);
     }

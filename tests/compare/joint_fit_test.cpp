@@ -239,7 +239,9 @@ void expect_mixture_coverage(MixtureClosure c, int seeds, int need) {
   p.gamma = c == MixtureClosure::A ? 0.01 : 0.04;
   p.v0 = 0.4;
   p.q = 0.7;
+  p.lambda = 0.05;
   JointParams start = p;
+  start.lambda = 0.02;
   start.theta_up *= 1.05;
   start.theta_dn *= 0.95;
   start.gamma *= 0.7;
@@ -257,14 +259,15 @@ void expect_mixture_coverage(MixtureClosure c, int seeds, int need) {
     if (!f.fit.ok()) continue;
     ++fitted;
     const std::map<std::string, double> want{
-        {"theta_up", p.theta_up}, {"theta_dn", p.theta_dn}, {"gamma", p.gamma}, {"v0", p.v0}, {"q", p.q}};
+        {"theta_up", p.theta_up}, {"theta_dn", p.theta_dn}, {"gamma", p.gamma}, {"v0", p.v0}, {"q", p.q},
+        {"lambda", p.lambda}};
     for (const std::string& name : f.fit.names) {
       const Measurement m = f.parameter(name);
       if (std::abs(m.value - want.at(name)) <= 2 * m.error) ++inside[name];
     }
   }
   EXPECT_GE(fitted, need) << to_string(c);
-  EXPECT_EQ(inside.size(), 5u) << "a parameter never covered";
+  EXPECT_EQ(inside.size(), 6u) << "a parameter never covered";
   for (const auto& [name, count] : inside)
     EXPECT_GE(count, need) << to_string(c) << " " << name << ": " << count << " of " << seeds;
 }
@@ -276,6 +279,35 @@ TEST(JointFit, RecoversKnownParametersWithinTwoSigmaClosureA) {
 // 150 seeds every parameter was inside in at least 90 %. 90 of 100 fails a correct fit with P = 0.5 %.
 TEST(JointFit, RecoversKnownParametersWithinTwoSigmaClosureB) {
   expect_mixture_coverage(MixtureClosure::B, 100, 90);
+}
+
+// One two-species fit, the members' covariance included (the round trips above are left out of the ASan
+// run for their cost; this one runs there).
+TEST(JointFit, OneMixtureFitWithMembers) {
+  JointParams p;
+  p.theta_up = 1.0;
+  p.theta_dn = 0.6;
+  p.gamma = 0.04;
+  p.v0 = 0.4;
+  p.q = 0.7;
+  JointFitData d = synthetic_mixture(MixtureClosure::B, p, 3);
+  for (int m = 0; m < 4; ++m) {
+    d.R_members.push_back(d.R);
+    d.theta_members.push_back(d.theta);
+    d.J_members.push_back(d.J);
+    d.f_members.push_back(d.f);
+    d.phi_dn_members.push_back(d.phi_dn);
+    for (double* v : {&d.R_members.back()[10], &d.f_members.back()[20]}) *v *= 1 + 0.01 * (m - 1.5);
+  }
+  d.phi_dn_members[0][30] = std::nan("");  // a member without a deposit there
+  JointFitOptions o;
+  o.cells_per_column = 1;
+  const JointFit fit = fit_joint_mixture(d, p, {MixtureClosure::B}, o);
+  ASSERT_TRUE(fit.forms.front().ok) << fit.forms.front().note;
+  EXPECT_NE(fit.forms.front().errors_from.find("sandwich"), std::string::npos);
+  EXPECT_EQ(fit.forms.front().model.f.size(), d.x.size());
+  EXPECT_GT(fit.points_f, 0);
+  EXPECT_GT(fit.points_phi, 0);
 }
 
 TEST(JointFit, SelectsTheFormThatMadeTheData) {

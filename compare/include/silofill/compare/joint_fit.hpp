@@ -118,7 +118,8 @@ struct JointFit {
 JointModelProfiles joint_model(VelocityForm form, const JointParams& p, double L, double Q,
                                const std::vector<double>& x, int cells_per_column);
 
-// Two species, constant angles theta_up > theta_dn and constant v (physics.md §2.3): the Newton steady state
+// Two species, constant angles theta_up > theta_dn, v = v0 + lambda (theta - theta_up) (physics.md §2.3;
+// lambda = 0: constant v): the Newton steady state
 // of closure A (thick, Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)) or B (thin) with the feed
 // q Q split as feed_up : 1 - feed_up; f = R_up/R and phi_dn = Gamma_dn / sum Gamma as the PDE gives them.
 JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams& p, double L, double Q,
@@ -128,7 +129,7 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
 // whose fit cannot run is kept with ok = false and a note.
 JointFit fit_joint(const JointFitData& data, const JointParams& start, const JointFitOptions& options = {});
 
-// Two species: theta_up, theta_dn, gamma, v0 and q fitted to R, theta, J, f and Phi_dn for each closure
+// Two species: theta_up, theta_dn, gamma, v0, q and lambda fitted to R, theta, J, f and Phi_dn for each closure
 // (f and Phi_dn on the window's columns where they have an error), AIC over the closures.
 JointFit fit_joint_mixture(const JointFitData& data, const JointParams& start,
                            const std::vector<MixtureClosure>& closures = {MixtureClosure::A, MixtureClosure::B},
