@@ -50,6 +50,11 @@ add_library(silofill_study_core STATIC
   src/sweep_products.cpp
   src/reproduce.cpp
   src/run.cpp
+  src/member_table_write.cpp
+  src/member_table_read.cpp
+  src/reanalysis_record.cpp
+  src/saved_run.cpp
+  src/compare_run.cpp
   src/run_constancy.cpp
   src/run_events.cpp
   src/run_figures.cpp

@@ -14,6 +14,7 @@
 #include "silofill/app/commands.hpp"
 #include "silofill/scene/scene.hpp"
 #include "silofill/study/build_info.hpp"
+#include "silofill/study/compare_run.hpp"
 #include "silofill/study/lattice_checkpoint.hpp"
 #include "silofill/study/output_directory.hpp"
 #include "silofill/study/output_header.hpp"
@@ -141,12 +142,13 @@ struct Commands {
   ContinuumBenchOptions continuum_bench;
   LatticeBenchOptions lattice_bench;
   SweepOptions sweep;
+  study::CompareOptions compare;
   bool replace_outputs = false;
   CLI::App *check_cmd = nullptr, *theory_cmd = nullptr, *run_cmd = nullptr, *reproduce_cmd = nullptr,
            *rt_cmd = nullptr, *plan_cmd = nullptr, *lattice_cmd = nullptr, *resume_cmd = nullptr,
            *calibrate_cmd = nullptr, *continuum_cmd = nullptr, *bench_continuum_cmd = nullptr,
            *bench_lattice_cmd = nullptr, *sweep_cmd = nullptr, *version_cmd = nullptr, *schema_cmd = nullptr,
-           *scenes_cmd = nullptr, *man_cmd = nullptr;
+           *scenes_cmd = nullptr, *man_cmd = nullptr, *compare_cmd = nullptr;
 };
 
 // The options of `silofill check FILE...`.
@@ -414,6 +416,24 @@ void add_bench(CLI::App& app, Commands& c, const std::string& command_line) {
                                 "(for tests)");
 }
 
+// The options of `silofill compare DIR`.
+void add_compare(CLI::App& app, Commands& c, const std::string& command_line) {
+  c.compare.command_line = command_line;
+  c.compare_cmd = app.add_subcommand(
+      "compare",
+      "Analyse a finished `silofill run` again from its saved members (DIR/members.csv), without re-running "
+      "the lattice");
+  c.compare_cmd->add_option("dir", c.compare.run_dir, "Output directory of the `silofill run`")->required();
+  c.compare_cmd->add_option("--out", c.compare.out_dir, "Output directory (default DIR/reanalysis)");
+  c.compare_cmd
+      ->add_option("--profile-window", c.compare.profile_window,
+                   "The profile window and the joint fit's, fractions of L (default 0.1:0.9)")
+      ->type_name("LO:HI");
+  c.compare_cmd->add_option("--bootstrap", c.compare.bootstrap,
+                            "Bootstrap resamples over members (0: none; default: the run's)");
+  c.compare_cmd->add_flag("!--no-plot", c.compare.plot, "Do not write the figures");
+}
+
 // The options of `silofill sweep`.
 void add_sweep(CLI::App& app, Commands& c, const std::string& command_line) {
   c.sweep.command_line = command_line;
@@ -481,6 +501,7 @@ int dispatch(CLI::App& app, Commands& c) {
   if (c.sweep_cmd->parsed()) return sweep_command(c.sweep, std::cout, std::cerr);
   if (c.theory_cmd->parsed()) return theory_command(c.theory, std::cout, std::cerr);
   if (c.run_cmd->parsed()) return run_pipeline_command(c.run, std::cout, std::cerr);
+  if (c.compare_cmd->parsed()) return study::compare_command(c.compare, std::cout, std::cerr);
   if (c.reproduce_cmd->parsed()) return reproduce_command(c.reproduce, std::cout, std::cerr);
   if (c.plan_cmd->parsed()) return plan_command(c.plan, std::cout, std::cerr);
   if (c.rt_cmd->parsed()) {
@@ -533,6 +554,7 @@ int run_cli(int argc, const char* const* argv) {
   c.reproduce.args = c.lattice.args;
   add_bench(app, c, command_line);
   add_sweep(app, c, command_line);
+  add_compare(app, c, command_line);
   add_misc(app, c);
   add_replace_flags(app, c);
   try {

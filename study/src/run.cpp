@@ -15,7 +15,9 @@
 #include <thread>
 
 #include "checkpointed_ensemble.hpp"
+#include "member_table.hpp"
 #include "pile_exchange_law.hpp"
+#include "reanalysis_record.hpp"
 #include "run_constancy.hpp"
 #include "run_events.hpp"
 #include "run_figures.hpp"
@@ -27,6 +29,7 @@
 #include "run_summary.hpp"
 #include "run_support.hpp"
 #include "silofill/compare/atomic_file.hpp"
+#include "silofill/compare/bounded_read.hpp"
 #include "silofill/compare/figure_files.hpp"
 #include "silofill/compare/study.hpp"
 #include "silofill/lattice/ensemble.hpp"
@@ -142,7 +145,23 @@ struct RunSetup {
   int threads = 1;
   compare::StudyOptions study_options;
   std::vector<Target> targets;
+  std::string scene_text;  // the scene's source text, for DIR/reanalysis.json
 };
+
+// The text the scene was loaded from: the compiled-in text, the file's contents or the built-in default.
+std::string scene_source_text(const RunOptions& options) {
+  if (options.scene_text) return std::string(options.scene_text->first);
+  if (options.scene.file)
+    return compare::read_file_bounded(*options.scene.file, compare::kMaxTextInputBytes, "scene file");
+  return std::string(run_default_scene_text());
+}
+
+// A fresh run replaces the re-analysis of the run before it (`silofill compare DIR` writes into
+// DIR/reanalysis/ by default), so that no re-analysis of other members stays beside the new run's.
+void remove_stale_reanalysis(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir / "reanalysis" / ".silofill" / "compare.json", ec)) fs::remove_all(dir / "reanalysis", ec);
+}
 
 // Nothing, with each problem on err, for bad input.
 std::optional<RunSetup> set_up_run(const RunOptions& options, std::ostream& err) {
@@ -153,6 +172,12 @@ std::optional<RunSetup> set_up_run(const RunOptions& options, std::ostream& err)
   const std::optional<lattice::LatticeParams> params = lattice_params_of(setup.scene, err);
   if (!params) return std::nullopt;
   setup.params = *params;
+  try {
+    setup.scene_text = scene_source_text(options);
+  } catch (const compare::InputError& e) {
+    fmt::print(err, "silofill run: {}\n", e.what());
+    return std::nullopt;
+  }
   setup.dir = run_dir(options, setup.scene);
   setup.command_line = result_relevant_command_line(options.command_line);
   // A reproduce's scene may not have started when it is resumed: then its DIR is claimed afresh.
@@ -164,6 +189,7 @@ std::optional<RunSetup> set_up_run(const RunOptions& options, std::ostream& err)
                              err);
   if (!claim) return std::nullopt;
   setup.claim.emplace(std::move(*claim));
+  if (!options.resume) remove_stale_reanalysis(setup.dir);
   setup.threads =
       options.threads.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   compare::StudyOptions& so = setup.study_options;
@@ -269,9 +295,29 @@ std::vector<std::string> run_provenance(const RunSetup& setup, const compare::St
   return provenance;
 }
 
-std::vector<std::string> run_outputs(const fs::path& dir, const std::vector<fs::path>& figures) {
+// What `silofill compare DIR` needs to analyse the run again without running it (member_table.hpp,
+// reanalysis_record.hpp); returns the files written.
+std::vector<fs::path> save_for_reanalysis(const RunOptions& options, const RunSetup& setup,
+                                          const lattice::EnsembleProfiles& e) {
+  ReanalysisRecord r;
+  r.scene_text = setup.scene_text;
+  r.source = setup.scene.source;
+  r.overrides = options.scene.overrides;
+  r.members = setup.scene.lattice.members;
+  r.seed = setup.scene.lattice.seed;
+  r.bootstrap = options.bootstrap;
+  r.binding = checkpoint_binding(setup.scene);
+  std::vector<fs::path> files = write_member_tables(setup.dir, e);
+  write_reanalysis_record(setup.dir, r);
+  files.push_back(setup.dir / kReanalysisFile);
+  return files;
+}
+
+std::vector<std::string> run_outputs(const fs::path& dir, const std::vector<fs::path>& figures,
+                                     const std::vector<fs::path>& saved) {
   std::vector<std::string> outputs;
   for (const fs::path& f : figures) outputs.push_back(f.string());
+  for (const fs::path& f : saved) outputs.push_back(f.string());
   outputs.push_back((dir / "report.md").string());
   outputs.push_back((dir / "summary.json").string());
   outputs.push_back((dir / "timing.json").string());
@@ -369,7 +415,8 @@ int run_pipeline_command(const RunOptions& options, std::ostream& out, std::ostr
                                 setup->params.particles);
   const RunRecord run{setup->scene,   setup->params,  ens->ensemble, analysis->study,     analysis->heads,
                       analysis->refs, setup->targets, ens->targeted, setup->command_line, figures};
-  const std::vector<std::string> outputs = run_outputs(dir, figures);
+  const std::vector<fs::path> saved = save_for_reanalysis(options, *setup, ens->ensemble);
+  const std::vector<std::string> outputs = run_outputs(dir, figures, saved);
   const ordered_json summary = run_summary_json(run, outputs);
   const double total = seconds_since(start);
   compare::write_file_atomically(dir / "report.md", run_report(run));
