@@ -22,8 +22,11 @@ class CompareCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     run_dir_ = new fs::path(scratch_dir("compare-run"));
-    const auto r = run_silofill("run mono-small --members 3 --bootstrap 0 --threads 2 --out " + run_dir_->string());
+    const auto r = run_silofill(run_command());
     ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static std::string run_command() {
+    return "run mono-small --members 3 --bootstrap 0 --threads 2 --out " + run_dir_->string();
   }
   static void TearDownTestSuite() {
     fs::remove_all(*run_dir_);
@@ -87,10 +90,17 @@ TEST_F(CompareCli, AnotherProfileWindowMovesTheJointFitWindow) {
   fs::remove_all(out);
 }
 
-TEST_F(CompareCli, DefaultOutIsTheRunsReanalysisDirectory) {
+// The run records its saved files as its outputs, and the same run again replaces the re-analysis too.
+TEST_F(CompareCli, DefaultOutIsTheRunsReanalysisDirectoryAndTheRunReplacesIt) {
   const auto r = run_silofill("compare " + run_dir().string() + " --no-plot --bootstrap 0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(run_dir() / "reanalysis" / "summary.json"));
+  const std::string record = read_file(run_dir() / ".silofill" / "run.json");
+  for (const char* f : {"members.csv", "members-summary.csv", "reanalysis.json"})
+    EXPECT_NE(record.find(f), std::string::npos) << record;
+  const auto again = run_silofill(run_command());
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_FALSE(fs::exists(run_dir() / "reanalysis"));
   // Another command's outputs: compare refuses the run's own directory.
   const auto into_run = run_silofill("compare " + run_dir().string() + " --out " + run_dir().string());
   EXPECT_EQ(into_run.exit_code, 2);

@@ -104,7 +104,7 @@ TEST(ShippedDataCli, TheManPageHasASectionForEveryCommand) {
     EXPECT_NE(page.out.find(".SS \"silofill " + escaped + "\"\n"), std::string::npos) << name;
     EXPECT_NE(page.out.find("Usage: silofill " + escaped + " "), std::string::npos) << name;
   }
-  EXPECT_EQ(sections, 16);  // check ... man-page: a regex that stopped matching would find none
+  EXPECT_EQ(sections, 17);  // check ... man-page: a regex that stopped matching would find none
   EXPECT_NE(page.out.find(".SS \"silofill bench lattice\"\n"), std::string::npos);
   EXPECT_NE(page.out.find(".SS \"silofill bench continuum\"\n"), std::string::npos);
   EXPECT_NE(page.out.find("\\-\\-max\\-members"), std::string::npos);  // bench lattice's own option
