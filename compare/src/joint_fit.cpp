@@ -66,7 +66,7 @@ struct Spec {
   std::vector<std::string> names;
   Eigen::VectorXd start, scale;
   std::function<JointParams(const Eigen::VectorXd&)> params;
-  std::function<JointModelProfiles(const JointParams&)> profiles;
+  std::function<JointModelProfiles(const JointParams&, long step_budget)> profiles;
 };
 
 Spec one_species_spec(VelocityForm form, const JointParams& start, const JointFitData& d, int cells) {
@@ -86,7 +86,9 @@ Spec one_species_spec(VelocityForm form, const JointParams& start, const JointFi
     if (form != VelocityForm::constant) j.lambda = p(4);
     return j;
   };
-  s.profiles = [form, &d, cells](const JointParams& j) { return joint_model(form, j, d.L, d.Q, d.x, cells); };
+  s.profiles = [form, &d, cells](const JointParams& j, long budget) {
+    return joint_model(form, j, d.L, d.Q, d.x, cells, budget);
+  };
   return s;
 }
 
@@ -109,8 +111,8 @@ Spec mixture_spec(MixtureClosure closure, const JointParams& start, const JointF
     j.lambda = p(5);
     return j;
   };
-  s.profiles = [closure, &d, cells](const JointParams& j) {
-    return joint_mixture_model(closure, j, d.L, d.Q, d.feed_up, d.x, cells);
+  s.profiles = [closure, &d, cells](const JointParams& j, long budget) {
+    return joint_mixture_model(closure, j, d.L, d.Q, d.feed_up, d.x, cells, budget);
   };
   return s;
 }
@@ -123,8 +125,8 @@ class Model {
 
   Eigen::VectorXd at(const Eigen::VectorXd& p) {
     if (has_last_ && p == last_p_) return last_m_;
-    ++solves;
-    JointModelProfiles prof = spec_.profiles(spec_.params(p));
+    const long budget = solves++ == 0 ? kJointStartStepBudget : kJointTrialStepBudget;
+    JointModelProfiles prof = spec_.profiles(spec_.params(p), budget);
     const Profiles cols = model_columns(prof);
     Eigen::VectorXd m(static_cast<Eigen::Index>(pts_.size()));
     for (std::size_t i = 0; i < pts_.size(); ++i) {

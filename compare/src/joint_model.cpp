@@ -15,10 +15,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kHalfPi = 1.57079632679489661923;
-// A model solve whose Newton fails falls back on pseudo-transient and transient starts (steady.hpp); at a
-// wild trial point of the fit those can take millions of steps to settle or never do. The budget ends
-// them: the point is then outside the model's domain and the fit's step is rejected.
-constexpr long kSolveStepBudget = 500;
 
 // Linear interpolation of (xs, ys), ascending xs, at each x (NaN outside [xs.front(), xs.back()]).
 std::vector<double> resample(const std::vector<double>& xs, const std::vector<double>& ys,
@@ -50,7 +46,7 @@ std::vector<double> height_of(const std::vector<double>& x, const std::vector<do
 }
 
 JointModelProfiles newton_model(VelocityForm form, const JointParams& p, double L, double Q,
-                                const std::vector<double>& x, int cells_per_column) {
+                                const std::vector<double>& x, int cells_per_column, long step_budget) {
   continuum::TheoryParams th;
   th.L = L;
   th.Q = p.q * Q;
@@ -68,7 +64,7 @@ JointModelProfiles newton_model(VelocityForm form, const JointParams& p, double 
   pde.method = continuum::pde::Method::newton;
   pde.advection = continuum::pde::Advection::conservative;
   pde.N = static_cast<int>(std::lround(cells_per_column * L));
-  pde.max_steps = kSolveStepBudget;
+  pde.max_steps = step_budget;
   continuum::pde::SteadyResult r;
   try {
     r = continuum::pde::solve_steady(th, pde);
@@ -125,7 +121,8 @@ JointModelProfiles rt_model(VelocityForm form, const JointParams& p, double L, d
 std::string_view to_string(MixtureClosure c) { return c == MixtureClosure::A ? "closure A" : "closure B"; }
 
 JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams& p, double L, double Q,
-                                       double feed_up, const std::vector<double>& x, int cells_per_column) {
+                                       double feed_up, const std::vector<double>& x, int cells_per_column,
+                                       long step_budget) {
   for (double v : {p.theta_up, p.theta_dn, p.gamma, p.v0, p.q, p.lambda})
     if (!std::isfinite(v)) throw OutsideModelDomain("a parameter is not finite");
   if (!(p.gamma > 0 && p.v0 > 0 && p.q > 0))
@@ -148,7 +145,7 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
   pde.advection = continuum::pde::Advection::conservative;
   pde.closure = closure == MixtureClosure::A ? continuum::pde::Closure::A : continuum::pde::Closure::B;
   pde.N = static_cast<int>(std::lround(cells_per_column * L));
-  pde.max_steps = kSolveStepBudget;
+  pde.max_steps = step_budget;
   continuum::pde::SteadyResult r;
   try {
     r = continuum::pde::solve_steady(th, pde);
@@ -188,7 +185,7 @@ std::string_view to_string(VelocityForm f) {
 }
 
 JointModelProfiles joint_model(VelocityForm form, const JointParams& p, double L, double Q,
-                               const std::vector<double>& x, int cells_per_column) {
+                               const std::vector<double>& x, int cells_per_column, long step_budget) {
   for (double v : {p.theta_rep, p.gamma, p.v0, p.lambda, p.q})
     if (!std::isfinite(v)) throw OutsideModelDomain("a parameter is not finite");
   if (!(p.gamma > 0 && p.v0 > 0 && p.q > 0))
@@ -197,7 +194,7 @@ JointModelProfiles joint_model(VelocityForm form, const JointParams& p, double L
   if (!(p.theta_rep > 0 && p.theta_rep < kHalfPi))
     throw OutsideModelDomain(fmt::format("theta_rep = {:.4g} rad is not a slope angle", p.theta_rep));
   if (form == VelocityForm::paper || form == VelocityForm::minus) return rt_model(form, p, L, Q, x);
-  return newton_model(form, p, L, Q, x, cells_per_column);
+  return newton_model(form, p, L, Q, x, cells_per_column, step_budget);
 }
 
 }  // namespace silofill::compare

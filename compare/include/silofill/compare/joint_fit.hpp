@@ -113,17 +113,26 @@ struct JointFit {
   const JointFormFit* best_fit() const { return best >= 0 ? &forms[static_cast<std::size_t>(best)] : nullptr; }
 };
 
+// The step budget of a model solve whose Newton fails and falls back on the pseudo-transient and transient
+// starts (steady.hpp): at a wild trial point of the fit those can take millions of steps, so a trial point
+// gets kJointTrialStepBudget (then it is outside the model's domain and the step is rejected); the start
+// point, which must have a value, gets kJointStartStepBudget.
+inline constexpr long kJointTrialStepBudget = 500;
+inline constexpr long kJointStartStepBudget = 20000;
+
 // The continuum's steady state at p for a form, at the columns x (ascending, in (0, L)). Throws
 // OutsideModelDomain where the model has no value (gamma, v0 or q not positive, a solve that fails).
 JointModelProfiles joint_model(VelocityForm form, const JointParams& p, double L, double Q,
-                               const std::vector<double>& x, int cells_per_column);
+                               const std::vector<double>& x, int cells_per_column,
+                               long step_budget = kJointTrialStepBudget);
 
 // Two species, constant angles theta_up > theta_dn, v = v0 + lambda (theta - theta_up) (physics.md §2.3;
 // lambda = 0: constant v): the Newton steady state
 // of closure A (thick, Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)) or B (thin) with the feed
 // q Q split as feed_up : 1 - feed_up; f = R_up/R and phi_dn = Gamma_dn / sum Gamma as the PDE gives them.
 JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams& p, double L, double Q,
-                                       double feed_up, const std::vector<double>& x, int cells_per_column);
+                                       double feed_up, const std::vector<double>& x, int cells_per_column,
+                                       long step_budget = kJointTrialStepBudget);
 
 // Throws std::invalid_argument for profiles of mismatched length or a window with too few points; a form
 // whose fit cannot run is kept with ok = false and a note.
