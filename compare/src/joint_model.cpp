@@ -45,6 +45,27 @@ std::vector<double> height_of(const std::vector<double>& x, const std::vector<do
   return h;
 }
 
+// The Newton steady state of the surface-flow equations (conservative advection, N = cells_per_column L;
+// the closure matters for two species only), at the points where the scheme's values live. A solve that
+// fails or does not settle within the step budget puts the parameters outside the model's domain.
+continuum::pde::PdeProfiles steady_profiles(const continuum::TheoryParams& th, continuum::pde::Closure closure,
+                                            int cells_per_column, long step_budget) {
+  continuum::pde::PdeParams pde;
+  pde.method = continuum::pde::Method::newton;
+  pde.advection = continuum::pde::Advection::conservative;
+  pde.closure = closure;
+  pde.N = static_cast<int>(std::lround(cells_per_column * th.L));
+  pde.max_steps = step_budget;
+  continuum::pde::SteadyResult r;
+  try {
+    r = continuum::pde::solve_steady(th, pde);
+  } catch (const std::exception& e) {
+    throw OutsideModelDomain(fmt::format("the steady solve failed: {}", e.what()));
+  }
+  if (!r.run.steady) throw OutsideModelDomain("the steady solve did not reach a steady state");
+  return continuum::pde::profiles(r.run.problem, r.run.y);
+}
+
 JointModelProfiles newton_model(VelocityForm form, const JointParams& p, double L, double Q,
                                 const std::vector<double>& x, int cells_per_column, long step_budget) {
   continuum::TheoryParams th;
@@ -60,19 +81,8 @@ JointModelProfiles newton_model(VelocityForm form, const JointParams& p, double 
   // steady state where theta_rep - v/(gamma x) < -pi/2 (the wall zone x < c/(theta_rep + pi/2)). The
   // lattice-like h is the integral of tan(theta), below.
   th.slope = continuum::SlopeModel::linear;
-  continuum::pde::PdeParams pde;
-  pde.method = continuum::pde::Method::newton;
-  pde.advection = continuum::pde::Advection::conservative;
-  pde.N = static_cast<int>(std::lround(cells_per_column * L));
-  pde.max_steps = step_budget;
-  continuum::pde::SteadyResult r;
-  try {
-    r = continuum::pde::solve_steady(th, pde);
-  } catch (const std::exception& e) {
-    throw OutsideModelDomain(fmt::format("the steady solve failed: {}", e.what()));
-  }
-  if (!r.run.steady) throw OutsideModelDomain("the steady solve did not reach a steady state");
-  const continuum::pde::PdeProfiles prof = continuum::pde::profiles(r.run.problem, r.run.y);
+  const continuum::pde::PdeProfiles prof =
+      steady_profiles(th, continuum::pde::Closure::A, cells_per_column, step_budget);
   JointModelProfiles m;
   m.x = x;
   m.R = resample(prof.x, prof.R, x);
@@ -140,20 +150,9 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
   th.lambda = p.lambda;
   th.slope = continuum::SlopeModel::linear;  // theta is the solve's own variable, as for one species
   th.mixture = continuum::MixtureParams{th.Q * feed_up, th.Q * (1 - feed_up), p.theta_up, p.theta_dn, {}};
-  continuum::pde::PdeParams pde;
-  pde.method = continuum::pde::Method::newton;
-  pde.advection = continuum::pde::Advection::conservative;
-  pde.closure = closure == MixtureClosure::A ? continuum::pde::Closure::A : continuum::pde::Closure::B;
-  pde.N = static_cast<int>(std::lround(cells_per_column * L));
-  pde.max_steps = step_budget;
-  continuum::pde::SteadyResult r;
-  try {
-    r = continuum::pde::solve_steady(th, pde);
-  } catch (const std::exception& e) {
-    throw OutsideModelDomain(fmt::format("the steady solve failed: {}", e.what()));
-  }
-  if (!r.run.steady) throw OutsideModelDomain("the steady solve did not reach a steady state");
-  const continuum::pde::PdeProfiles prof = continuum::pde::profiles(r.run.problem, r.run.y);
+  const continuum::pde::PdeProfiles prof = steady_profiles(
+      th, closure == MixtureClosure::A ? continuum::pde::Closure::A : continuum::pde::Closure::B, cells_per_column,
+      step_budget);
   JointModelProfiles m;
   m.x = x;
   m.R_up = resample(prof.x, prof.R_up, x);
