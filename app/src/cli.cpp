@@ -431,6 +431,13 @@ void add_compare(CLI::App& app, Commands& c, const std::string& command_line) {
       ->type_name("LO:HI");
   c.compare_cmd->add_option("--bootstrap", c.compare.bootstrap,
                             "Bootstrap resamples over members (0: none; default: the run's)");
+  c.compare_cmd
+      ->add_option("--forms", c.compare.forms,
+                   "The joint fit's velocity forms, one species (default constant,conservative,paper,minus)")
+      ->type_name("LIST");
+  c.compare_cmd
+      ->add_option("--closures", c.compare.closures, "The joint fit's closures, two species (default A,B)")
+      ->type_name("LIST");
   c.compare_cmd->add_flag("!--no-plot", c.compare.plot, "Do not write the figures");
 }
 

@@ -130,6 +130,18 @@ JointModelProfiles rt_model(VelocityForm form, const JointParams& p, double L, d
 
 std::string_view to_string(MixtureClosure c) { return c == MixtureClosure::A ? "closure A" : "closure B"; }
 
+std::optional<MixtureClosure> mixture_closure_from_string(std::string_view s) {
+  if (s == "A") return MixtureClosure::A;
+  if (s == "B") return MixtureClosure::B;
+  return std::nullopt;
+}
+
+std::optional<VelocityForm> velocity_form_from_string(std::string_view s) {
+  for (VelocityForm f : {VelocityForm::constant, VelocityForm::conservative, VelocityForm::paper, VelocityForm::minus})
+    if (s == to_string(f)) return f;
+  return std::nullopt;
+}
+
 JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams& p, double L, double Q,
                                        double feed_up, const std::vector<double>& x, int cells_per_column,
                                        long step_budget) {

@@ -308,6 +308,7 @@ void run_joint_fit(Study& st, const lattice::EnsembleProfiles& e, const MemberDa
   jo.hi = options.profile_hi;
   jo.theta_stride = std::max(1, options.slope_window);
   jo.cells_per_column = options.joint_cells_per_column;
+  jo.forms = options.joint_forms;
   try {
     JointFitData d = joint_data(e, *members.theta, *members.R, *members.J, theory.L, st.mass.Q_fed);
     if (!e.two_species) {
@@ -318,7 +319,7 @@ void run_joint_fit(Study& st, const lattice::EnsembleProfiles& e, const MemberDa
       // for R = b x and second order for theta and f.
       jo.cells_per_column = std::max(1, options.joint_cells_per_column / 2);
       add_mixture_data(d, e, *members.R_up, theory.mixture->Q_up / theory.Q);
-      st.joint = fit_joint_mixture(d, joint_mixture_start(st, theory), {MixtureClosure::A, MixtureClosure::B}, jo);
+      st.joint = fit_joint_mixture(d, joint_mixture_start(st, theory), options.joint_closures, jo);
     }
     for (auto* m : {&d.R_members, &d.theta_members, &d.J_members, &d.f_members, &d.phi_dn_members}) m->clear();
     st.joint_data = std::move(d);

@@ -40,6 +40,25 @@ std::optional<double> fraction(std::string_view s) {
   return v;
 }
 
+// A comma-separated list of names, each known to `parse`; nothing (and `problem` set) otherwise.
+template <class T, class Parse>
+std::optional<std::vector<T>> name_list(const std::string& text, Parse parse, std::string& problem) {
+  std::vector<T> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string name = text.substr(start, comma - start);
+    const auto v = parse(name);
+    if (!v) {
+      problem = fmt::format("'{}' is not one of them", name);
+      return std::nullopt;
+    }
+    out.push_back(*v);
+    start = comma + 1;
+  }
+  return out;
+}
+
 // The run's study options, with what the re-analysis changes.
 std::optional<compare::StudyOptions> study_options(const CompareOptions& o, const SavedRun& run,
                                                    std::ostream& err) {
@@ -62,6 +81,24 @@ std::optional<compare::StudyOptions> study_options(const CompareOptions& o, cons
     }
     so.profile_lo = w->first;
     so.profile_hi = w->second;
+  }
+  std::string problem;
+  if (o.forms) {
+    const auto f = name_list<compare::VelocityForm>(*o.forms, compare::velocity_form_from_string, problem);
+    if (!f) {
+      fmt::print(err, "silofill compare: --forms {}: {} (expected constant, conservative, paper, minus)\n",
+                 *o.forms, problem);
+      return std::nullopt;
+    }
+    so.joint_forms = *f;
+  }
+  if (o.closures) {
+    const auto c = name_list<compare::MixtureClosure>(*o.closures, compare::mixture_closure_from_string, problem);
+    if (!c) {
+      fmt::print(err, "silofill compare: --closures {}: {} (expected A, B)\n", *o.closures, problem);
+      return std::nullopt;
+    }
+    so.joint_closures = *c;
   }
   return so;
 }

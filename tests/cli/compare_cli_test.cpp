@@ -90,6 +90,25 @@ TEST_F(CompareCli, AnotherProfileWindowMovesTheJointFitWindow) {
   fs::remove_all(out);
 }
 
+TEST_F(CompareCli, OtherVelocityFormsAreFittedOnRequest) {
+  const fs::path out = scratch_dir("compare-forms");
+  const auto r = run_silofill("compare " + run_dir().string() + " --out " + out.string() +
+                              " --bootstrap 0 --no-plot --forms constant,paper");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json again = nlohmann::json::parse(read_file(out / "summary.json"));
+  ASSERT_EQ(again["joint_fit"]["forms"].size(), 2u) << again["joint_fit"].dump(2);
+  EXPECT_EQ(again["joint_fit"]["forms"][0]["model"], "constant");
+  EXPECT_EQ(again["joint_fit"]["forms"][1]["model"], "paper");
+  fs::remove_all(out);
+  const auto bad = run_silofill("compare " + run_dir().string() + " --out " + out.string() + " --forms linear");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--forms linear: 'linear' is not one of them"), std::string::npos) << bad.err;
+  const auto badc = run_silofill("compare " + run_dir().string() + " --out " + out.string() + " --closures A,C");
+  EXPECT_EQ(badc.exit_code, 2);
+  EXPECT_NE(badc.err.find("'C' is not one of them"), std::string::npos) << badc.err;
+  fs::remove_all(out);
+}
+
 // The run records its saved files as its outputs, and the same run again replaces the re-analysis too.
 TEST_F(CompareCli, DefaultOutIsTheRunsReanalysisDirectoryAndTheRunReplacesIt) {
   const auto r = run_silofill("compare " + run_dir().string() + " --no-plot --bootstrap 0");

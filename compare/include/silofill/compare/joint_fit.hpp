@@ -28,6 +28,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +40,7 @@ namespace silofill::compare {
 
 enum class VelocityForm { constant, conservative, paper, minus };
 std::string_view to_string(VelocityForm);
+std::optional<VelocityForm> velocity_form_from_string(std::string_view);  // "constant", ..., "minus"
 
 // The lattice profiles the fit sees: ensemble means and standard errors per column, and the members'
 // profiles [member][column] for the covariance (may be empty).
@@ -61,6 +63,7 @@ struct JointParams {
 
 enum class MixtureClosure { A, B };
 std::string_view to_string(MixtureClosure);
+std::optional<MixtureClosure> mixture_closure_from_string(std::string_view);  // "A" or "B"
 
 struct JointFitOptions {
   double lo = 0.1, hi = 0.9;  // the fit window, fractions of L

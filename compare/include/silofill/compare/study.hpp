@@ -52,6 +52,9 @@ struct StudyOptions {
   // window; its AIC-best form is the overlay. (The two-species joint fit is not there yet.)
   bool joint_fit = true;
   int joint_cells_per_column = 2;
+  std::vector<VelocityForm> joint_forms{VelocityForm::constant, VelocityForm::conservative, VelocityForm::paper,
+                                        VelocityForm::minus};                  // one species
+  std::vector<MixtureClosure> joint_closures{MixtureClosure::A, MixtureClosure::B};  // two species
 };
 
 struct OneSpeciesStudy {

@@ -4,7 +4,7 @@
 // ensemble profiles combined from the saved members, and the run's analysis and writers (report.md,
 // summary.json with "reanalysis_of", the figures but the snapshots) into OUT, default DIR/reanalysis/.
 // The options change what a re-analysis may change: the profile window (which is also the joint fit's),
-// the bootstrap resamples and the figures. Bad input exits with kExitBadInput, naming the file and line.
+// the joint fit's velocity forms and closures, the bootstrap resamples and the figures. Bad input exits with kExitBadInput, naming the file and line.
 #pragma once
 
 #include <filesystem>
@@ -20,6 +20,8 @@ struct CompareOptions {
   std::optional<std::filesystem::path> out_dir;  // default run_dir/reanalysis
   std::optional<std::string> profile_window;     // "LO:HI", fractions of L (default: the run's, 0.1:0.9)
   std::optional<int> bootstrap;                  // default: the run's resamples
+  std::optional<std::string> forms;     // the joint fit's velocity forms, "constant,conservative,paper,minus"
+  std::optional<std::string> closures;  // the two-species joint fit's closures, "A,B"
   bool plot = true;
   std::string command_line;
 };
