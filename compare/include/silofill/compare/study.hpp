@@ -1,7 +1,8 @@
 // The comparison of one lattice ensemble with the continuum theory (issue 6): every fit of the fitting layer
 // (docs/fits.md) applied to the ensemble's profiles, the bootstrap over members for the headline numbers,
-// the model-selection tables, and the continuum steady state (Newton) run with the fitted parameters for the
-// overlay. docs/compare.md lists the windows and the criteria.
+// the model-selection tables, the continuum fitted to the lattice (the joint fit, issue 34), its mass balance
+// and the theory's consistency table; the overlay is the joint fit's best model (the one-by-one parameters
+// where it does not run). docs/compare.md lists the windows and the criteria.
 //
 // Windows (stated, not chosen by hand per run):
 //   outer region   within the lattice's own [outer_first, outer_last) columns ([0.5 L, 0.9 L)), the part
@@ -48,8 +49,8 @@ struct StudyOptions {
   std::uint64_t bootstrap_seed = 1;
   bool run_continuum = true;
   bool continuum_cost = false;  // with the overlay: its work-precision study (continuum_cost.hpp)
-  // One species, with run_continuum: the continuum fitted to R, theta and J (joint_fit.hpp) on the profile
-  // window; its AIC-best form is the overlay. (The two-species joint fit is not there yet.)
+  // With run_continuum: the continuum fitted to R, theta and J (and for two species f and Phi_dn) on the
+  // profile window (joint_fit.hpp); its AIC-best model is the overlay (study_joint.cpp).
   bool joint_fit = true;
   int joint_cells_per_column = 2;
   std::vector<VelocityForm> joint_forms{VelocityForm::constant, VelocityForm::conservative, VelocityForm::paper,
