@@ -338,52 +338,39 @@ ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::Theory
     return ov;
   }
   const JointParams& p = f->best;
-  if (f->mixture) {
-    ov.theory.gamma = p.gamma;
-    ov.theory.v0 = p.v0;
-    ov.theory.lambda = 0;
-    ov.theory.Q = p.q * fit.Q;
-    ov.theory.theta_rep = p.theta_up;
-    ov.theory.slope = continuum::SlopeModel::tangent;
-    ov.theory.mixture = continuum::MixtureParams{ov.theory.Q * fit.feed_up, ov.theory.Q * (1 - fit.feed_up),
-                                                 p.theta_up, p.theta_dn, {}};
-    ov.profiles.located = "the lattice's column centres";
-    ov.profiles.x = f->model.x;
-    ov.profiles.R = f->model.R;
-    ov.profiles.R_up = f->model.R_up;
-    ov.profiles.R_dn = f->model.R_dn;
-    ov.profiles.theta = f->model.theta;
-    ov.profiles.v = f->model.v;
-    ov.profiles.h = f->model.h;
-    ov.profiles.phi_dn = f->model.phi_dn;
-    for (double v : f->model.phi_dn) ov.profiles.phi_up.push_back(1 - v);
-    ov.ok = ov.steady = true;
-    ov.seconds = fit.seconds;
-    ov.note = fmt::format(
-        "the continuum fitted to R, θ, J, f = R_up/R and Φ_dn together (joint fit, AIC-best: {}, χ²/dof = "
-        "{:.3g}): θ_up = {:.4g} rad, θ_dn = {:.4g} rad, γ = {:.4g}, v0 = {:.4g}, fed with q Q_fed = {:.4g} x "
-        "{:.4g}; θ = arctan(dh/dx)",
-        f->name, f->fit.chi2_per_dof(), p.theta_up, p.theta_dn, p.gamma, p.v0, p.q, fit.Q);
-    return ov;
-  }
-  ov.theory.theta_rep = p.theta_rep;
+  // What both species counts share: the fitted parameters, the tangent slope, the model at the columns.
   ov.theory.gamma = p.gamma;
   ov.theory.v0 = p.v0;
   ov.theory.lambda = p.lambda;
   ov.theory.Q = p.q * fit.Q;
   ov.theory.slope = continuum::SlopeModel::tangent;
-  ov.theory.rt_form = f->form == VelocityForm::paper   ? continuum::RtForm::paper
-                      : f->form == VelocityForm::minus ? continuum::RtForm::minus
-                                                       : continuum::RtForm::conservative;
   ov.profiles.located = "the lattice's column centres";
   ov.profiles.x = f->model.x;
   ov.profiles.R = f->model.R;
   ov.profiles.theta = f->model.theta;
   ov.profiles.v = f->model.v;
   ov.profiles.h = f->model.h;
-  ov.ok = true;
-  ov.steady = true;
+  ov.ok = ov.steady = true;
   ov.seconds = fit.seconds;
+  if (f->mixture) {
+    ov.theory.theta_rep = p.theta_up;  // the velocity's reference angle
+    ov.theory.mixture = continuum::MixtureParams{ov.theory.Q * fit.feed_up, ov.theory.Q * (1 - fit.feed_up),
+                                                 p.theta_up, p.theta_dn, {}};
+    ov.profiles.R_up = f->model.R_up;
+    ov.profiles.R_dn = f->model.R_dn;
+    ov.profiles.phi_dn = f->model.phi_dn;
+    for (double v : f->model.phi_dn) ov.profiles.phi_up.push_back(1 - v);
+    ov.note = fmt::format(
+        "the continuum fitted to R, θ, J, f = R_up/R and Φ_dn together (joint fit, AIC-best: {}, χ²/dof = "
+        "{:.3g}): θ_up = {:.4g} rad, θ_dn = {:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q Q_fed = "
+        "{:.4g} x {:.4g}; θ = arctan(dh/dx)",
+        f->name, f->fit.chi2_per_dof(), p.theta_up, p.theta_dn, p.gamma, p.v0, p.lambda, p.q, fit.Q);
+    return ov;
+  }
+  ov.theory.theta_rep = p.theta_rep;
+  ov.theory.rt_form = f->form == VelocityForm::paper   ? continuum::RtForm::paper
+                      : f->form == VelocityForm::minus ? continuum::RtForm::minus
+                                                       : continuum::RtForm::conservative;
   ov.note = fmt::format(
       "the continuum fitted to R, θ and J together (joint fit, AIC-best form: {}, χ²/dof = {:.3g}): θ_rep = "
       "{:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q Q_fed = {:.4g} x {:.4g}; θ = arctan(dh/dx)",
