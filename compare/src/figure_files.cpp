@@ -4,6 +4,7 @@
 #include <gnuplot-iostream.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 
@@ -77,6 +78,29 @@ std::string panel_commands(const PlotPanel& p, std::size_t first_series) {
   return g + "\n" + undo;
 }
 
+// A series' column name: its label up to the first '(', ',' or '=' (the values that follow change from run
+// to run), lower case, other characters as '_'; "series_i" when nothing is left; a repeated name gets _2,
+// _3, ... Three columns each: NAME_x, NAME_y, NAME_err.
+std::vector<std::string> column_names(const std::vector<const PlotSeries*>& all) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const std::string& label = all[i]->label;
+    std::string n;
+    for (char c : label.substr(0, label.find_first_of("(,="))) {
+      const bool word = std::isalnum(static_cast<unsigned char>(c)) != 0;
+      if (word) n += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      else if (!n.empty() && n.back() != '_') n += '_';
+    }
+    while (!n.empty() && n.back() == '_') n.pop_back();
+    if (n.empty() || std::isdigit(static_cast<unsigned char>(n.front())) != 0) n = fmt::format("series_{}", i);
+    std::string unique = n;
+    for (int k = 2; std::find(names.begin(), names.end(), unique) != names.end(); ++k)
+      unique = fmt::format("{}_{}", n, k);
+    names.push_back(unique);
+  }
+  return names;
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir, const std::string& stem,
@@ -88,13 +112,12 @@ std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir
   if (f.inset)
     for (const PlotSeries& s : f.inset->series) all.push_back(&s);
 
+  // The CSV is plain: a header row of named columns, then the data (nan = none), so that any CSV reader takes
+  // it as it is. What made it (the comments) and what each column pair is are in the script beside it.
+  const std::vector<std::string> names = column_names(all);
   std::string csv;
-  for (const std::string& c : f.comments) csv += "# " + c + "\n";
-  csv += "# columns, three per series (x, y, error; nan = none):";
-  for (std::size_t i = 0; i < all.size(); ++i) csv += fmt::format(" [{}] {}", i, all[i]->label);
-  csv += "\n# ";
   for (std::size_t i = 0; i < all.size(); ++i)
-    csv += fmt::format("{}s{}_x,s{}_y,s{}_err", i ? "," : "", i, i, i);
+    csv += fmt::format("{}{}_x,{}_y,{}_err", i ? "," : "", names[i], names[i], names[i]);
   csv += "\n";
   std::size_t rows = 0;
   for (const PlotSeries* s : all) rows = std::max(rows, s->x.size());
@@ -112,8 +135,12 @@ std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir
   for (const std::string& c : f.comments) gp += "# " + c + "\n";
   gp += fmt::format("# Remake {0}.png: `gnuplot {0}.gp` in this directory (restyle freely).\n", stem);
   gp += fmt::format("if (!exists('outfile')) outfile = '{}.png'\n", stem);
+  gp += fmt::format("# {}.csv: a header row, then three columns per series (x, y, error; nan = none):\n", stem);
+  for (std::size_t i = 0; i < all.size(); ++i)
+    gp += fmt::format("#   {}_x, {}_y, {}_err (columns {}-{}): {}\n", names[i], names[i], names[i], 3 * i + 1,
+                      3 * i + 3, all[i]->label);
   gp += fmt::format("datafile = '{}.csv'\n", stem);
-  gp += "set datafile separator comma\nset datafile missing 'nan'\n";
+  gp += "set datafile separator comma\nset datafile missing 'nan'\nset datafile columnheaders\n";
   gp += fmt::format("set terminal pngcairo size {},{} noenhanced font 'sans,11'\n", f.width, f.height);
   gp += "set output outfile\nset grid\n";
   gp += "set multiplot title " + quoted(f.title) + "\n";

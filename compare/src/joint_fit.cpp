@@ -330,6 +330,19 @@ Prepared prepare(const JointFitData& d, const JointFitOptions& o, bool mixture, 
   return pr;
 }
 
+// Closure A's angles are the exchange law's neutral angles; the slopes they give are theta_a - q Q/(gamma L)
+// (a pure layer of a). Say so when they are not angles of repose.
+std::string closure_a_note(const JointParams& p, double Q, double L) {
+  const double delta = p.q * Q / (p.gamma * L);
+  const double kHalfPi = 1.57079632679489661923, kDeg = 180 / 3.14159265358979323846;
+  if (p.theta_up < kHalfPi) return {};
+  return fmt::format(
+      "theta_up = {:.1f} deg is not an angle of repose: closure A's slope is theta_dn + psi f - q Q/(gamma L) "
+      "(q Q/(gamma L) = {:.1f} deg), so it makes all of theta(x)'s variation a composition effect; a pure up "
+      "layer would lie at {:.1f} deg, a pure dn layer at {:.1f} deg",
+      p.theta_up * kDeg, delta * kDeg, (p.theta_up - delta) * kDeg, (p.theta_dn - delta) * kDeg);
+}
+
 ModelCandidate candidate_of(const JointFormFit& f, int k, int points) {
   if (f.ok) return candidate(f.name, f.fit);
   ModelCandidate c;
@@ -375,19 +388,30 @@ JointFit fit_joint(const JointFitData& d, const JointParams& start, const JointF
 
 JointFit fit_joint_mixture(const JointFitData& d, const JointParams& start,
                            const std::vector<MixtureClosure>& closures, const JointFitOptions& o) {
+  std::vector<std::pair<MixtureClosure, JointParams>> with_starts;
+  for (MixtureClosure c : closures) with_starts.emplace_back(c, start);
+  return fit_joint_mixture(d, with_starts, o);
+}
+
+JointFit fit_joint_mixture(const JointFitData& d,
+                           const std::vector<std::pair<MixtureClosure, JointParams>>& closures_and_starts,
+                           const JointFitOptions& o) {
   const auto t0 = Clock::now();
   JointFit out;
   const Prepared pr = prepare(d, o, true, out);
   std::vector<ModelCandidate> candidates;
-  for (MixtureClosure closure : closures) {
+  for (const auto& [closure, start] : closures_and_starts) {
     JointFormFit f;
     f.name = std::string(to_string(closure));
     f.mixture = true;
     f.closure = closure;
     const Spec spec = mixture_spec(closure, start, d, o.cells_per_column);
     out.forms.push_back(fit_spec(d, pr.pts, pr.y, pr.s, spec, f, o));
-    out.solves += out.forms.back().solves;
-    candidates.push_back(candidate_of(out.forms.back(), 6, static_cast<int>(pr.pts.size())));
+    JointFormFit& done = out.forms.back();
+    if (closure == MixtureClosure::A && done.ok && done.note.empty())
+      done.note = closure_a_note(done.best, d.Q, d.L);
+    out.solves += done.solves;
+    candidates.push_back(candidate_of(done, 6, static_cast<int>(pr.pts.size())));
   }
   out.selection = select_model(candidates);
   out.best = out.selection.best;

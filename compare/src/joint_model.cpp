@@ -6,6 +6,8 @@
 #include <limits>
 
 #include "silofill/compare/joint_fit.hpp"
+#include "silofill/continuum/mixture.hpp"
+#include "silofill/continuum/pde/pde_params.hpp"
 #include "silofill/continuum/pde/profiles.hpp"
 #include "silofill/continuum/pde/steady.hpp"
 #include "silofill/continuum/rt_equation.hpp"
@@ -126,6 +128,44 @@ JointModelProfiles rt_model(VelocityForm form, const JointParams& p, double L, d
   return m;
 }
 
+// Closure A's steady state, exactly (physics.md §2.3): the sum of the exchange is the co-moving growth
+// q Q/L wherever R >= R_c, so theta = theta_dn + psi f - q Q/(gamma L), f is the paper's power law with
+// r = gamma psi L/(q Q) whatever v is, J = v R = q Q x/L and R = J/v(theta). The velocity correction moves
+// R alone. Where R < R_c (the crossover at the far wall, thin flow) this is not the steady state: NaN
+// there. v <= 0 at a column: no steady state exists (the grains would not flow down).
+JointModelProfiles closure_a_model(const JointParams& p, double L, double Q, double feed_up,
+                                   const std::vector<double>& x) {
+  const double Qr = p.q * Q, Q_up = Qr * feed_up, Q_dn = Qr * (1 - feed_up);
+  const double psi = p.theta_up - p.theta_dn;
+  const double r = continuum::closure_a_exponent(p.gamma, psi, L, Qr);
+  const double R_c = continuum::pde::PdeParams{}.R_c;
+  const std::size_t n = x.size();
+  JointModelProfiles m;
+  m.x = x;
+  for (auto* v : {&m.R, &m.theta, &m.J, &m.v, &m.R_up, &m.R_dn, &m.f, &m.phi_dn}) v->assign(n, kNaN);
+  for (std::size_t i = 0; i < n; ++i) {
+    const continuum::MixtureFractions fr = continuum::mixture_fractions(x[i], L, Q_up, Q_dn, r);
+    const double theta = continuum::closure_a_theta(fr.f_up, p.theta_up, p.theta_dn, Qr, p.gamma, L);
+    const double v = p.v0 + p.lambda * (theta - p.theta_up);
+    if (!(v > 0))
+      throw OutsideModelDomain(fmt::format("closure A: v = {:.4g} <= 0 at x = {:.4g} (theta = {:.4g} rad): no steady "
+                                           "state",
+                                           v, x[i], theta));
+    const double J = Qr * x[i] / L, R = J / v;
+    if (R < R_c) continue;
+    m.theta[i] = theta;
+    m.v[i] = v;
+    m.R[i] = R;
+    m.J[i] = J;
+    m.f[i] = fr.f_up;
+    m.R_up[i] = R * fr.f_up;
+    m.R_dn[i] = R * fr.f_dn;
+    m.phi_dn[i] = fr.phi_dn;
+  }
+  m.h = height_of(x, m.theta);
+  return m;
+}
+
 }  // namespace
 
 std::string_view to_string(MixtureClosure c) { return c == MixtureClosure::A ? "closure A" : "closure B"; }
@@ -150,9 +190,12 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
   if (!(p.gamma > 0 && p.v0 > 0 && p.q > 0))
     throw OutsideModelDomain(
         fmt::format("gamma = {:.4g}, v0 = {:.4g} and q = {:.4g} must be positive", p.gamma, p.v0, p.q));
-  if (!(p.theta_up > p.theta_dn && p.theta_dn > 0 && p.theta_up < kHalfPi))
+  if (!(p.theta_up > p.theta_dn && p.theta_dn > 0))
     throw OutsideModelDomain(fmt::format("theta_up = {:.4g} > theta_dn = {:.4g} > 0 rad does not hold",
                                          p.theta_up, p.theta_dn));
+  if (closure == MixtureClosure::A) return closure_a_model(p, L, Q, feed_up, x);
+  if (!(p.theta_up < kHalfPi))
+    throw OutsideModelDomain(fmt::format("theta_up = {:.4g} rad is not a slope angle", p.theta_up));
   continuum::TheoryParams th;
   th.L = L;
   th.Q = p.q * Q;
@@ -162,9 +205,8 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
   th.lambda = p.lambda;
   th.slope = continuum::SlopeModel::linear;  // theta is the solve's own variable, as for one species
   th.mixture = continuum::MixtureParams{th.Q * feed_up, th.Q * (1 - feed_up), p.theta_up, p.theta_dn, {}};
-  const continuum::pde::PdeProfiles prof = steady_profiles(
-      th, closure == MixtureClosure::A ? continuum::pde::Closure::A : continuum::pde::Closure::B, cells_per_column,
-      step_budget);
+  const continuum::pde::PdeProfiles prof =
+      steady_profiles(th, continuum::pde::Closure::B, cells_per_column, step_budget);
   JointModelProfiles m;
   m.x = x;
   m.R_up = resample(prof.x, prof.R_up, x);

@@ -184,6 +184,37 @@ JointParams joint_mixture_start(const Study& st, const continuum::TheoryParams& 
   return p;
 }
 
+// Closure A's start from its own steady state (joint_fit.hpp): theta = theta_dn - Delta + psi f with
+// Delta = q Q/(gamma L) and r = psi/Delta, so the lattice's theta against its f on the window (a weighted
+// straight line theta = a + psi f) and the exponent r of its f give psi, Delta, the angles and gamma; v0 is
+// the speed the mass balance asks for (R = q Q x/(L v0)), lambda starts at 0. Without a usable line or r,
+// the closures' common start.
+JointParams closure_a_start(const Study& st, const JointFitData& d, JointParams p) {
+  double sw = 0, sf = 0, st_ = 0, sff = 0, sft = 0;
+  for (std::size_t b = 0; b < d.x.size(); ++b) {
+    if (d.x[b] < st.joint.x_lo || d.x[b] > st.joint.x_hi) continue;
+    if (!(std::isfinite(d.f[b]) && std::isfinite(d.theta[b]) && d.theta_err[b] > 0)) continue;
+    const double w = 1 / (d.theta_err[b] * d.theta_err[b]);
+    sw += w;
+    sf += w * d.f[b];
+    st_ += w * d.theta[b];
+    sff += w * d.f[b] * d.f[b];
+    sft += w * d.f[b] * d.theta[b];
+  }
+  const double det = sw * sff - sf * sf;
+  const double r = st.mix.ok ? st.mix.exponent.r.value : kNaN;
+  if (!(det > 0) || !(r > 0)) return p;
+  const double psi = (sw * sft - sf * st_) / det, a = (st_ - psi * sf) / sw;
+  if (!(psi > 0)) return p;
+  const double delta = psi / r;
+  p.theta_dn = a + delta;
+  p.theta_up = p.theta_dn + psi;
+  p.gamma = p.q * d.Q / (delta * d.L);
+  if (st.mass.v_mass.value > 0) p.v0 = p.q * st.mass.v_mass.value;
+  p.lambda = 0.0;
+  return p;
+}
+
 MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q, double lo, double hi) {
   MassBalance m;
   m.Q_nominal = Q;
@@ -319,7 +350,13 @@ void run_joint_fit(Study& st, const lattice::EnsembleProfiles& e, const MemberDa
       // for R = b x and second order for theta and f.
       jo.cells_per_column = std::max(1, options.joint_cells_per_column / 2);
       add_mixture_data(d, e, *members.R_up, theory.mixture->Q_up / theory.Q);
-      st.joint = fit_joint_mixture(d, joint_mixture_start(st, theory), options.joint_closures, jo);
+      const JointParams common = joint_mixture_start(st, theory);
+      st.joint.x_lo = jo.lo * d.L;
+      st.joint.x_hi = jo.hi * d.L;
+      std::vector<std::pair<MixtureClosure, JointParams>> starts;
+      for (MixtureClosure c : options.joint_closures)
+        starts.emplace_back(c, c == MixtureClosure::A ? closure_a_start(st, d, common) : common);
+      st.joint = fit_joint_mixture(d, starts, jo);
     }
     for (auto* m : {&d.R_members, &d.theta_members, &d.J_members, &d.f_members, &d.phi_dn_members}) m->clear();
     st.joint_data = std::move(d);

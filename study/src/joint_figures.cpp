@@ -128,7 +128,13 @@ FigureSpec fig3c(const JointFigures& j) {
     f.main.series.push_back({fmt::format("{} = {:.2f} deg (joint fit)", name, deg), {0, j.st.L}, {deg, deg}, {},
                              "lines lw 1 dt 2 lc rgb 'black'"});
   };
-  if (j.fit.mixture) {
+  if (j.fit.mixture && j.fit.closure == compare::MixtureClosure::A) {
+    // Closure A's slope for a pure layer of a is theta_a - q Q/(gamma L), not theta_a (joint_fit.hpp).
+    const double delta = j.fit.best.q * j.st.joint.Q / (j.fit.best.gamma * j.st.L);
+    for (auto [name, rad] : {std::pair{"pure up layer, theta_up - qQ/(gamma L)", j.fit.best.theta_up - delta},
+                             std::pair{"pure dn layer, theta_dn - qQ/(gamma L)", j.fit.best.theta_dn - delta}})
+      if (rad > 0 && rad < 1.5707963267948966) level(name, rad);
+  } else if (j.fit.mixture) {
     level("theta_up", j.fit.best.theta_up);
     level("theta_dn", j.fit.best.theta_dn);
   } else {

@@ -81,9 +81,9 @@ std::string forms_table(const compare::JointFit& j) {
     std::string chi2 = fmt::format("{:.1f} / {:.1f} / {:.1f}", f.chi2_R, f.chi2_theta, f.chi2_J);
     if (mixture) chi2 += fmt::format(" / {:.1f} / {:.1f}", f.chi2_f, f.chi2_phi);
     const double dA = k < j.selection.rows.size() ? j.selection.rows[k].delta_aic : kNaN;
-    md += fmt::format("| {} | {} | {} | {:.3g} | {} | {} | {} |\n", f.name, params, chi2, f.fit.chi2_per_dof(),
+    md += fmt::format("| {} | {} | {} | {:.3g} | {} | {} | {}{} |\n", f.name, params, chi2, f.fit.chi2_per_dof(),
                       std::isfinite(dA) ? fmt::format("{:.1f}", dA) : "—", f.solves,
-                      compare::to_string(f.fit.status));
+                      compare::to_string(f.fit.status), f.note.empty() ? "" : "; " + f.note);
   }
   return md;
 }
@@ -148,7 +148,8 @@ std::string joint_fit_section(const compare::Study& st, const lattice::EnsembleP
       "every slope-window-th) and J ({} columns){} together on x ∈ [{:.1f}, {:.1f}], θ = arctan(dh/dx) on "
       "both sides, fed with the flux q Q_fed its rolling layer carries (docs/compare.md). {} model solves "
       "(their wall time: timing.json).\n\n",
-      mixture ? "Newton, closures A and B with constant angles θ_up, θ_dn and constant v"
+      mixture ? "constant angles θ_up, θ_dn, v = v0 + λ(θ − θ_up); closure A: its exact steady state, the paper's "
+                "Eqs. 4–7 with r = γψL/(qQ) and θ = θ_dn + ψf − qQ/(γL); closure B: Newton"
               : "Newton for the constant and conservative forms, the R_t equation with the pinned exchange for "
                 "paper and minus",
       j.points_R, j.points_theta, j.points_J,

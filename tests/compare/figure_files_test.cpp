@@ -35,10 +35,13 @@ TEST(FigureFiles, WritesPngCsvAndScriptWithInsetAndErrorBars) {
   ASSERT_EQ(files.size(), 3u);
   for (const fs::path& p : files) EXPECT_GT(fs::file_size(p), 0u) << p;
   const std::string csv = read(dir / "fig.csv");
-  EXPECT_NE(csv.find("# seed 1"), std::string::npos);
-  EXPECT_NE(csv.find("s0_x,s0_y,s0_err,s1_x"), std::string::npos);
-  EXPECT_NE(csv.find("3,nan,0.1,nan,nan,nan"), std::string::npos) << csv;
+  // A plain CSV: the named header row first, no comment lines.
+  EXPECT_EQ(csv.rfind("data_x,data_y,data_err,line_x,line_y,line_err,it_s_quoted_x,", 0), 0u) << csv;
+  EXPECT_EQ(csv.find('#'), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n3,nan,0.1,nan,nan,nan"), std::string::npos) << csv;
   const std::string gp = read(dir / "fig.gp");
+  EXPECT_NE(gp.find("# seed 1"), std::string::npos);
+  EXPECT_NE(gp.find("#   data_x, data_y, data_err (columns 1-3): data"), std::string::npos) << gp;
   EXPECT_NE(gp.find("yerrorbars pt 7"), std::string::npos) << gp;
   EXPECT_NE(gp.find("pngcairo"), std::string::npos);
   // The script alone remakes the figure from the CSV.
@@ -72,6 +75,24 @@ TEST(FigureFiles, ResidualPanelWithShadedWindowAndMarks) {
   // The residual's series follow the main panel's in the CSV (columns 4-6), the inset's after them.
   EXPECT_NE(gp.find("datafile using 4:5 with points title 'pull'"), std::string::npos) << gp;
   EXPECT_NE(gp.find("datafile using 7:8 with lines title 'it'"), std::string::npos) << gp;
+  fs::remove_all(dir);
+}
+
+// Column names from the labels: up to the first '(', ',' or '=', unique, never starting with a digit.
+TEST(FigureFiles, ColumnNamesFromLabels) {
+  const fs::path dir = fs::temp_directory_path() / ("silofill-figure-names-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  FigureSpec f;
+  f.main = {"main", "x", "y", {}, "top left"};
+  for (const char* label : {"lattice (mean +- standard error)", "continuum, joint fit (chi2/dof = 4.1)",
+                            "theta_up = 57.00 deg", "+3", "-3", "lattice (members)"})
+    f.main.series.push_back({label, {1, 2}, {1, 2}, {}, "lines"});
+  write_figure(dir, "fig", f);
+  const std::string csv = read(dir / "fig.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "lattice_x,lattice_y,lattice_err,continuum_x,continuum_y,continuum_err,theta_up_x,theta_up_y,"
+            "theta_up_err,series_3_x,series_3_y,series_3_err,series_4_x,series_4_y,series_4_err,lattice_2_x,"
+            "lattice_2_y,lattice_2_err");
   fs::remove_all(dir);
 }
 

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "silofill/continuum/pde/profiles.hpp"
+#include "silofill/continuum/pde/steady.hpp"
+
 #include <array>
 #include <cmath>
 #include <map>
@@ -188,24 +191,80 @@ TEST(JointFit, MembersCovarianceGivesCoverageToo) {
   expect_coverage(VelocityForm::conservative, 20, 50, 43);
 }
 
-// Closure A's steady state is the paper's Eqs. 4-7 with r = gamma psi L/(q Q) (physics.md §2.3).
-TEST(JointMixtureModel, ClosureAIsThePapersPowerLaw) {
+// Closure A's model is its exact steady state (the paper's Eqs. 4-7 with r = gamma psi L/(q Q), theta =
+// theta_dn + psi f - q Q/(gamma L), R = q Q x/(L v(theta))). Held here to what the PDE itself settles to: the
+// Newton steady state of closure A with the velocity correction, at N = L, 2 L and 4 L. The PDE's
+// difference from the model at the faces shrinks at first order (the upwind scheme).
+continuum::pde::PdeProfiles closure_a_pde(const JointParams& p, int cells_per_column) {
+  continuum::TheoryParams th;
+  th.L = kL;
+  th.Q = p.q * kQ;
+  th.v0 = p.v0;
+  th.gamma = p.gamma;
+  th.theta_rep = p.theta_up;
+  th.lambda = p.lambda;
+  th.slope = continuum::SlopeModel::linear;
+  th.mixture = continuum::MixtureParams{th.Q * 0.5, th.Q * 0.5, p.theta_up, p.theta_dn, {}};
+  continuum::pde::PdeParams pde;
+  pde.method = continuum::pde::Method::newton;
+  pde.advection = continuum::pde::Advection::conservative;
+  pde.closure = continuum::pde::Closure::A;
+  pde.N = cells_per_column * static_cast<int>(kL);
+  const continuum::pde::SteadyResult r = continuum::pde::solve_steady(th, pde);
+  EXPECT_TRUE(r.run.steady);
+  return continuum::pde::profiles(r.run.problem, r.run.y);
+}
+
+TEST(JointMixtureModel, ClosureAIsThePdesSteadyState) {
   JointParams p;
   p.theta_up = 1.0;
   p.theta_dn = 0.6;
   p.gamma = 0.01;
   p.v0 = 0.4;
   p.q = 0.7;
-  const double Qr = p.q * kQ, psi = p.theta_up - p.theta_dn, r = p.gamma * psi * kL / Qr;
-  const std::vector<double> x = columns(kL);
-  const JointModelProfiles m = joint_mixture_model(MixtureClosure::A, p, kL, kQ, 0.5, x, 2);
-  for (std::size_t b = 10; b < x.size(); b += 7) {
-    const double f = 1 / (1 + std::pow(kL / x[b], r));
-    EXPECT_NEAR(m.f[b], f, 2e-3) << "x = " << x[b];
-    EXPECT_NEAR(m.theta[b], p.theta_dn + psi * m.f[b] - Qr / (p.gamma * kL), 1e-6) << "x = " << x[b];
-    EXPECT_NEAR(m.R[b], Qr * x[b] / (p.v0 * kL), 1e-6) << "x = " << x[b];
-    EXPECT_NEAR(m.phi_dn[b], (1 - r * m.f[b]) * (1 - m.f[b]), 5e-3) << "x = " << x[b];
+  p.lambda = 0.05;
+  std::vector<double> faces;  // integer x, where the PDE's R and slope live
+  for (int b = 10; b < static_cast<int>(kL); b += 7) faces.push_back(b);
+  const JointModelProfiles m = joint_mixture_model(MixtureClosure::A, p, kL, kQ, 0.5, faces, 1);
+  std::array<double, 3> worst{};
+  for (int k = 0; k < 3; ++k) {
+    const continuum::pde::PdeProfiles pde = closure_a_pde(p, 1 << k);
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      std::size_t j = 0;
+      while (j < pde.x.size() && std::abs(pde.x[j] - faces[i]) > 1e-9) ++j;
+      ASSERT_LT(j, pde.x.size()) << "no face at x = " << faces[i];
+      const double R = pde.R_up[j] + pde.R_dn[j];
+      for (double e : {std::abs(pde.R_up[j] / R - m.f[i]), std::abs(pde.theta[j] - m.theta[i]),
+                       std::abs(R / m.R[i] - 1), std::abs(pde.phi_dn[j] - m.phi_dn[i])})
+        worst[static_cast<std::size_t>(k)] = std::max(worst[static_cast<std::size_t>(k)], e);
+    }
   }
+  // First order: each halving of the cells halves the largest difference (the model is the limit).
+  EXPECT_NEAR(worst[0] / worst[1], 2.0, 0.3) << worst[0] << " at N = L, " << worst[1] << " at N = 2 L";
+  EXPECT_NEAR(worst[1] / worst[2], 2.0, 0.3) << worst[1] << " at N = 2 L, " << worst[2] << " at N = 4 L";
+  EXPECT_LT(worst[2], 3e-3);
+}
+
+// Closure A's angles are exchange-law parameters: its slope is theta_a - q Q/(gamma L) for a pure layer, so
+// theta_up may exceed pi/2 while every column's slope is an angle; no steady state where v <= 0.
+TEST(JointMixtureModel, ClosureADomain) {
+  JointParams p;
+  p.theta_up = 2.0;
+  p.theta_dn = 1.2;
+  p.gamma = 0.005;
+  p.v0 = 0.4;
+  p.q = 0.7;
+  const std::vector<double> x = columns(kL);
+  const JointModelProfiles m = joint_mixture_model(MixtureClosure::A, p, kL, kQ, 0.5, x, 1);
+  for (double t : m.theta) {
+    EXPECT_GT(t, 0);
+    EXPECT_LT(t, 1.5707963267948966);
+  }
+  p.lambda = 1.0;  // v = v0 + lambda (theta - theta_up) < 0 near the wall
+  EXPECT_THROW(joint_mixture_model(MixtureClosure::A, p, kL, kQ, 0.5, x, 1), OutsideModelDomain);
+  p.lambda = 0;
+  p.theta_up = 2.0;
+  EXPECT_THROW(joint_mixture_model(MixtureClosure::B, p, kL, kQ, 0.5, x, 1), OutsideModelDomain);
 }
 
 JointFitData synthetic_mixture(MixtureClosure c, const JointParams& p, std::uint64_t seed) {

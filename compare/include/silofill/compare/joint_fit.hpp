@@ -31,6 +31,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "silofill/compare/model_selection.hpp"
@@ -130,9 +131,14 @@ JointModelProfiles joint_model(VelocityForm form, const JointParams& p, double L
                                long step_budget = kJointTrialStepBudget);
 
 // Two species, constant angles theta_up > theta_dn, v = v0 + lambda (theta - theta_up) (physics.md §2.3;
-// lambda = 0: constant v): the Newton steady state
-// of closure A (thick, Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)) or B (thin) with the feed
-// q Q split as feed_up : 1 - feed_up; f = R_up/R and phi_dn = Gamma_dn / sum Gamma as the PDE gives them.
+// lambda = 0: constant v), the feed q Q split as feed_up : 1 - feed_up; f = R_up/R and
+// phi_dn = Gamma_dn / sum Gamma:
+//   closure A (thick, Gamma_a = gamma (theta_a - theta) R_a / max(R, R_c)): its exact steady state, the
+//     paper's Eqs. 4-7 with r = gamma psi L/(q Q) and theta = theta_dn + psi f - q Q/(gamma L) (v does not
+//     enter f or theta), R = q Q x/(L v(theta)); NaN at columns where R < R_c (the thin crossover at the
+//     wall). The test holds it to the Newton steady state of the PDE, which at the lattice's parameters
+//     (R_c = 1e-3, gamma ~ 0.01) is too stiff to settle within a trial's budget (issue 34's note).
+//   closure B (thin): the Newton steady state of the PDE.
 JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams& p, double L, double Q,
                                        double feed_up, const std::vector<double>& x, int cells_per_column,
                                        long step_budget = kJointTrialStepBudget);
@@ -145,6 +151,11 @@ JointFit fit_joint(const JointFitData& data, const JointParams& start, const Joi
 // (f and Phi_dn on the window's columns where they have an error), AIC over the closures.
 JointFit fit_joint_mixture(const JointFitData& data, const JointParams& start,
                            const std::vector<MixtureClosure>& closures = {MixtureClosure::A, MixtureClosure::B},
+                           const JointFitOptions& options = {});
+// The same with a start of its own for each closure (their steady states differ: closure A's theta does not
+// approach theta_a, so its angles and gamma start elsewhere).
+JointFit fit_joint_mixture(const JointFitData& data,
+                           const std::vector<std::pair<MixtureClosure, JointParams>>& closures_and_starts,
                            const JointFitOptions& options = {});
 
 }  // namespace silofill::compare
