@@ -37,4 +37,5 @@ target_sources(silofill_compare PRIVATE
   src/joint_fit.cpp
   src/consistency.cpp
   src/study_joint.cpp
+  src/r_definitions.cpp
 )

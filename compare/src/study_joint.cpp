@@ -1,5 +1,7 @@
 #include "study_joint.hpp"
 
+#include "r_definitions.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -247,6 +249,7 @@ MassBalance mass_balance(const lattice::EnsembleProfiles& e, double L, double Q,
   m.moving_share = weighted_mean(ms, ms_err);
   m.v_moving = weighted_mean(vv, vv_err);
   m.v_moving_along = weighted_mean(va, va_err);
+  m.definitions = r_definitions(e, lo, hi);
   return m;
 }
 

@@ -103,6 +103,40 @@ std::string correlation_text(const compare::JointFormFit& f) {
   return md;
 }
 
+// R and R_moving held against the paper's v0 = 0.90 +- 0.01, a = 1.6 +- 0.2 and R proportional to x.
+std::string definitions_text(const std::vector<compare::RDefinition>& defs) {
+  if (defs.empty()) return {};
+  std::string md =
+      "\nWhat R counts, held against the paper (v = J/R_def = v0 − a/x on the profile window, horizontally and "
+      "along the surface, J/(R_def cos θ); R_def = b x + c):\n\n"
+      "| R counts | v0 | a | v0 along the surface | a along | χ²/dof of R = b x | c/b |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const compare::RDefinition& d : defs)
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", d.name, value_text(d.v0), value_text(d.a),
+                      value_text(d.v0_along), value_text(d.a_along),
+                      std::isfinite(d.proportional_chi2_per_dof) ? fmt::format("{:.3g}", d.proportional_chi2_per_dof)
+                                                                 : std::string("—"),
+                      value_text(d.offset));
+  md += "| the paper (its R) | 0.90 ± 0.01 | 1.6 ± 0.2 | — | — | \"R ∝ x with reasonable precision\" | — |\n";
+  for (const compare::RDefinition& d : defs)
+    if (!d.note.empty()) md += fmt::format("\n{}: {}\n", d.name, d.note);
+  if (defs.size() == 2) {
+    // Which count is closer to the paper on each of its three statements (NaN counts as farther).
+    auto closer = [&](double a0, double a1) {
+      const bool f0 = std::isfinite(a0), f1 = std::isfinite(a1);
+      if (!f0 && !f1) return std::string("neither (no estimate)");
+      return (f0 && (!f1 || a0 <= a1)) ? std::string("R") : std::string("R_moving");
+    };
+    md += fmt::format(
+        "\nCloser to the paper: v0 along the surface against 0.90: {}; a against 1.6 (horizontal): {}; R ∝ x "
+        "(the smaller χ²/dof of R = b x): {}.\n",
+        closer(std::abs(defs[0].v0_along.value - 0.9), std::abs(defs[1].v0_along.value - 0.9)),
+        closer(std::abs(defs[0].a.value - 1.6), std::abs(defs[1].a.value - 1.6)),
+        closer(defs[0].proportional_chi2_per_dof, defs[1].proportional_chi2_per_dof));
+  }
+  return md;
+}
+
 std::string mass_text(const compare::MassBalance& m) {
   std::string md = fmt::format(
       "\n## Mass balance of the rolling layer\n\nThe feed actually taken in the steady windows: Q_fed = {:.4g} "
@@ -121,11 +155,13 @@ std::string mass_text(const compare::MassBalance& m) {
   md += fmt::format("| movers' horizontal speed, mean J/R_moving | {} |\n", value_text(m.v_moving));
   md += fmt::format("| movers' speed along the surface, mean J/(R_moving cos θ) | {} |\n",
                     value_text(m.v_moving_along));
+  md += definitions_text(m.definitions);
   md +=
       "\nThe comparison uses today's R (every non-bulk grain of the rolling layer, resting ones included) "
       "and its flux J: the continuum's R is the rolling phase, whose grains all exchange with the pile, and "
       "the joint fit is fed with the flux that layer carries (q Q_fed), so R, J and θ are compared as the "
-      "lattice measures them. The paper's v0 = 0.9 is closest to the movers' speed along the surface.\n";
+      "lattice measures them; the movers' R_moving is the paper's candidate for its R, held against its "
+      "numbers above.\n";
   return md;
 }
 

@@ -197,6 +197,17 @@ ordered_json run_summary_json(const RunRecord& run, const std::vector<std::strin
                        {"flier_share", measurement_json(st.mass.flier_share.value, st.mass.flier_share.error)},
                        {"v_kinematic", measurement_json(st.mass.v_kinematic.value, st.mass.v_kinematic.error)},
                        {"v_mass", measurement_json(st.mass.v_mass.value, st.mass.v_mass.error)}};
+  ordered_json definitions = ordered_json::array();
+  for (const compare::RDefinition& d : st.mass.definitions)
+    definitions.push_back({{"R", d.name},
+                           {"v0", measurement_json(d.v0.value, d.v0.error)},
+                           {"a", measurement_json(d.a.value, d.a.error)},
+                           {"v0_along", measurement_json(d.v0_along.value, d.v0_along.error)},
+                           {"a_along", measurement_json(d.a_along.value, d.a_along.error)},
+                           {"proportional_chi2_per_dof", finite_or_null(d.proportional_chi2_per_dof)},
+                           {"offset", measurement_json(d.offset.value, d.offset.error)},
+                           {"note", d.note}});
+  s["mass_balance"]["r_definitions"] = definitions;
   ordered_json consistency = ordered_json::array();
   for (const compare::ConsistencyRow& r : st.consistency)
     consistency.push_back({{"relation", r.relation},

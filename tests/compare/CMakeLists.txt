@@ -22,3 +22,5 @@ silofill_add_test(gnuplot_data_test gnuplot_data_test.cpp LIBS silofill::compare
 target_include_directories(gnuplot_data_test PRIVATE ${PROJECT_SOURCE_DIR}/compare/src)  # the internal header under test
 silofill_add_test(joint_fit_test joint_fit_test.cpp LIBS silofill::compare)
 silofill_add_test(consistency_test consistency_test.cpp LIBS silofill::compare)
+silofill_add_test(r_definitions_test r_definitions_test.cpp LIBS silofill::compare)
+target_include_directories(r_definitions_test PRIVATE ${PROJECT_SOURCE_DIR}/compare/src)  # the internal header under test

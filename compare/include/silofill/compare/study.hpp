@@ -125,6 +125,17 @@ struct ContinuumOverlay {
 // The mass balance of the lattice's rolling layer (issue 34 item 2), on the profile window. The steady state
 // takes up the rate actually fed in the window, Q_fed (injected grains per step of the members' windows,
 // below the nominal Q where the entry slot was full), so the shares are of Q_fed.
+// One way of counting the rolling layer, held against the paper (r_definitions.hpp): v = J/R_def = v0 - a/x
+// horizontally and along the surface, and R_def = b x + c on the profile window.
+struct RDefinition {
+  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  std::string name;
+  Measurement v0{kNone, kNone}, a{kNone, kNone}, v0_along{kNone, kNone}, a_along{kNone, kNone};
+  double proportional_chi2_per_dof = kNone;  // R_def = b x
+  Measurement offset{kNone, kNone};          // c/b of R_def = b x + c (lattice constants)
+  std::string note;                        // why a fit did not run
+};
+
 struct MassBalance {
   double Q_nominal = 0, Q_fed = 0;
   Measurement flux_share;   // q of J = q Q_fed x/L (weighted least squares of J = b x, the ensemble's errors)
@@ -134,6 +145,7 @@ struct MassBalance {
   Measurement moving_share;  // weighted mean of R_moving/R: the movers among the grains R counts
   Measurement v_moving;      // weighted mean of J/R_moving: the movers' horizontal speed
   Measurement v_moving_along;  // the same along the surface, J/(R_moving cos theta)
+  std::vector<RDefinition> definitions;  // R and R_moving against the paper's v0, a and R = b x
 };
 
 struct Study {
