@@ -22,3 +22,8 @@ silofill_add_test(shipped_data_cli_test shipped_data_cli_test.cpp LIBS)
 add_dependencies(shipped_data_cli_test silofill silofill_man_page)
 silofill_add_test(compare_cli_test compare_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(compare_cli_test silofill)
+# The joint fit's round trip through `silofill compare`: links the compare library for the model that makes
+# the synthetic members.
+silofill_add_test(compare_round_trip_cli_test compare_round_trip_cli_test.cpp
+                  LIBS silofill::compare nlohmann_json::nlohmann_json)
+add_dependencies(compare_round_trip_cli_test silofill)
