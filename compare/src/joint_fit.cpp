@@ -272,14 +272,25 @@ JointFormFit fit_spec(const JointFitData& d, const std::vector<Point>& pts, cons
   const Eigen::VectorXd w = s.cwiseInverse().cwiseAbs2();
   const Eigen::MatrixXd A = Jm.transpose() * w.asDiagonal() * Jm;
   const Eigen::MatrixXd Ainv = A.completeOrthogonalDecomposition().pseudoInverse();
-  const Eigen::MatrixXd S = members_covariance(d, pts, f.mixture);
+  // The members' covariance has rank members - 1 at most: with fewer members than parameters + 1 the
+  // sandwich would give some combinations of parameters no variance at all.
+  const Eigen::MatrixXd S = d.R_members.size() > static_cast<std::size_t>(p.size())
+                                ? members_covariance(d, pts, f.mixture)
+                                : Eigen::MatrixXd();
+  const std::string weights =
+      o.smooth_weights > 0 ? fmt::format("; weights from sigma^2 averaged over {} columns", 2 * o.smooth_weights + 1)
+                           : std::string();
   if (S.size() > 0) {
     const Eigen::MatrixXd B = Jm.transpose() * w.asDiagonal() * S * w.asDiagonal() * Jm;
     f.covariance = Ainv * B * Ainv;
-    f.errors_from = fmt::format("members' covariance (sandwich), {} members", d.R_members.size());
+    f.errors_from = fmt::format("members' covariance (sandwich), {} members{}", d.R_members.size(), weights);
   } else {
     f.covariance = Ainv;
-    f.errors_from = "Jacobian, (J^T W J)^-1";
+    f.errors_from = fmt::format("Jacobian, (J^T W J)^-1{}{}", weights,
+                                d.R_members.empty() ? std::string()
+                                                    : fmt::format(" ({} members: too few for the sandwich's {} "
+                                                                  "parameters)",
+                                                                  d.R_members.size(), p.size()));
   }
   f.correlation = correlation_of(f.covariance);
   fill_pulls(d, pts, y, s, f);
@@ -287,6 +298,26 @@ JointFormFit fit_spec(const JointFitData& d, const std::vector<Point>& pts, cons
   f.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!f.fit.ok()) f.note = f.fit.message;
   return f;
+}
+
+// sigma^2 averaged over the usable columns within w of each column (unusable columns stay as they are).
+std::vector<double> smoothed(const std::vector<double>& y, const std::vector<double>& s, int w) {
+  if (w <= 0) return s;
+  std::vector<double> out = s;
+  const auto n = static_cast<std::ptrdiff_t>(s.size());
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (!usable(y[static_cast<std::size_t>(i)], s[static_cast<std::size_t>(i)])) continue;
+    double sum = 0;
+    int count = 0;
+    for (std::ptrdiff_t j = std::max<std::ptrdiff_t>(0, i - w); j <= std::min(n - 1, i + w); ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      if (!usable(y[k], s[k])) continue;
+      sum += s[k] * s[k];
+      ++count;
+    }
+    out[static_cast<std::size_t>(i)] = std::sqrt(sum / count);
+  }
+  return out;
 }
 
 struct Prepared {
@@ -313,7 +344,13 @@ Prepared prepare(const JointFitData& d, const JointFitOptions& o, bool mixture, 
   pr.y.resize(static_cast<Eigen::Index>(pr.pts.size()));
   pr.s.resize(pr.y.size());
   const Profiles data{&d.R, &d.theta, &d.J, &d.f, &d.phi_dn};
-  const Profiles errs{&d.R_err, &d.theta_err, &d.J_err, &d.f_err, &d.phi_dn_err};
+  const int w = o.smooth_weights;
+  // theta's fitted points are every stride-th column; its neighbours for the average are the columns between.
+  const std::vector<double> R_s = smoothed(d.R, d.R_err, w), th_s = smoothed(d.theta, d.theta_err, w),
+                            J_s = smoothed(d.J, d.J_err, w);
+  const std::vector<double> f_s = mixture ? smoothed(d.f, d.f_err, w) : std::vector<double>{},
+                            phi_s = mixture ? smoothed(d.phi_dn, d.phi_dn_err, w) : std::vector<double>{};
+  const Profiles errs{&R_s, &th_s, &J_s, &f_s, &phi_s};
   int* counts[] = {&out.points_R, &out.points_theta, &out.points_J, &out.points_f, &out.points_phi};
   for (std::size_t i = 0; i < pr.pts.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);

@@ -30,11 +30,11 @@ namespace fs = std::filesystem;
 namespace compare = silofill::compare;
 
 // Twenty members. The fit's errors come from the members' spread twice over: the weights 1/sigma^2 of its
-// points and the sandwich's covariance. With few members the two are the same noisy estimates, and the
-// points whose spread came out small get too much weight while the sandwich believes them: over 40 seeds of
-// this test the pulls' standard deviation was 1.4-2.0 with 8 members (11 seeds had a parameter beyond 3
-// errors) and 0.9-1.2 with 20 (2 seeds). Below 6 members the sandwich's rank (members - 1) is below the
-// five parameters.
+// points and the sandwich's covariance. Before the weights' sigma^2 was averaged over neighbouring columns
+// (JointFitOptions::smooth_weights), the pulls' standard deviation over 40 seeds of this test was 1.4-2.0
+// with 8 members (11 seeds had a parameter beyond 3 errors) and 0.9-1.2 with 20 (2 seeds); with 8 members
+// Student's t alone gives 1.18 (joint_fit_test's MembersCovarianceGivesCoverageWithEightMembers). The
+// sandwich needs more members than parameters + 1 (its rank is members - 1).
 constexpr int kMembers = 20;
 constexpr double kL = 60;              // mono-small's silo.L
 constexpr int kCellsPerColumn = 2;     // compare::StudyOptions::joint_cells_per_column, the study's default

@@ -190,6 +190,13 @@ TEST(JointFit, RecoversKnownParametersWithinTwoSigmaMinus) { expect_coverage(Vel
 TEST(JointFit, MembersCovarianceGivesCoverageToo) {
   expect_coverage(VelocityForm::conservative, 20, 50, 43);
 }
+// And with 8, the size of the runs in docs/compare.md. Student's t with 7 degrees of freedom covers 91.4 %
+// at 2 sigma; 84 of 100 fails a correct fit with probability 0.5 % per parameter. Without the averaged
+// weights (JointFitOptions::smooth_weights = 0) 80-83 of 100 were inside (rms pulls 1.6-1.8, against t's
+// 1.18): the weights and the sandwich then come from the same noisy spread.
+TEST(JointFit, MembersCovarianceGivesCoverageWithEightMembers) {
+  expect_coverage(VelocityForm::conservative, 8, 100, 84);
+}
 
 // Closure A's model is its exact steady state (the paper's Eqs. 4-7 with r = gamma psi L/(q Q), theta =
 // theta_dn + psi f - q Q/(gamma L), R = q Q x/(L v(theta))). Held here to what the PDE itself settles to: the
@@ -350,23 +357,39 @@ TEST(JointFit, OneMixtureFitWithMembers) {
   p.v0 = 0.4;
   p.q = 0.7;
   JointFitData d = synthetic_mixture(MixtureClosure::B, p, 3);
-  for (int m = 0; m < 4; ++m) {
+  for (int m = 0; m < 8; ++m) {  // more members than parameters + 1: the sandwich's rank
     d.R_members.push_back(d.R);
     d.theta_members.push_back(d.theta);
     d.J_members.push_back(d.J);
     d.f_members.push_back(d.f);
     d.phi_dn_members.push_back(d.phi_dn);
-    for (double* v : {&d.R_members.back()[10], &d.f_members.back()[20]}) *v *= 1 + 0.01 * (m - 1.5);
+    for (double* v : {&d.R_members.back()[10], &d.f_members.back()[20]}) *v *= 1 + 0.01 * (m - 3.5);
   }
   d.phi_dn_members[0][30] = std::nan("");  // a member without a deposit there
   JointFitOptions o;
   o.cells_per_column = 1;
   const JointFit fit = fit_joint_mixture(d, p, {MixtureClosure::B}, o);
   ASSERT_TRUE(fit.forms.front().ok) << fit.forms.front().note;
-  EXPECT_NE(fit.forms.front().errors_from.find("sandwich"), std::string::npos);
+  EXPECT_EQ(fit.forms.front().errors_from.rfind("members' covariance (sandwich), 8 members", 0), 0u)
+      << fit.forms.front().errors_from;
   EXPECT_EQ(fit.forms.front().model.f.size(), d.x.size());
   EXPECT_GT(fit.points_f, 0);
   EXPECT_GT(fit.points_phi, 0);
+}
+
+// With no more members than parameters the members' covariance is singular in some direction: the
+// Jacobian's errors instead, and the fit says why.
+TEST(JointFit, TooFewMembersForTheSandwich) {
+  JointFitData d = synthetic(VelocityForm::conservative, truth(VelocityForm::conservative), 5, 5);
+  JointFitOptions o;
+  o.forms = {VelocityForm::conservative};
+  o.cells_per_column = 1;
+  const JointFit fit = fit_joint(d, truth(VelocityForm::conservative), o);
+  ASSERT_TRUE(fit.forms.front().ok) << fit.forms.front().note;
+  EXPECT_EQ(fit.forms.front().errors_from.rfind("Jacobian", 0), 0u) << fit.forms.front().errors_from;
+  EXPECT_NE(fit.forms.front().errors_from.find("5 members: too few"), std::string::npos);
+  d = synthetic(VelocityForm::conservative, truth(VelocityForm::conservative), 5, 6);
+  EXPECT_EQ(fit_joint(d, truth(VelocityForm::conservative), o).forms.front().errors_from.rfind("members'", 0), 0u);
 }
 
 TEST(JointFit, SelectsTheFormThatMadeTheData) {

@@ -74,6 +74,11 @@ struct JointFitOptions {
                                   VelocityForm::minus};
   double jacobian_step = 1e-6;  // relative step of the forward-difference Jacobian
   int max_iterations = 60;
+  // The weights' sigma^2 averaged over the 2 w + 1 neighbouring columns of the same observable (0: each
+  // column's own). A column's own sigma comes from the same few members as its value and as the sandwich's
+  // covariance there: a point whose spread came out small would get a large weight and a small variance at
+  // once, and the errors would come out too small (by about 1.5 with 8 members, issue 34's note).
+  int smooth_weights = 3;
 };
 
 // The model's profiles at the lattice's columns (NaN where it has no value, e.g. below an R_t form's
