@@ -185,7 +185,7 @@ FigureSpec fig4c(const JointFigures& j, const compare::JointFitData& d) {
 FigureSpec fig4d(const JointFigures& j) {
   FigureSpec f = base(j, "composition of the deposit Phi_dn");
   f.main = {"Phi_dn(x): lattice and the jointly fitted continuum (Gamma_dn / sum Gamma; < 0 where dn is eroded)", kX,
-            "Phi_dn", {}, "top right"};
+            "Phi_dn", {}, "bottom left"};
   f.main.extra = "set yrange [-0.1:1.05]";
   f.main.series.push_back({"lattice (mean +- standard error)", j.e.x, j.e.species.phi_dn, j.e.species.phi_dn_err, kPoints});
   f.main.series.push_back({model_label(j), j.fit.model.x, j.fit.model.phi_dn, {}, kModel});
