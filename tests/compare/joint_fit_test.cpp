@@ -198,6 +198,18 @@ TEST(JointFit, MembersCovarianceGivesCoverageWithEightMembers) {
   expect_coverage(VelocityForm::conservative, 8, 100, 84);
 }
 
+// Two species' parameters, v0 = 0.4 and q = 0.7 throughout.
+JointParams mixture(double theta_up, double theta_dn, double gamma, double lambda = 0) {
+  JointParams p;
+  p.theta_up = theta_up;
+  p.theta_dn = theta_dn;
+  p.gamma = gamma;
+  p.v0 = 0.4;
+  p.q = 0.7;
+  p.lambda = lambda;
+  return p;
+}
+
 // Closure A's model is its exact steady state (the paper's Eqs. 4-7 with r = gamma psi L/(q Q), theta =
 // theta_dn + psi f - q Q/(gamma L), R = q Q x/(L v(theta))). Held here to what the PDE itself settles to: the
 // Newton steady state of closure A with the velocity correction, at N = L, 2 L and 4 L. The PDE's
@@ -223,13 +235,7 @@ continuum::pde::PdeProfiles closure_a_pde(const JointParams& p, int cells_per_co
 }
 
 TEST(JointMixtureModel, ClosureAIsThePdesSteadyState) {
-  JointParams p;
-  p.theta_up = 1.0;
-  p.theta_dn = 0.6;
-  p.gamma = 0.01;
-  p.v0 = 0.4;
-  p.q = 0.7;
-  p.lambda = 0.05;
+  const JointParams p = mixture(1.0, 0.6, 0.01, 0.05);
   std::vector<double> faces;  // integer x, where the PDE's R and slope live
   for (int b = 10; b < static_cast<int>(kL); b += 7) faces.push_back(b);
   const JointModelProfiles m = joint_mixture_model(MixtureClosure::A, p, kL, kQ, 0.5, faces, 1);
@@ -255,12 +261,7 @@ TEST(JointMixtureModel, ClosureAIsThePdesSteadyState) {
 // Closure A's angles are exchange-law parameters: its slope is theta_a - q Q/(gamma L) for a pure layer, so
 // theta_up may exceed pi/2 while every column's slope is an angle; no steady state where v <= 0.
 TEST(JointMixtureModel, ClosureADomain) {
-  JointParams p;
-  p.theta_up = 2.0;
-  p.theta_dn = 1.2;
-  p.gamma = 0.005;
-  p.v0 = 0.4;
-  p.q = 0.7;
+  JointParams p = mixture(2.0, 1.2, 0.005);
   const std::vector<double> x = columns(kL);
   const JointModelProfiles m = joint_mixture_model(MixtureClosure::A, p, kL, kQ, 0.5, x, 1);
   for (double t : m.theta) {
@@ -299,13 +300,7 @@ JointFitData synthetic_mixture(MixtureClosure c, const JointParams& p, std::uint
 
 // The closures' round trip: each parameter within 2 sigma in at least 45 of 50 seeds (as above).
 void expect_mixture_coverage(MixtureClosure c, int seeds, int need) {
-  JointParams p;
-  p.theta_up = 1.0;
-  p.theta_dn = 0.6;
-  p.gamma = c == MixtureClosure::A ? 0.01 : 0.04;
-  p.v0 = 0.4;
-  p.q = 0.7;
-  p.lambda = 0.05;
+  const JointParams p = mixture(1.0, 0.6, c == MixtureClosure::A ? 0.01 : 0.04, 0.05);
   JointParams start = p;
   start.lambda = 0.02;
   start.theta_up *= 1.05;
@@ -350,12 +345,7 @@ TEST(JointFit, RecoversKnownParametersWithinTwoSigmaClosureB) {
 // One two-species fit, the members' covariance included (the round trips above are left out of the ASan
 // run for their cost; this one runs there).
 TEST(JointFit, OneMixtureFitWithMembers) {
-  JointParams p;
-  p.theta_up = 1.0;
-  p.theta_dn = 0.6;
-  p.gamma = 0.04;
-  p.v0 = 0.4;
-  p.q = 0.7;
+  const JointParams p = mixture(1.0, 0.6, 0.04);
   JointFitData d = synthetic_mixture(MixtureClosure::B, p, 3);
   for (int m = 0; m < 8; ++m) {  // more members than parameters + 1: the sandwich's rank
     d.R_members.push_back(d.R);
