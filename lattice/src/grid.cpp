@@ -2,7 +2,10 @@
 
 namespace silofill::lattice {
 
-Grid::Grid(int columns, int rows) : columns_(columns), stride_(columns + 2) {
+Grid::Grid(int columns, int rows)
+    : columns_(columns),
+      stride_(columns + 2),
+      magic_(~std::uint64_t{0} / static_cast<std::uint64_t>(columns + 2) + 1) {
   for (int parity = 0; parity < 2; ++parity)
     for (int k = 0; k < kDirections; ++k) {
       const Offset o = neighbour_offset(static_cast<Direction>(k), parity);
@@ -10,6 +13,7 @@ Grid::Grid(int columns, int rows) : columns_(columns), stride_(columns + 2) {
     }
   nodes_.assign(static_cast<std::size_t>(stride_), Node{});  // the floor row
   for (Node& n : nodes_) n.flags = kWall | kBulk | kConnected;
+  size_ = nodes_.size();
   ensure_rows(rows);
 }
 
@@ -20,6 +24,7 @@ void Grid::ensure_rows(int rows) {
     nodes_.resize(first + static_cast<std::size_t>(stride_));
     for (std::size_t side : {first, first + static_cast<std::size_t>(stride_) - 1})
       nodes_[side].flags = kWall | kBulk | kConnected;
+    size_ = nodes_.size();
   }
 }
 

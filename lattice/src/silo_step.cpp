@@ -71,13 +71,15 @@ void step_with(Silo& s) {
   for (bool again = true; again;) {
     again = false;
     s.touched_.clear();
+    std::uint8_t* const arrivals = s.arrivals_.data();  // a local copy: the byte stores may alias the member
     for (NodeIndex n : s.active_) {
       std::uint8_t movers = s.grid_[n].movers;
+      const auto& offsets = s.grid_.offsets(n);
       for (int k = 0; k < kDirections; ++k) {
         if (!(movers & (1u << k))) continue;
-        const NodeIndex t = s.grid_.neighbour(n, k);
+        const auto t = static_cast<NodeIndex>(static_cast<std::int64_t>(n) + offsets[static_cast<std::size_t>(k)]);
         if (!s.grid_.inside(t) || s.grid_[t].rest == 0) continue;
-        if (s.arrivals_[t]++ == 0) s.touched_.push_back(t);
+        if (arrivals[t]++ == 0) s.touched_.push_back(t);
       }
     }
     for (NodeIndex t : s.touched_) {

@@ -19,41 +19,47 @@ void Silo::stream() {
 template <bool Mixture>
 void Silo::stream_with() {
   touched_.clear();
+  // Local copies: the byte stores below may alias any member, which would be reloaded after each of them.
+  std::uint8_t* const incoming = incoming_.data();
+  std::uint8_t* const incoming_runners = incoming_runners_.data();
+  std::uint8_t* const incoming_up = incoming_up_.data();
+  std::int64_t moves = 0, lost = 0, lost_up = 0;
   for (NodeIndex n : active_) {
     Node& node = grid_[n];
     std::uint8_t movers = node.movers;
+    const auto& offsets = grid_.offsets(n);
     while (movers) {
       const int k = std::countr_zero(static_cast<unsigned>(movers));
       movers = static_cast<std::uint8_t>(movers & (movers - 1));
-      const NodeIndex t = grid_.neighbour(n, k);
-      ++counters_.moves;
+      const auto t = static_cast<NodeIndex>(static_cast<std::int64_t>(n) + offsets[static_cast<std::size_t>(k)]);
+      ++moves;
       if (!grid_.inside(t)) {
-        ++counters_.lost;
+        ++lost;
         if constexpr (Mixture)
-          if (node.movers_up & (1u << k)) ++counters_.lost_up;
+          if (node.movers_up & (1u << k)) ++lost_up;
         continue;
       }
-      if (incoming_[t] == 0) touched_.push_back(t);
-      incoming_[t] = static_cast<std::uint8_t>(incoming_[t] | (1u << k));
+      if (incoming[t] == 0) touched_.push_back(t);
+      incoming[t] = static_cast<std::uint8_t>(incoming[t] | (1u << k));
       if (node.runners & (1u << k))
-        incoming_runners_[t] = static_cast<std::uint8_t>(incoming_runners_[t] | (1u << k));
+        incoming_runners[t] = static_cast<std::uint8_t>(incoming_runners[t] | (1u << k));
       if constexpr (Mixture)
         if (node.movers_up & (1u << k))
-          incoming_up_[t] = static_cast<std::uint8_t>(incoming_up_[t] | (1u << k));
+          incoming_up[t] = static_cast<std::uint8_t>(incoming_up[t] | (1u << k));
     }
     node.movers = 0;
     node.runners = 0;
     if constexpr (Mixture) node.movers_up = 0;
-  }
-
-  next_active_.clear();
-  // Connectivity is recomputed each step for the active nodes; a node that leaves the list must not keep a
-  // stale kConnected (an empty node would stay an obstacle forever).
-  for (NodeIndex n : active_) {
-    Node& node = grid_[n];
+    // Connectivity is recomputed each step for the active nodes; a node that leaves the list must not keep
+    // a stale kConnected (an empty node would stay an obstacle forever). Nothing in this loop reads flags.
     const std::uint8_t clear = node.is(kBulk) ? (kActive | kFull) : (kActive | kFull | kConnected);
     node.flags = static_cast<std::uint8_t>(node.flags & ~clear);
   }
+  counters_.moves += moves;
+  counters_.lost += lost;
+  counters_.lost_up += lost_up;
+
+  next_active_.clear();
   for (NodeIndex t : touched_) {
     Node& node = grid_[t];
     node.movers = incoming_[t];

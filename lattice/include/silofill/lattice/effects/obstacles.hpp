@@ -53,12 +53,16 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
   // A friction stop on a loosened node ends its loosening under LooseUntil::stop.
   const bool stop_ends_loose = Erosion && rules.params.loose_until == LooseUntil::stop;
 
+  const auto& offsets = grid.offsets(at);  // held here: the node stores below would make neighbour() redo it
+  auto neighbour = [&](int k) {
+    return static_cast<NodeIndex>(static_cast<std::int64_t>(at) + offsets[static_cast<std::size_t>(k)]);
+  };
   for (int k = 0; k < 6; ++k) {
     const auto bit = static_cast<std::uint8_t>(1u << k);
     if (!(pending & bit)) continue;
     pending = static_cast<std::uint8_t>(pending & ~bit);
     const bool up = up_bits & bit;
-    const NodeIndex target = grid.neighbour(at, k);
+    const NodeIndex target = neighbour(k);
     if (!blocked(target)) {  // free, or out through the open top
       place(k, up);
       if constexpr (Erosion)
@@ -114,7 +118,7 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
     for (int candidate : rules.reflect_candidates[sense][k]) {
       const auto cbit = static_cast<std::uint8_t>(1u << candidate);
       if ((result | pending) & cbit) continue;
-      const NodeIndex t = grid.neighbour(at, candidate);
+      const NodeIndex t = neighbour(candidate);
       if (!grid.inside(t) || grid[t].obstacle()) continue;
       place(candidate, up);
       reflected = true;
