@@ -8,6 +8,7 @@
 //
 //   build/release/bench/lattice_bench --benchmark_min_time=1
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include "silofill/lattice/observables.hpp"
 #include "silofill/lattice/silo.hpp"
@@ -73,9 +74,8 @@ BENCHMARK(BM_ErosionMember)->Unit(benchmark::kMillisecond);
 
 // One member of the runners candidate (data/scenes/runners.toml) at L = 200 and 1e5 particles: the surface
 // feed, bounce-back, g = 1, erosion = reflect, loose for 2 steps and held, runners maturing at 0.1 per step.
-void BM_RunnersMember(benchmark::State& s) {
+LatticeParams runners(LatticeParams p) {
   using namespace silofill::lattice;
-  LatticeParams p = mono(200);
   p.reflection = Reflection::bounce_back;
   p.g = 1.0;
   p.g_loose = 1.0;
@@ -88,9 +88,31 @@ void BM_RunnersMember(benchmark::State& s) {
   p.erosion_release = ErosionRelease::run;
   p.run_mature = 0.1;
   p.rest_fall = RestFall::free;
-  fill(s, p);
+  return p;
 }
+
+void BM_RunnersMember(benchmark::State& s) { fill(s, runners(mono(200))); }
 BENCHMARK(BM_RunnersMember)->Unit(benchmark::kMillisecond);
+
+// Cost against size on the runners rules (issue 35 item 5): L = 100 ... 800 at 6 L^2 particles, one member
+// each. Run one size per process for its peak memory (the counter peak_rss_MiB is the process's high-water
+// mark so far):
+//   for L in 100 200 400 800; do taskset -c 0 bench/lattice_bench --benchmark_filter="BM_RunnersBySize/$L\$"; done
+void BM_RunnersBySize(benchmark::State& s) {
+  LatticeParams p = runners(mono(static_cast<int>(s.range(0))));
+  p.particles = 6 * s.range(0) * s.range(0);
+  fill(s, p);
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  s.counters["peak_rss_MiB"] = static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_RunnersBySize)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Arg(800)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_MemberBySize(benchmark::State& s) { fill(s, mono(static_cast<int>(s.range(0)))); }
 BENCHMARK(BM_MemberBySize)
