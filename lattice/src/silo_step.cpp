@@ -2,6 +2,7 @@
 // number of species: a scene that switches an effect off runs an instantiation in which that effect's code
 // does not exist, and a one-species scene one in which no species bit is ever read or written.
 #include <array>
+#include <bit>
 #include <utility>
 
 #include "silofill/lattice/effects/collisions.hpp"
@@ -73,10 +74,10 @@ void step_with(Silo& s) {
     s.touched_.clear();
     std::uint8_t* const arrivals = s.arrivals_.data();  // a local copy: the byte stores may alias the member
     for (NodeIndex n : s.active_) {
-      std::uint8_t movers = s.grid_[n].movers;
       const auto& offsets = s.grid_.offsets(n);
-      for (int k = 0; k < kDirections; ++k) {
-        if (!(movers & (1u << k))) continue;
+      // Over the set channels in ascending order (a branch per mover, not six on random bits).
+      for (unsigned movers = s.grid_[n].movers; movers != 0; movers &= movers - 1) {
+        const int k = std::countr_zero(movers);
         const auto t = static_cast<NodeIndex>(static_cast<std::int64_t>(n) + offsets[static_cast<std::size_t>(k)]);
         if (!s.grid_.inside(t) || s.grid_[t].rest == 0) continue;
         if (arrivals[t]++ == 0) s.touched_.push_back(t);

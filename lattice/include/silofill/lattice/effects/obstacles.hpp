@@ -21,6 +21,7 @@
 // a runner no more. A runner that meets nothing keeps its channel and stays a runner.
 #pragma once
 
+#include <bit>
 #include <vector>
 
 #include "silofill/lattice/deposits.hpp"
@@ -57,9 +58,11 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
   auto neighbour = [&](int k) {
     return static_cast<NodeIndex>(static_cast<std::int64_t>(at) + offsets[static_cast<std::size_t>(k)]);
   };
-  for (int k = 0; k < 6; ++k) {
+  // The pending channels in ascending order (pending only loses bits in the loop): a branch per mover, not
+  // six on random bits.
+  while (pending != 0) {
+    const int k = std::countr_zero(static_cast<unsigned>(pending));
     const auto bit = static_cast<std::uint8_t>(1u << k);
-    if (!(pending & bit)) continue;
     pending = static_cast<std::uint8_t>(pending & ~bit);
     const bool up = up_bits & bit;
     const NodeIndex target = neighbour(k);
