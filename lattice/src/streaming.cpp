@@ -1,8 +1,8 @@
-// Streaming (physics.md §1.4.6): every mover moves one bond, all in parallel (double-buffered through the
-// incoming masks). A mover leaving the allocated rows through the open top is lost (counted). Afterwards the
-// active list is rebuilt from the nodes that still hold movers or non-bulk rest particles. Two species: the
-// species bits travel along (a second incoming mask); one species never touches them. Runners
-// (ErosionRelease::run) travel along in a third mask, allocated only when the scene has them.
+// Streaming (physics.md §1.4.6): every mover moves one bond, all in parallel (double-buffered through each
+// target node's incoming mask, Node::incoming). A mover leaving the allocated rows through the open top is
+// lost (counted). Afterwards the active list is rebuilt from the nodes that still hold movers or non-bulk
+// rest particles. Two species: the species bits travel along (an incoming mask beside the grid); one species
+// never touches them. Runners (ErosionRelease::run) travel along in Node::incoming_runners.
 #include <bit>
 
 #include "silofill/lattice/silo.hpp"
@@ -20,8 +20,6 @@ template <bool Mixture>
 void Silo::stream_with() {
   touched_.clear();
   // Local copies: the byte stores below may alias any member, which would be reloaded after each of them.
-  std::uint8_t* const incoming = incoming_.data();
-  std::uint8_t* const incoming_runners = incoming_runners_.data();
   std::uint8_t* const incoming_up = incoming_up_.data();
   std::int64_t moves = 0, lost = 0, lost_up = 0;
   for (NodeIndex n : active_) {
@@ -39,10 +37,11 @@ void Silo::stream_with() {
           if (node.movers_up & (1u << k)) ++lost_up;
         continue;
       }
-      if (incoming[t] == 0) touched_.push_back(t);
-      incoming[t] = static_cast<std::uint8_t>(incoming[t] | (1u << k));
+      Node& target = grid_[t];
+      if (target.incoming == 0) touched_.push_back(t);
+      target.incoming = static_cast<std::uint8_t>(target.incoming | (1u << k));
       if (node.runners & (1u << k))
-        incoming_runners[t] = static_cast<std::uint8_t>(incoming_runners[t] | (1u << k));
+        target.incoming_runners = static_cast<std::uint8_t>(target.incoming_runners | (1u << k));
       if constexpr (Mixture)
         if (node.movers_up & (1u << k))
           incoming_up[t] = static_cast<std::uint8_t>(incoming_up[t] | (1u << k));
@@ -62,12 +61,10 @@ void Silo::stream_with() {
   next_active_.clear();
   for (NodeIndex t : touched_) {
     Node& node = grid_[t];
-    node.movers = incoming_[t];
-    incoming_[t] = 0;
-    if (rules_.runners) {
-      node.runners = incoming_runners_[t];
-      incoming_runners_[t] = 0;
-    }
+    node.movers = node.incoming;
+    node.incoming = 0;
+    node.runners = node.incoming_runners;  // zero without runners (ErosionRelease::run)
+    node.incoming_runners = 0;
     if constexpr (Mixture) {
       node.movers_up = incoming_up_[t];
       incoming_up_[t] = 0;

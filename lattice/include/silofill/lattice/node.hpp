@@ -28,6 +28,10 @@ struct Node {
   std::uint8_t flags = 0;
   // Bit k: the mover in channel k is a runner (ErosionRelease::run) that has not matured yet.
   std::uint8_t runners = 0;
+  // Streaming's scratch (streaming.cpp): the movers (and runners) arriving in this step, zero between
+  // steps. Kept in the node rather than in arrays beside the grid: streaming reads each target's node
+  // anyway, and a second array meant a second cache line per target (a fifth of the streaming's time).
+  std::uint8_t incoming = 0, incoming_runners = 0;
 
   int mover_count() const { return std::popcount(movers); }
   int particles() const { return mover_count() + rest; }

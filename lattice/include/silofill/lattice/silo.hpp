@@ -82,8 +82,7 @@ class Silo {
   std::vector<int> top_;
   std::int64_t top_sum_ = 0;
   int highest_top_ = 0;
-  std::vector<std::uint8_t> incoming_, incoming_up_,
-      incoming_runners_;  // streaming scratch, indexed like the grid
+  std::vector<std::uint8_t> incoming_up_;  // streaming scratch of two species, indexed like the grid
   std::vector<NodeIndex> touched_;
   std::vector<NodeIndex> work_;  // support / connectivity scratch
   std::vector<std::uint8_t> arrivals_;
