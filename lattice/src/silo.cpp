@@ -88,10 +88,7 @@ void Silo::grow_if_needed() {
   const int wanted = highest_top_ + rules_.params.drop_height + room;
   if (wanted > grid_.rows()) grid_.ensure_rows(wanted + room);  // grow in chunks
   const std::size_t size = static_cast<std::size_t>(grid_.index(-1, grid_.rows() + 1));
-  if (arrivals_.size() != size) {
-    if (two_species()) incoming_up_.resize(size, 0);
-    arrivals_.resize(size, 0);
-  }
+  if (two_species() && incoming_up_.size() != size) incoming_up_.resize(size, 0);
 }
 
 std::int64_t Silo::particles_present() const {

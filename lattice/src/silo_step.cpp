@@ -72,7 +72,7 @@ void step_with(Silo& s) {
   for (bool again = true; again;) {
     again = false;
     s.touched_.clear();
-    std::uint8_t* const arrivals = s.arrivals_.data();  // a local copy: the byte stores may alias the member
+    // The count of each target's arrivals in its Node::incoming, which is zero outside streaming.
     for (NodeIndex n : s.active_) {
       const auto& offsets = s.grid_.offsets(n);
       // Over the set channels in ascending order (a branch per mover, not six on random bits).
@@ -80,19 +80,20 @@ void step_with(Silo& s) {
         const int k = std::countr_zero(movers);
         const auto t = static_cast<NodeIndex>(static_cast<std::int64_t>(n) + offsets[static_cast<std::size_t>(k)]);
         if (!s.grid_.inside(t) || s.grid_[t].rest == 0) continue;
-        if (arrivals[t]++ == 0) s.touched_.push_back(t);
+        Node& target = s.grid_[t];
+        if (target.incoming++ == 0) s.touched_.push_back(t);
       }
     }
     for (NodeIndex t : s.touched_) {
       Node& target = s.grid_[t];
-      if (target.rest + s.arrivals_[t] > kNodeCapacity && !target.is(kFull) &&
+      if (target.rest + target.incoming > kNodeCapacity && !target.is(kFull) &&
           (!target.obstacle() || target.is(kHeld))) {
         target.flags = static_cast<std::uint8_t>(target.flags | kFull);
         ++s.counters_.full_marks;
         again = true;
       }
     }
-    for (NodeIndex t : s.touched_) s.arrivals_[t] = 0;
+    for (NodeIndex t : s.touched_) s.grid_[t].incoming = 0;
     if (again)
       for (NodeIndex t : s.touched_)
         if (s.grid_[t].is(kFull))

@@ -31,6 +31,8 @@ struct Node {
   // Streaming's scratch (streaming.cpp): the movers (and runners) arriving in this step, zero between
   // steps. Kept in the node rather than in arrays beside the grid: streaming reads each target's node
   // anyway, and a second array meant a second cache line per target (a fifth of the streaming's time).
+  // Before streaming, the step's check for overfilled rest nodes counts a target's arrivals in `incoming`
+  // (silo_step.cpp) and zeroes it again.
   std::uint8_t incoming = 0, incoming_runners = 0;
 
   int mover_count() const { return std::popcount(movers); }

@@ -85,7 +85,6 @@ class Silo {
   std::vector<std::uint8_t> incoming_up_;  // streaming scratch of two species, indexed like the grid
   std::vector<NodeIndex> touched_;
   std::vector<NodeIndex> work_;  // support / connectivity scratch
-  std::vector<std::uint8_t> arrivals_;
   struct LooseNode {
     NodeIndex node;
     std::uint32_t since;  // the step it was loosened
