@@ -173,6 +173,11 @@ std::vector<std::optional<MemberProfiles>> decode_members(std::string_view bytes
     m.deposited_up = r.get_vector<std::int64_t>("deposited_up");
     for (const auto* v : {&m.h, &m.R, &m.J, &m.F, &m.JF, &m.R_moving})
       if (v->size() != c) throw CheckpointError("a profile of the wrong length");
+    // The species' profiles: all four empty (one species) or all four one value per column.
+    const std::size_t species = m.R_up.empty() ? 0 : c;
+    if (m.R_up.size() != species || m.J_up.size() != species || m.deposited.size() != species ||
+        m.deposited_up.size() != species)
+      throw CheckpointError("a species profile of the wrong length");
     m.samples = r.get<std::int32_t>("samples");
     m.window_steps = r.get<std::int64_t>("window_steps");
     m.rolling_mean = r.get<double>("rolling_mean");

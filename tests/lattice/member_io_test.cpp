@@ -184,7 +184,9 @@ TEST(MemberIo, DamageIsReportedNotTrusted) {
   // every member's profiles column by column.
   for (auto shorten :
        {+[](MemberProfiles& m) { m.F.pop_back(); }, +[](MemberProfiles& m) { m.JF.pop_back(); },
-        +[](MemberProfiles& m) { m.R_moving.pop_back(); }}) {
+        +[](MemberProfiles& m) { m.R_moving.pop_back(); }, +[](MemberProfiles& m) { m.R_up.pop_back(); },
+        +[](MemberProfiles& m) { m.J_up.pop_back(); }, +[](MemberProfiles& m) { m.deposited.pop_back(); },
+        +[](MemberProfiles& m) { m.deposited_up.clear(); }, +[](MemberProfiles& m) { m.R_up.clear(); }}) {
     auto damaged = all.finished;
     shorten(*damaged[2]);
     try {
