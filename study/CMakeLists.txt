@@ -55,6 +55,7 @@ add_library(silofill_study_core STATIC
   src/reanalysis_record.cpp
   src/saved_run.cpp
   src/compare_run.cpp
+  src/analysis_timing.cpp
   src/run_constancy.cpp
   src/run_events.cpp
   src/run_figures.cpp

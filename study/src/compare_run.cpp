@@ -12,6 +12,7 @@
 #include <system_error>
 #include <vector>
 
+#include "analysis_timing.hpp"
 #include "run_figures.hpp"
 #include "run_headlines.hpp"
 #include "run_record.hpp"
@@ -175,10 +176,15 @@ int compare_command(const CompareOptions& o, std::ostream& out, std::ostream& er
   for (const fs::path& f : figures) outputs.push_back(f.string());
   outputs.push_back((dir / "report.md").string());
   outputs.push_back((dir / "summary.json").string());
+  outputs.push_back((dir / "timing.json").string());
   ordered_json summary = run_summary_json(record, outputs);
   summary["reanalysis_of"] = o.run_dir.string();
   compare::write_file_atomically(dir / "report.md", report_of(record, o.run_dir, *so));
   compare::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  ordered_json timing = ordered_json::object();
+  add_analysis_timing(timing, study);
+  timing["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  compare::write_file_atomically(dir / "timing.json", timing.dump(2) + "\n");
   fmt::print(out, "silofill compare: re-analysis of {} ({} members, no lattice run), {:.2f} s\n",
              o.run_dir.string(), study.members,
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

@@ -20,6 +20,7 @@
 #include "reanalysis_record.hpp"
 #include "run_constancy.hpp"
 #include "run_events.hpp"
+#include "analysis_timing.hpp"
 #include "run_figures.hpp"
 #include "run_headlines.hpp"
 #include "run_record.hpp"
@@ -333,25 +334,13 @@ ordered_json run_timing_json(const RunRecord& run, const RunEnsemble& ens, int t
   for (const lattice::MemberProfiles& m : run.ensemble.members) events += m.counters;
   const std::int64_t moves = events.moves;
   const compare::Study& st = run.study;
-  ordered_json timing = {
-      {"lattice_seconds", ens.seconds},
-      {"continuum_seconds", st.overlay.seconds},
-      {"joint_fit_seconds", st.joint.seconds},
-      {"wall_seconds", total},
-      {"threads", threads},
-      {"particle_moves", moves},
-      {"moves_per_second",
-       resumed ? ordered_json(nullptr) : ordered_json(static_cast<double>(moves) / ens.seconds)}};
-  if (!st.joint.forms.empty()) {
-    timing["joint_fit_forms"] = ordered_json::object();
-    for (const compare::JointFormFit& f : st.joint.forms)
-      timing["joint_fit_forms"][f.name] = {{"seconds", f.seconds}, {"solves", f.solves}};
-  }
-  if (!st.overlay.cost.points.empty()) {
-    timing["continuum_cost"] = ordered_json::array();
-    for (const compare::CostPoint& c : st.overlay.cost.points)
-      timing["continuum_cost"].push_back({{"N", c.N}, {"seconds", c.seconds}, {"error", c.error}});
-  }
+  ordered_json timing = {{"lattice_seconds", ens.seconds}};
+  add_analysis_timing(timing, st);
+  timing["wall_seconds"] = total;
+  timing["threads"] = threads;
+  timing["particle_moves"] = moves;
+  timing["moves_per_second"] =
+      resumed ? ordered_json(nullptr) : ordered_json(static_cast<double>(moves) / ens.seconds);
   if (!ens.targeted.rounds.empty()) {
     timing["target_rounds"] = ordered_json::array();
     for (const TargetRound& round : ens.targeted.rounds)

@@ -70,7 +70,11 @@ TEST_F(CompareCli, ReanalysisReproducesTheRunExactly) {
   EXPECT_EQ(s["reanalysis_of"], run_dir().string());
   EXPECT_NE(read_file(out / "report.md").find("Re-analysis of"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "fig3a.png"));
-  EXPECT_FALSE(fs::exists(out / "timing.json"));
+  // The analysis's times in timing.json, as the run's: never in summary.json.
+  const nlohmann::json t = nlohmann::json::parse(read_file(out / "timing.json"));
+  EXPECT_TRUE(t.contains("joint_fit_seconds") && t.contains("wall_seconds")) << t.dump(2);
+  EXPECT_TRUE(t["joint_fit_forms"].contains("conservative")) << t.dump(2);
+  EXPECT_FALSE(s.contains("joint_fit_seconds"));
   fs::remove_all(out);
 }
 
