@@ -18,10 +18,14 @@ void Silo::stream() {
 
 template <bool Mixture>
 void Silo::stream_with() {
-  touched_.clear();
   // Local copies: the byte stores below may alias any member, which would be reloaded after each of them.
   std::uint8_t* const incoming_up = incoming_up_.data();
   std::int64_t moves = 0, lost = 0, lost_up = 0;
+  // The targets, each once, in the order of their first arrival: written unconditionally and counted when
+  // new (a branch on whether a target was new was mispredicted about every other mover).
+  touched_.resize(kDirections * active_.size());
+  NodeIndex* const touched = touched_.data();
+  std::size_t touched_count = 0;
   for (NodeIndex n : active_) {
     Node& node = grid_[n];
     std::uint8_t movers = node.movers;
@@ -38,7 +42,8 @@ void Silo::stream_with() {
         continue;
       }
       Node& target = grid_[t];
-      if (target.incoming == 0) touched_.push_back(t);
+      touched[touched_count] = t;
+      touched_count += target.incoming == 0 ? 1 : 0;
       target.incoming = static_cast<std::uint8_t>(target.incoming | (1u << k));
       if (node.runners & (1u << k))
         target.incoming_runners = static_cast<std::uint8_t>(target.incoming_runners | (1u << k));
@@ -57,8 +62,8 @@ void Silo::stream_with() {
   counters_.moves += moves;
   counters_.lost += lost;
   counters_.lost_up += lost_up;
+  touched_.resize(touched_count);
 
-  next_active_.clear();
   for (NodeIndex t : touched_) {
     Node& node = grid_[t];
     node.movers = node.incoming;
@@ -70,15 +75,22 @@ void Silo::stream_with() {
       incoming_up_[t] = 0;
     }
   }
+  // The next active list: the nodes, each once, that hold movers or non-bulk rest particles, old ones first.
+  // Written unconditionally and counted when kept: whether a node stays is close to a coin toss.
+  next_active_.resize(active_.size() + touched_.size());
+  NodeIndex* const next = next_active_.data();
+  std::size_t kept = 0;
   auto keep = [&](NodeIndex n) {
     Node& node = grid_[n];
-    if (node.is(kActive)) return;
-    if (node.movers == 0 && (node.rest == 0 || node.is(kBulk))) return;
-    node.flags = static_cast<std::uint8_t>(node.flags | kActive);
-    next_active_.push_back(n);
+    const bool holds = node.movers != 0 || (node.rest != 0 && !node.is(kBulk));
+    const bool add = holds && !node.is(kActive);
+    node.flags = static_cast<std::uint8_t>(node.flags | (add ? kActive : 0));
+    next[kept] = n;
+    kept += add ? 1 : 0;
   };
   for (NodeIndex n : active_) keep(n);
   for (NodeIndex t : touched_) keep(t);
+  next_active_.resize(kept);
   active_.swap(next_active_);
 }
 
