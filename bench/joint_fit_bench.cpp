@@ -46,7 +46,8 @@ void BM_JointFit(benchmark::State& state) {
     benchmark::DoNotOptimize(fit.best);
   }
   state.counters["solves"] = solves;
-  state.SetLabel(state.range(0) < 0 ? "all four forms" : std::string(silofill::compare::to_string(o.forms[0])));
+  state.SetLabel(state.range(0) < 0 ? "all four forms"
+                                    : std::string(silofill::compare::to_string(o.forms[0])));
 }
 BENCHMARK(BM_JointFit)->Arg(-1)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 

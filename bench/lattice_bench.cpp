@@ -97,7 +97,8 @@ BENCHMARK(BM_RunnersMember)->Unit(benchmark::kMillisecond);
 // Cost against size on the runners rules (issue 35 item 5): L = 100 ... 800 at 6 L^2 particles, one member
 // each. Run one size per process for its peak memory (the counter peak_rss_MiB is the process's high-water
 // mark so far):
-//   for L in 100 200 400 800; do taskset -c 0 bench/lattice_bench --benchmark_filter="BM_RunnersBySize/$L/"; done
+//   for L in 100 200 400 800; do taskset -c 0 bench/lattice_bench --benchmark_filter="BM_RunnersBySize/$L/";
+//   done
 void BM_RunnersBySize(benchmark::State& s) {
   LatticeParams p = runners(mono(static_cast<int>(s.range(0))));
   p.particles = 6 * s.range(0) * s.range(0);

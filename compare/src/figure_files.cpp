@@ -44,9 +44,10 @@ std::string panel_commands(const PlotPanel& p, std::size_t first_series) {
   if (!p.extra.empty()) g += p.extra + "\n";
   std::string undo;
   for (std::size_t i = 0; i < p.shaded.size(); ++i) {
-    g += fmt::format("set object {} rect from {}, graph 0 to {}, graph 1 behind fc rgb '#ececec' fs solid "
-                     "noborder\n",
-                     i + 1, number(p.shaded[i].first), number(p.shaded[i].second));
+    g += fmt::format(
+        "set object {} rect from {}, graph 0 to {}, graph 1 behind fc rgb '#ececec' fs solid "
+        "noborder\n",
+        i + 1, number(p.shaded[i].first), number(p.shaded[i].second));
     undo += fmt::format("unset object {}\n", i + 1);
   }
   for (std::size_t i = 0; i < p.marks.size(); ++i) {
@@ -88,11 +89,14 @@ std::vector<std::string> column_names(const std::vector<const PlotSeries*>& all)
     std::string n;
     for (char c : label.substr(0, label.find_first_of("(,="))) {
       const bool word = std::isalnum(static_cast<unsigned char>(c)) != 0;
-      if (word) n += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      else if (!n.empty() && n.back() != '_') n += '_';
+      if (word)
+        n += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      else if (!n.empty() && n.back() != '_')
+        n += '_';
     }
     while (!n.empty() && n.back() == '_') n.pop_back();
-    if (n.empty() || std::isdigit(static_cast<unsigned char>(n.front())) != 0) n = fmt::format("series_{}", i);
+    if (n.empty() || std::isdigit(static_cast<unsigned char>(n.front())) != 0)
+      n = fmt::format("series_{}", i);
     std::string unique = n;
     for (int k = 2; std::find(names.begin(), names.end(), unique) != names.end(); ++k)
       unique = fmt::format("{}_{}", n, k);
@@ -135,7 +139,8 @@ std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir
   for (const std::string& c : f.comments) gp += "# " + c + "\n";
   gp += fmt::format("# Remake {0}.png: `gnuplot {0}.gp` in this directory (restyle freely).\n", stem);
   gp += fmt::format("if (!exists('outfile')) outfile = '{}.png'\n", stem);
-  gp += fmt::format("# {}.csv: a header row, then three columns per series (x, y, error; nan = none):\n", stem);
+  gp +=
+      fmt::format("# {}.csv: a header row, then three columns per series (x, y, error; nan = none):\n", stem);
   for (std::size_t i = 0; i < all.size(); ++i)
     gp += fmt::format("#   {}_x, {}_y, {}_err (columns {}-{}): {}\n", names[i], names[i], names[i], 3 * i + 1,
                       3 * i + 3, all[i]->label);
@@ -156,7 +161,8 @@ std::vector<std::filesystem::path> write_figure(const std::filesystem::path& dir
                       0.96 - inset_h - residual_h);
     gp += panel_commands(f.main, 0);
     PlotPanel residual = *f.residual;  // on the main panel's x range
-    residual.extra = "set xrange [GPVAL_X_MIN:GPVAL_X_MAX]" + (residual.extra.empty() ? "" : "\n" + residual.extra);
+    residual.extra =
+        "set xrange [GPVAL_X_MIN:GPVAL_X_MAX]" + (residual.extra.empty() ? "" : "\n" + residual.extra);
     gp += fmt::format("set origin 0,{:.2f}\nset size 1,{:.2f}\n", inset_h, residual_h);
     gp += panel_commands(residual, f.main.series.size());
   }

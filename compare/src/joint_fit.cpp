@@ -4,8 +4,8 @@
 
 #include <array>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -121,7 +121,8 @@ Spec mixture_spec(MixtureClosure closure, const JointParams& start, const JointF
 // and the best fit are evaluated once).
 class Model {
  public:
-  Model(const JointFitData& d, const std::vector<Point>& pts, const Spec& spec) : d_(d), pts_(pts), spec_(spec) {}
+  Model(const JointFitData& d, const std::vector<Point>& pts, const Spec& spec)
+      : d_(d), pts_(pts), spec_(spec) {}
 
   Eigen::VectorXd at(const Eigen::VectorXd& p) {
     if (has_last_ && p == last_p_) return last_m_;
@@ -278,19 +279,21 @@ JointFormFit fit_spec(const JointFitData& d, const std::vector<Point>& pts, cons
                                 ? members_covariance(d, pts, f.mixture)
                                 : Eigen::MatrixXd();
   const std::string weights =
-      o.smooth_weights > 0 ? fmt::format("; weights from sigma^2 averaged over {} columns", 2 * o.smooth_weights + 1)
-                           : std::string();
+      o.smooth_weights > 0
+          ? fmt::format("; weights from sigma^2 averaged over {} columns", 2 * o.smooth_weights + 1)
+          : std::string();
   if (S.size() > 0) {
     const Eigen::MatrixXd B = Jm.transpose() * w.asDiagonal() * S * w.asDiagonal() * Jm;
     f.covariance = Ainv * B * Ainv;
     f.errors_from = fmt::format("members' covariance (sandwich), {} members{}", d.R_members.size(), weights);
   } else {
     f.covariance = Ainv;
-    f.errors_from = fmt::format("Jacobian, (J^T W J)^-1{}{}", weights,
-                                d.R_members.empty() ? std::string()
-                                                    : fmt::format(" ({} members: too few for the sandwich's {} "
-                                                                  "parameters)",
-                                                                  d.R_members.size(), p.size()));
+    f.errors_from =
+        fmt::format("Jacobian, (J^T W J)^-1{}{}", weights,
+                    d.R_members.empty() ? std::string()
+                                        : fmt::format(" ({} members: too few for the sandwich's {} "
+                                                      "parameters)",
+                                                      d.R_members.size(), p.size()));
   }
   f.correlation = correlation_of(f.covariance);
   fill_pulls(d, pts, y, s, f);
@@ -361,8 +364,8 @@ Prepared prepare(const JointFitData& d, const JointFitOptions& o, bool mixture, 
   if (out.points_R < 3 || out.points_theta < 3 || out.points_J < 3 ||
       (mixture && (out.points_f < 3 || out.points_phi < 3)))
     throw std::invalid_argument(fmt::format(
-        "fit_joint: the window [{:.4g}, {:.4g}] holds {} R, {} theta, {} J{} points (at least 3 each)", out.x_lo,
-        out.x_hi, out.points_R, out.points_theta, out.points_J,
+        "fit_joint: the window [{:.4g}, {:.4g}] holds {} R, {} theta, {} J{} points (at least 3 each)",
+        out.x_lo, out.x_hi, out.points_R, out.points_theta, out.points_J,
         mixture ? fmt::format(", {} f and {} Phi_dn", out.points_f, out.points_phi) : std::string()));
   return pr;
 }
@@ -374,7 +377,8 @@ std::string closure_a_note(const JointParams& p, double Q, double L) {
   const double kHalfPi = 1.57079632679489661923, kDeg = 180 / 3.14159265358979323846;
   if (p.theta_up < kHalfPi) return {};
   return fmt::format(
-      "theta_up = {:.1f} deg is not an angle of repose: closure A's slope is theta_dn + psi f - q Q/(gamma L) "
+      "theta_up = {:.1f} deg is not an angle of repose: closure A's slope is theta_dn + psi f - q Q/(gamma "
+      "L) "
       "(q Q/(gamma L) = {:.1f} deg), so it makes all of theta(x)'s variation a composition effect; a pure up "
       "layer would lie at {:.1f} deg, a pure dn layer at {:.1f} deg",
       p.theta_up * kDeg, delta * kDeg, (p.theta_up - delta) * kDeg, (p.theta_dn - delta) * kDeg);

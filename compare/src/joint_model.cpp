@@ -50,8 +50,9 @@ std::vector<double> height_of(const std::vector<double>& x, const std::vector<do
 // The Newton steady state of the surface-flow equations (conservative advection, N = cells_per_column L;
 // the closure matters for two species only), at the points where the scheme's values live. A solve that
 // fails or does not settle within the step budget puts the parameters outside the model's domain.
-continuum::pde::PdeProfiles steady_profiles(const continuum::TheoryParams& th, continuum::pde::Closure closure,
-                                            int cells_per_column, long step_budget) {
+continuum::pde::PdeProfiles steady_profiles(const continuum::TheoryParams& th,
+                                            continuum::pde::Closure closure, int cells_per_column,
+                                            long step_budget) {
   continuum::pde::PdeParams pde;
   pde.method = continuum::pde::Method::newton;
   pde.advection = continuum::pde::Advection::conservative;
@@ -148,9 +149,10 @@ JointModelProfiles closure_a_model(const JointParams& p, double L, double Q, dou
     const double theta = continuum::closure_a_theta(fr.f_up, p.theta_up, p.theta_dn, Qr, p.gamma, L);
     const double v = p.v0 + p.lambda * (theta - p.theta_up);
     if (!(v > 0))
-      throw OutsideModelDomain(fmt::format("closure A: v = {:.4g} <= 0 at x = {:.4g} (theta = {:.4g} rad): no steady "
-                                           "state",
-                                           v, x[i], theta));
+      throw OutsideModelDomain(
+          fmt::format("closure A: v = {:.4g} <= 0 at x = {:.4g} (theta = {:.4g} rad): no steady "
+                      "state",
+                      v, x[i], theta));
     const double J = Qr * x[i] / L, R = J / v;
     if (R < R_c) continue;
     m.theta[i] = theta;
@@ -177,7 +179,8 @@ std::optional<MixtureClosure> mixture_closure_from_string(std::string_view s) {
 }
 
 std::optional<VelocityForm> velocity_form_from_string(std::string_view s) {
-  for (VelocityForm f : {VelocityForm::constant, VelocityForm::conservative, VelocityForm::paper, VelocityForm::minus})
+  for (VelocityForm f :
+       {VelocityForm::constant, VelocityForm::conservative, VelocityForm::paper, VelocityForm::minus})
     if (s == to_string(f)) return f;
   return std::nullopt;
 }
@@ -191,8 +194,8 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
     throw OutsideModelDomain(
         fmt::format("gamma = {:.4g}, v0 = {:.4g} and q = {:.4g} must be positive", p.gamma, p.v0, p.q));
   if (!(p.theta_up > p.theta_dn && p.theta_dn > 0))
-    throw OutsideModelDomain(fmt::format("theta_up = {:.4g} > theta_dn = {:.4g} > 0 rad does not hold",
-                                         p.theta_up, p.theta_dn));
+    throw OutsideModelDomain(
+        fmt::format("theta_up = {:.4g} > theta_dn = {:.4g} > 0 rad does not hold", p.theta_up, p.theta_dn));
   if (closure == MixtureClosure::A) return closure_a_model(p, L, Q, feed_up, x);
   if (!(p.theta_up < kHalfPi))
     throw OutsideModelDomain(fmt::format("theta_up = {:.4g} rad is not a slope angle", p.theta_up));
@@ -229,10 +232,14 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
 
 std::string_view to_string(VelocityForm f) {
   switch (f) {
-    case VelocityForm::constant: return "constant";
-    case VelocityForm::conservative: return "conservative";
-    case VelocityForm::paper: return "paper";
-    case VelocityForm::minus: return "minus";
+    case VelocityForm::constant:
+      return "constant";
+    case VelocityForm::conservative:
+      return "conservative";
+    case VelocityForm::paper:
+      return "paper";
+    case VelocityForm::minus:
+      return "minus";
   }
   return "?";
 }

@@ -13,8 +13,8 @@ struct Profile {
 };
 
 // v = J/R_def per column (errors of J and R_def added in quadrature), divided by cos theta when along.
-Profile speeds(const lattice::EnsembleProfiles& e, const std::vector<double>& R, const std::vector<double>& R_err,
-               bool along) {
+Profile speeds(const lattice::EnsembleProfiles& e, const std::vector<double>& R,
+               const std::vector<double>& R_err, bool along) {
   Profile p;
   for (std::size_t i = 0; i < e.x.size(); ++i) {
     if (!(R[i] > 0 && R_err[i] > 0 && std::isfinite(e.J[i]) && std::isfinite(e.theta[i]))) continue;

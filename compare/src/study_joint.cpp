@@ -1,13 +1,13 @@
 #include "study_joint.hpp"
 
-#include "r_definitions.hpp"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
+
+#include "r_definitions.hpp"
 
 namespace silofill::compare {
 namespace {
@@ -89,15 +89,15 @@ Measurement gamma_from_r(const Study& st, const JointFormFit& a) {
 
 void mixture_rows(const Study& st, std::vector<ConsistencyRow>& rows) {
   const Measurement none{kNaN, kNaN};
-  rows.push_back(consistency_row("r: ln(R_up/R_dn) = a + r ln(x/L) against Eq. 7 fitted to Φ_dn (the r range)",
-                                 "r (R_up/R_dn)", st.mix.ok ? st.mix.exponent.r : none, "r (Φ_dn, Eq. 7)",
-                                 st.mix.ok ? r_from_phi(st.mix) : none));
+  rows.push_back(consistency_row(
+      "r: ln(R_up/R_dn) = a + r ln(x/L) against Eq. 7 fitted to Φ_dn (the r range)", "r (R_up/R_dn)",
+      st.mix.ok ? st.mix.exponent.r : none, "r (Φ_dn, Eq. 7)", st.mix.ok ? r_from_phi(st.mix) : none));
   const JointFormFit* a = nullptr;
   for (const JointFormFit& f : st.joint.forms)
     if (f.ok && f.fit.ok() && f.mixture && f.closure == MixtureClosure::A) a = &f;
-  rows.push_back(consistency_row("closure A: r = γ ψ L/(q Q) against the joint fit's γ", "γ from r (ψ, q of the fit)",
-                                 a ? gamma_from_r(st, *a) : none, "γ (joint fit, closure A)",
-                                 a ? a->parameter("gamma") : none));
+  rows.push_back(consistency_row("closure A: r = γ ψ L/(q Q) against the joint fit's γ",
+                                 "γ from r (ψ, q of the fit)", a ? gamma_from_r(st, *a) : none,
+                                 "γ (joint fit, closure A)", a ? a->parameter("gamma") : none));
 }
 
 }  // namespace
@@ -166,7 +166,8 @@ JointParams joint_mixture_start(const Study& st, const continuum::TheoryParams& 
   JointParams p;
   p.theta_up = theory.mixture->theta_up;
   p.theta_dn = theory.mixture->theta_dn;
-  p.q = std::isfinite(st.mass.flux_share.value) && st.mass.flux_share.value > 0 ? st.mass.flux_share.value : 1.0;
+  p.q = std::isfinite(st.mass.flux_share.value) && st.mass.flux_share.value > 0 ? st.mass.flux_share.value
+                                                                                : 1.0;
   const double psi = p.theta_up - p.theta_dn;
   if (st.one.gamma.value > 0)
     p.gamma = st.one.gamma.value;
@@ -176,8 +177,8 @@ JointParams joint_mixture_start(const Study& st, const continuum::TheoryParams& 
     p.gamma = 0.02;
   const OneSpeciesStudy& o = st.one;
   p.v0 = o.velocity.fit.points > 0 && o.velocity.v0.value > 0 ? o.velocity.v0.value
-         : st.mass.v_kinematic.value > 0                       ? st.mass.v_kinematic.value
-                                                               : 0.3;
+         : st.mass.v_kinematic.value > 0                      ? st.mass.v_kinematic.value
+                                                              : 0.3;
   // lambda = ell gamma from the conservative R_t form of the total R (R = Q (x + ell)/(v0 L)), else 0.
   p.lambda = 0.0;
   for (const RtFormFit& r : o.rt)
@@ -264,8 +265,8 @@ JointParams joint_start(const OneSpeciesStudy& o, const MassBalance& mass) {
     p.gamma = o.gamma.value > 0 ? o.gamma.value : 0.05;
   }
   p.v0 = o.velocity.fit.points > 0 && o.velocity.v0.value > 0 ? o.velocity.v0.value
-         : mass.v_kinematic.value > 0                          ? mass.v_kinematic.value
-                                                               : 0.5;
+         : mass.v_kinematic.value > 0                         ? mass.v_kinematic.value
+                                                              : 0.5;
   p.lambda = 0.1 * p.v0;
   const ModelTable& t = o.velocity_forms;
   if (t.best >= 0) {
@@ -306,11 +307,11 @@ std::vector<ConsistencyRow> consistency_rows(const Study& st, const lattice::Ens
   for (const JointFormFit& f : st.joint.forms)
     if (f.ok && f.fit.ok() && f.form == VelocityForm::conservative) with_lambda = &f;
   if (best && best->form != VelocityForm::constant) with_lambda = best;
-  rows.push_back(consistency_row(
-      "a of v(x) = v0 − a/x against λ c = λ v0/γ (the velocity correction's own consistency)",
-      "a (v(x) fit)", o.velocity.fit.points > 0 ? o.velocity.a : none,
-      with_lambda ? fmt::format("λ v0/γ ({} form)", to_string(with_lambda->form)) : "λ v0/γ",
-      with_lambda ? a_from_joint(*with_lambda) : none));
+  rows.push_back(
+      consistency_row("a of v(x) = v0 − a/x against λ c = λ v0/γ (the velocity correction's own consistency)",
+                      "a (v(x) fit)", o.velocity.fit.points > 0 ? o.velocity.a : none,
+                      with_lambda ? fmt::format("λ v0/γ ({} form)", to_string(with_lambda->form)) : "λ v0/γ",
+                      with_lambda ? a_from_joint(*with_lambda) : none));
   rows.push_back(consistency_row("v0: v(x) = J/R = v0 − a/x against the joint fit", "v0 (J/R fit)",
                                  o.velocity.fit.points > 0 ? o.velocity.v0 : none, "v0 (joint fit)",
                                  best ? best->parameter("v0") : none));
@@ -318,11 +319,13 @@ std::vector<ConsistencyRow> consistency_rows(const Study& st, const lattice::Ens
   const Measurement model_a = mv ? Measurement{mv->a.value, 0.0} : none;
   const Measurement model_v0 = mv ? Measurement{mv->v0.value, 0.0} : none;
   rows.push_back(consistency_row(
-      "a: v0 − a/x fitted to the lattice's v(x) and to the jointly fitted continuum's, same window and weights "
+      "a: v0 − a/x fitted to the lattice's v(x) and to the jointly fitted continuum's, same window and "
+      "weights "
       "(like with like; the pull is against the lattice's error alone)",
       "a (lattice)", o.velocity.fit.points > 0 ? o.velocity.a : none, "a (continuum)", model_a));
   rows.push_back(consistency_row("v0: the same fit, lattice against continuum", "v0 (lattice)",
-                                 o.velocity.fit.points > 0 ? o.velocity.v0 : none, "v0 (continuum)", model_v0));
+                                 o.velocity.fit.points > 0 ? o.velocity.v0 : none, "v0 (continuum)",
+                                 model_v0));
   rows.push_back(consistency_row("the mass balance v R = Q x/L: the rolling grains' speed against it",
                                  "mean J/R", st.mass.v_kinematic, "mean Q_fed x/(L R)", st.mass.v_mass));
   if (st.mixture) mixture_rows(st, rows);
@@ -361,7 +364,8 @@ void run_joint_fit(Study& st, const lattice::EnsembleProfiles& e, const MemberDa
         starts.emplace_back(c, c == MixtureClosure::A ? closure_a_start(st, d, common) : common);
       st.joint = fit_joint_mixture(d, starts, jo);
     }
-    for (auto* m : {&d.R_members, &d.theta_members, &d.J_members, &d.f_members, &d.phi_dn_members}) m->clear();
+    for (auto* m : {&d.R_members, &d.theta_members, &d.J_members, &d.f_members, &d.phi_dn_members})
+      m->clear();
     st.joint_data = std::move(d);
     if (st.joint.best < 0) st.joint_note = "no model of the joint fit converged";
   } catch (const std::exception& ex) {
@@ -394,15 +398,16 @@ ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::Theory
   ov.seconds = fit.seconds;
   if (f->mixture) {
     ov.theory.theta_rep = p.theta_up;  // the velocity's reference angle
-    ov.theory.mixture = continuum::MixtureParams{ov.theory.Q * fit.feed_up, ov.theory.Q * (1 - fit.feed_up),
-                                                 p.theta_up, p.theta_dn, {}};
+    ov.theory.mixture = continuum::MixtureParams{
+        ov.theory.Q * fit.feed_up, ov.theory.Q * (1 - fit.feed_up), p.theta_up, p.theta_dn, {}};
     ov.profiles.R_up = f->model.R_up;
     ov.profiles.R_dn = f->model.R_dn;
     ov.profiles.phi_dn = f->model.phi_dn;
     for (double v : f->model.phi_dn) ov.profiles.phi_up.push_back(1 - v);
     ov.note = fmt::format(
         "the continuum fitted to R, θ, J, f = R_up/R and Φ_dn together (joint fit, AIC-best: {}, χ²/dof = "
-        "{:.3g}): θ_up = {:.4g} rad, θ_dn = {:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q Q_fed = "
+        "{:.3g}): θ_up = {:.4g} rad, θ_dn = {:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q "
+        "Q_fed = "
         "{:.4g} x {:.4g}; θ = arctan(dh/dx)",
         f->name, f->fit.chi2_per_dof(), p.theta_up, p.theta_dn, p.gamma, p.v0, p.lambda, p.q, fit.Q);
     return ov;
@@ -413,7 +418,8 @@ ContinuumOverlay overlay_from_joint(const JointFit& fit, const continuum::Theory
                                                        : continuum::RtForm::conservative;
   ov.note = fmt::format(
       "the continuum fitted to R, θ and J together (joint fit, AIC-best form: {}, χ²/dof = {:.3g}): θ_rep = "
-      "{:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q Q_fed = {:.4g} x {:.4g}; θ = arctan(dh/dx)",
+      "{:.4g} rad, γ = {:.4g}, v0 = {:.4g}, λ = {:.4g}, fed with q Q_fed = {:.4g} x {:.4g}; θ = "
+      "arctan(dh/dx)",
       to_string(f->form), f->fit.chi2_per_dof(), p.theta_rep, p.gamma, p.v0, p.lambda, p.q, fit.Q);
   return ov;
 }

@@ -94,7 +94,8 @@ std::optional<compare::StudyOptions> study_options(const CompareOptions& o, cons
     so.joint_forms = *f;
   }
   if (o.closures) {
-    const auto c = name_list<compare::MixtureClosure>(*o.closures, compare::mixture_closure_from_string, problem);
+    const auto c =
+        name_list<compare::MixtureClosure>(*o.closures, compare::mixture_closure_from_string, problem);
     if (!c) {
       fmt::print(err, "silofill compare: --closures {}: {} (expected A, B)\n", *o.closures, problem);
       return std::nullopt;

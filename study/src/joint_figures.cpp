@@ -38,8 +38,8 @@ struct JointFigures {
 };
 
 std::string model_label(const JointFigures& j) {
-  return fmt::format("continuum, joint fit ({}{}, chi2/dof = {:.3g})", j.fit.name, j.fit.mixture ? "" : " form",
-                     j.fit.fit.chi2_per_dof());
+  return fmt::format("continuum, joint fit ({}{}, chi2/dof = {:.3g})", j.fit.name,
+                     j.fit.mixture ? "" : " form", j.fit.fit.chi2_per_dof());
 }
 
 // The window, the inner zone and the top of the pile, on a panel.
@@ -76,7 +76,11 @@ FigureSpec base(const JointFigures& j, const std::string& title) {
 
 FigureSpec fig3a(const JointFigures& j, const std::optional<PlotPanel>& inset) {
   FigureSpec f = base(j, "rolling layer R(x) (paper Fig. 3a)");
-  f.main = {"R(x): lattice and the jointly fitted continuum", kX, "R (rolling particles per column)", {}, "top left"};
+  f.main = {"R(x): lattice and the jointly fitted continuum",
+            kX,
+            "R (rolling particles per column)",
+            {},
+            "top left"};
   f.main.series.push_back({"lattice (mean +- standard error)", j.e.x, j.e.R, j.e.R_err, kPoints});
   f.main.series.push_back({model_label(j), j.fit.model.x, j.fit.model.R, {}, kModel});
   mark(f.main, j);
@@ -88,8 +92,12 @@ FigureSpec fig3a(const JointFigures& j, const std::optional<PlotPanel>& inset) {
 
 FigureSpec fig3b(const JointFigures& j) {
   FigureSpec f = base(j, "pile height h(x) (paper Fig. 3b)");
-  f.main = {"h(x): lattice (rows x sqrt(3)/2) and the continuum's integral of tan(theta), matched on the window",
-            kX, "h (lattice constants)", {}, "top left"};
+  f.main = {
+      "h(x): lattice (rows x sqrt(3)/2) and the continuum's integral of tan(theta), matched on the window",
+      kX,
+      "h (lattice constants)",
+      {},
+      "top left"};
   // The continuum's constant: its mean over the fit window's columns equals the lattice's there.
   double dm = 0;
   int n = 0;
@@ -112,7 +120,10 @@ FigureSpec fig3b(const JointFigures& j) {
 
 FigureSpec fig3c(const JointFigures& j) {
   FigureSpec f = base(j, "slope angle theta(x) = arctan(dh/dx)");
-  f.main = {"theta(x): lattice (windowed slope) and the jointly fitted continuum", kX, "theta (degrees)", {},
+  f.main = {"theta(x): lattice (windowed slope) and the jointly fitted continuum",
+            kX,
+            "theta (degrees)",
+            {},
             "bottom right"};
   std::vector<double> t, te, tc;
   for (std::size_t i = 0; i < j.e.x.size(); ++i) {
@@ -125,14 +136,18 @@ FigureSpec fig3c(const JointFigures& j) {
   f.main.series.push_back({model_label(j), j.e.x, tc, {}, kModel});
   auto level = [&](const char* name, double rad) {
     const double deg = degrees(rad);
-    f.main.series.push_back({fmt::format("{} = {:.2f} deg (joint fit)", name, deg), {0, j.st.L}, {deg, deg}, {},
+    f.main.series.push_back({fmt::format("{} = {:.2f} deg (joint fit)", name, deg),
+                             {0, j.st.L},
+                             {deg, deg},
+                             {},
                              "lines lw 1 dt 2 lc rgb 'black'"});
   };
   if (j.fit.mixture && j.fit.closure == compare::MixtureClosure::A) {
     // Closure A's slope for a pure layer of a is theta_a - q Q/(gamma L), not theta_a (joint_fit.hpp).
     const double delta = j.fit.best.q * j.st.joint.Q / (j.fit.best.gamma * j.st.L);
-    for (auto [name, rad] : {std::pair{"pure up layer, theta_up - qQ/(gamma L)", j.fit.best.theta_up - delta},
-                             std::pair{"pure dn layer, theta_dn - qQ/(gamma L)", j.fit.best.theta_dn - delta}})
+    for (auto [name, rad] :
+         {std::pair{"pure up layer, theta_up - qQ/(gamma L)", j.fit.best.theta_up - delta},
+          std::pair{"pure dn layer, theta_dn - qQ/(gamma L)", j.fit.best.theta_dn - delta}})
       if (rad > 0 && rad < 1.5707963267948966) level(name, rad);
   } else if (j.fit.mixture) {
     level("theta_up", j.fit.best.theta_up);
@@ -147,9 +162,13 @@ FigureSpec fig3c(const JointFigures& j) {
 
 FigureSpec fig3d(const JointFigures& j) {
   FigureSpec f = base(j, "mass balance of the rolling layer");
-  f.main = {"leftward flux: the rolling layer's J(x), with the fliers' J + JF, against Q x/L", kX,
-            "flux (particles per step)", {}, "bottom right"};
-  f.main.series.push_back({"J, the rolling layer (mean +- standard error)", j.e.x, j.e.J, j.e.J_err, kPoints});
+  f.main = {"leftward flux: the rolling layer's J(x), with the fliers' J + JF, against Q x/L",
+            kX,
+            "flux (particles per step)",
+            {},
+            "bottom right"};
+  f.main.series.push_back(
+      {"J, the rolling layer (mean +- standard error)", j.e.x, j.e.J, j.e.J_err, kPoints});
   if (std::isfinite(j.st.mass.flier_share.value)) {
     std::vector<double> all, all_err;
     for (std::size_t i = 0; i < j.e.x.size(); ++i) {
@@ -160,11 +179,18 @@ FigureSpec fig3d(const JointFigures& j) {
         {"J + JF, with the fliers", j.e.x, all, all_err, "points pt 6 ps 0.6 lc rgb '#2ca02c'"});
   }
   const double Qf = j.st.mass.Q_fed;
-  f.main.series.push_back({fmt::format("Q_fed x/L (the feed taken, Q_fed = {:.4g})", Qf), {0, j.st.L}, {0, Qf}, {},
+  f.main.series.push_back({fmt::format("Q_fed x/L (the feed taken, Q_fed = {:.4g})", Qf),
+                           {0, j.st.L},
+                           {0, Qf},
+                           {},
                            "lines lw 1 lc rgb 'black'"});
-  f.main.series.push_back({"Q x/L (nominal)", {0, j.st.L}, {0, j.st.Q}, {}, "lines lw 1 dt 2 lc rgb 'black'"});
+  f.main.series.push_back(
+      {"Q x/L (nominal)", {0, j.st.L}, {0, j.st.Q}, {}, "lines lw 1 dt 2 lc rgb 'black'"});
   f.main.series.push_back({model_label(j) + fmt::format(", v R, fed with q Q, q = {:.3f}", j.fit.best.q),
-                           j.fit.model.x, j.fit.model.J, {}, kModel});
+                           j.fit.model.x,
+                           j.fit.model.J,
+                           {},
+                           kModel});
   mark(f.main, j);
   f.residual = pull_panel(j, j.fit.pull_J, "J");
   return f;
@@ -173,7 +199,11 @@ FigureSpec fig3d(const JointFigures& j) {
 // Two species: f = R_up/R (fig4c) and the deposit's Phi_dn (fig4d) against the jointly fitted continuum.
 FigureSpec fig4c(const JointFigures& j, const compare::JointFitData& d) {
   FigureSpec f = base(j, "composition of the rolling layer f = R_up/R");
-  f.main = {"f(x) = R_up/R: lattice (ratio of the means) and the jointly fitted continuum", kX, "f", {}, "bottom right"};
+  f.main = {"f(x) = R_up/R: lattice (ratio of the means) and the jointly fitted continuum",
+            kX,
+            "f",
+            {},
+            "bottom right"};
   f.main.extra = "set yrange [0:1]";
   f.main.series.push_back({"lattice (mean +- standard error)", j.e.x, d.f, d.f_err, kPoints});
   f.main.series.push_back({model_label(j), j.fit.model.x, j.fit.model.f, {}, kModel});
@@ -184,10 +214,15 @@ FigureSpec fig4c(const JointFigures& j, const compare::JointFitData& d) {
 
 FigureSpec fig4d(const JointFigures& j) {
   FigureSpec f = base(j, "composition of the deposit Phi_dn");
-  f.main = {"Phi_dn(x): lattice and the jointly fitted continuum (Gamma_dn / sum Gamma; < 0 where dn is eroded)", kX,
-            "Phi_dn", {}, "bottom left"};
+  f.main = {
+      "Phi_dn(x): lattice and the jointly fitted continuum (Gamma_dn / sum Gamma; < 0 where dn is eroded)",
+      kX,
+      "Phi_dn",
+      {},
+      "bottom left"};
   f.main.extra = "set yrange [-0.1:1.05]";
-  f.main.series.push_back({"lattice (mean +- standard error)", j.e.x, j.e.species.phi_dn, j.e.species.phi_dn_err, kPoints});
+  f.main.series.push_back(
+      {"lattice (mean +- standard error)", j.e.x, j.e.species.phi_dn, j.e.species.phi_dn_err, kPoints});
   f.main.series.push_back({model_label(j), j.fit.model.x, j.fit.model.phi_dn, {}, kModel});
   mark(f.main, j);
   f.residual = pull_panel(j, j.fit.pull_phi, "Phi_dn");

@@ -14,13 +14,13 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "analysis_timing.hpp"
 #include "checkpointed_ensemble.hpp"
 #include "member_table.hpp"
 #include "pile_exchange_law.hpp"
 #include "reanalysis_record.hpp"
 #include "run_constancy.hpp"
 #include "run_events.hpp"
-#include "analysis_timing.hpp"
 #include "run_figures.hpp"
 #include "run_headlines.hpp"
 #include "run_record.hpp"
@@ -161,7 +161,8 @@ std::string scene_source_text(const RunOptions& options) {
 // DIR/reanalysis/ by default), so that no re-analysis of other members stays beside the new run's.
 void remove_stale_reanalysis(const fs::path& dir) {
   std::error_code ec;
-  if (fs::exists(dir / "reanalysis" / ".silofill" / "compare.json", ec)) fs::remove_all(dir / "reanalysis", ec);
+  if (fs::exists(dir / "reanalysis" / ".silofill" / "compare.json", ec))
+    fs::remove_all(dir / "reanalysis", ec);
 }
 
 // Nothing, with each problem on err, for bad input.

@@ -54,13 +54,15 @@ std::string agreement_line(const char* what, const Agreement& a) {
 
 std::string value_text(const compare::Measurement& m) {
   if (!std::isfinite(m.value)) return "—";
-  return std::isfinite(m.error) ? fmt::format("{:.4g} ± {:.2g}", m.value, m.error) : fmt::format("{:.4g}", m.value);
+  return std::isfinite(m.error) ? fmt::format("{:.4g} ± {:.2g}", m.value, m.error)
+                                : fmt::format("{:.4g}", m.value);
 }
 
 // A parameter as the report shows it: angles in degrees.
 std::string parameter_text(const compare::JointFormFit& f, const std::string& name) {
   const compare::Measurement m = f.parameter(name);
-  if (name.rfind("theta", 0) == 0) return fmt::format("{} = {}°", name, value_text({degrees(m.value), degrees(m.error)}));
+  if (name.rfind("theta", 0) == 0)
+    return fmt::format("{} = {}°", name, value_text({degrees(m.value), degrees(m.error)}));
   return fmt::format("{} = {}", name, value_text(m));
 }
 
@@ -81,8 +83,8 @@ std::string forms_table(const compare::JointFit& j) {
     std::string chi2 = fmt::format("{:.1f} / {:.1f} / {:.1f}", f.chi2_R, f.chi2_theta, f.chi2_J);
     if (mixture) chi2 += fmt::format(" / {:.1f} / {:.1f}", f.chi2_f, f.chi2_phi);
     const double dA = k < j.selection.rows.size() ? j.selection.rows[k].delta_aic : kNaN;
-    md += fmt::format("| {} | {} | {} | {:.3g} | {} | {} | {}{} |\n", f.name, params, chi2, f.fit.chi2_per_dof(),
-                      std::isfinite(dA) ? fmt::format("{:.1f}", dA) : "—", f.solves,
+    md += fmt::format("| {} | {} | {} | {:.3g} | {} | {} | {}{} |\n", f.name, params, chi2,
+                      f.fit.chi2_per_dof(), std::isfinite(dA) ? fmt::format("{:.1f}", dA) : "—", f.solves,
                       compare::to_string(f.fit.status), f.note.empty() ? "" : "; " + f.note);
   }
   return md;
@@ -97,7 +99,8 @@ std::string correlation_text(const compare::JointFormFit& f) {
   for (std::size_t i = 0; i < f.fit.names.size(); ++i) {
     md += "| " + f.fit.names[i] + " |";
     for (std::size_t k = 0; k < f.fit.names.size(); ++k)
-      md += fmt::format(" {:+.2f} |", f.correlation(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)));
+      md += fmt::format(" {:+.2f} |",
+                        f.correlation(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)));
     md += "\n";
   }
   return md;
@@ -107,15 +110,17 @@ std::string correlation_text(const compare::JointFormFit& f) {
 std::string definitions_text(const std::vector<compare::RDefinition>& defs) {
   if (defs.empty()) return {};
   std::string md =
-      "\nWhat R counts, held against the paper (v = J/R_def = v0 − a/x on the profile window, horizontally and "
+      "\nWhat R counts, held against the paper (v = J/R_def = v0 − a/x on the profile window, horizontally "
+      "and "
       "along the surface, J/(R_def cos θ); R_def = b x + c):\n\n"
       "| R counts | v0 | a | v0 along the surface | a along | χ²/dof of R = b x | c/b |\n"
       "|---|---|---|---|---|---|---|\n";
   for (const compare::RDefinition& d : defs)
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", d.name, value_text(d.v0), value_text(d.a),
                       value_text(d.v0_along), value_text(d.a_along),
-                      std::isfinite(d.proportional_chi2_per_dof) ? fmt::format("{:.3g}", d.proportional_chi2_per_dof)
-                                                                 : std::string("—"),
+                      std::isfinite(d.proportional_chi2_per_dof)
+                          ? fmt::format("{:.3g}", d.proportional_chi2_per_dof)
+                          : std::string("—"),
                       value_text(d.offset));
   md += "| the paper (its R) | 0.90 ± 0.01 | 1.6 ± 0.2 | — | — | \"R ∝ x with reasonable precision\" | — |\n";
   for (const compare::RDefinition& d : defs)
@@ -139,15 +144,17 @@ std::string definitions_text(const std::vector<compare::RDefinition>& defs) {
 
 std::string mass_text(const compare::MassBalance& m) {
   std::string md = fmt::format(
-      "\n## Mass balance of the rolling layer\n\nThe feed actually taken in the steady windows: Q_fed = {:.4g} "
+      "\n## Mass balance of the rolling layer\n\nThe feed actually taken in the steady windows: Q_fed = "
+      "{:.4g} "
       "grains per step (nominal Q = {:.4g}; the rest found the entry slot full). On the profile window "
       "(weighted least squares of flux = b x, shares of Q_fed x/L; fig3d):\n\n",
       m.Q_fed, m.Q_nominal);
   md += "| quantity | value |\n|---|---|\n";
   md += fmt::format("| rolling layer's flux J, share q | {} |\n", value_text(m.flux_share));
-  md += fmt::format("| fliers' flux JF, share | {} |\n",
-                    std::isfinite(m.flier_share.value) ? value_text(m.flier_share)
-                                                       : std::string("— (no fliers: lattice.flight_rows = 0)"));
+  md +=
+      fmt::format("| fliers' flux JF, share | {} |\n",
+                  std::isfinite(m.flier_share.value) ? value_text(m.flier_share)
+                                                     : std::string("— (no fliers: lattice.flight_rows = 0)"));
   md += fmt::format("| mean J/R (R: every non-bulk grain within flight_rows of the top) | {} |\n",
                     value_text(m.v_kinematic));
   md += fmt::format("| mean Q_fed x/(L R), the speed v R = Q x/L asks for | {} |\n", value_text(m.v_mass));
@@ -176,7 +183,8 @@ std::string consistency_text(const compare::Study& st) {
 
 std::string joint_fit_section(const compare::Study& st, const lattice::EnsembleProfiles& e) {
   std::string md = "\n## The continuum fitted to the lattice (joint fit)\n\n";
-  if (st.joint.forms.empty()) return md + "Not run: " + st.joint_note + "\n" + mass_text(st.mass) + consistency_text(st);
+  if (st.joint.forms.empty())
+    return md + "Not run: " + st.joint_note + "\n" + mass_text(st.mass) + consistency_text(st);
   const compare::JointFit& j = st.joint;
   const bool mixture = j.forms.front().mixture;
   md += fmt::format(
@@ -184,10 +192,12 @@ std::string joint_fit_section(const compare::Study& st, const lattice::EnsembleP
       "every slope-window-th) and J ({} columns){} together on x ∈ [{:.1f}, {:.1f}], θ = arctan(dh/dx) on "
       "both sides, fed with the flux q Q_fed its rolling layer carries (docs/compare.md). {} model solves "
       "(their wall time: timing.json).\n\n",
-      mixture ? "constant angles θ_up, θ_dn, v = v0 + λ(θ − θ_up); closure A: its exact steady state, the paper's "
-                "Eqs. 4–7 with r = γψL/(qQ) and θ = θ_dn + ψf − qQ/(γL); closure B: Newton"
-              : "Newton for the constant and conservative forms, the R_t equation with the pinned exchange for "
-                "paper and minus",
+      mixture
+          ? "constant angles θ_up, θ_dn, v = v0 + λ(θ − θ_up); closure A: its exact steady state, the "
+            "paper's "
+            "Eqs. 4–7 with r = γψL/(qQ) and θ = θ_dn + ψf − qQ/(γL); closure B: Newton"
+          : "Newton for the constant and conservative forms, the R_t equation with the pinned exchange for "
+            "paper and minus",
       j.points_R, j.points_theta, j.points_J,
       mixture ? fmt::format(", f = R_up/R ({} columns) and Φ_dn ({} columns)", j.points_f, j.points_phi)
               : std::string(),
@@ -195,18 +205,21 @@ std::string joint_fit_section(const compare::Study& st, const lattice::EnsembleP
   md += forms_table(j);
   const compare::JointFormFit* b = j.best_fit();
   if (!b) return md + "\nNo form converged.\n" + mass_text(st.mass) + consistency_text(st);
-  md += fmt::format("\nBest by AIC: {}. Errors: {}. The χ² counts the points as independent (the "
-                    "windowed θ and neighbouring R, J are not), so χ²/dof above 1 is partly that.\n\n",
-                    j.selection.verdict(), b->errors_from);
+  md += fmt::format(
+      "\nBest by AIC: {}. Errors: {}. The χ² counts the points as independent (the "
+      "windowed θ and neighbouring R, J are not), so χ²/dof above 1 is partly that.\n\n",
+      j.selection.verdict(), b->errors_from);
   md += "Correlation of the best form's parameters:\n\n" + correlation_text(*b);
-  md += "\nWhere the fitted continuum lies off the lattice on the outer region [0.5 L, 0.9 L) (figures "
-        "fig3a–fig3d, pulls under each):\n\n";
+  md +=
+      "\nWhere the fitted continuum lies off the lattice on the outer region [0.5 L, 0.9 L) (figures "
+      "fig3a–fig3d, pulls under each):\n\n";
   md += agreement_line("R", agreement(e.x, e.R, b->model.R, b->pull_R, 0.5 * st.L, 0.9 * st.L));
   md += agreement_line("θ", agreement(e.x, e.theta, b->model.theta, b->pull_theta, 0.5 * st.L, 0.9 * st.L));
   md += agreement_line("J", agreement(e.x, e.J, b->model.J, b->pull_J, 0.5 * st.L, 0.9 * st.L));
   if (b->mixture) {
     md += agreement_line("f", agreement(e.x, st.joint_data.f, b->model.f, b->pull_f, 0.5 * st.L, 0.9 * st.L));
-    md += agreement_line("Φ_dn", agreement(e.x, e.species.phi_dn, b->model.phi_dn, b->pull_phi, 0.5 * st.L, 0.9 * st.L));
+    md += agreement_line(
+        "Φ_dn", agreement(e.x, e.species.phi_dn, b->model.phi_dn, b->pull_phi, 0.5 * st.L, 0.9 * st.L));
   }
   return md + mass_text(st.mass) + consistency_text(st);
 }
@@ -215,8 +228,11 @@ nlohmann::ordered_json joint_fit_json(const compare::Study& st) {
   ordered_json j = ordered_json::object();
   j["note"] = st.joint_note;
   j["window"] = ordered_json::array({st.joint.x_lo, st.joint.x_hi});
-  j["points"] = {{"R", st.joint.points_R}, {"theta", st.joint.points_theta}, {"J", st.joint.points_J},
-                 {"f", st.joint.points_f}, {"phi_dn", st.joint.points_phi}};
+  j["points"] = {{"R", st.joint.points_R},
+                 {"theta", st.joint.points_theta},
+                 {"J", st.joint.points_J},
+                 {"f", st.joint.points_f},
+                 {"phi_dn", st.joint.points_phi}};
   j["Q_fed"] = st.joint.Q;
   j["solves"] = st.joint.solves;
   j["best"] = st.joint.best_fit() ? ordered_json(st.joint.best_fit()->name) : ordered_json(nullptr);
@@ -242,7 +258,8 @@ nlohmann::ordered_json joint_fit_json(const compare::Study& st) {
       ordered_json c = ordered_json::array();
       for (Eigen::Index a = 0; a < f.correlation.rows(); ++a) {
         ordered_json row = ordered_json::array();
-        for (Eigen::Index k = 0; k < f.correlation.cols(); ++k) row.push_back(finite_or_null(f.correlation(a, k)));
+        for (Eigen::Index k = 0; k < f.correlation.cols(); ++k)
+          row.push_back(finite_or_null(f.correlation(a, k)));
         c.push_back(row);
       }
       r["correlation"] = c;

@@ -188,15 +188,16 @@ ordered_json run_summary_json(const RunRecord& run, const std::vector<std::strin
   add_mixture_checks(s, st);
   s["continuum"] = {{"ok", st.overlay.ok}, {"steady", st.overlay.steady}, {"note", st.overlay.note}};
   s["joint_fit"] = joint_fit_json(st);
-  s["mass_balance"] = {{"Q_nominal", st.mass.Q_nominal},
-                       {"Q_fed", st.mass.Q_fed},
-                       {"moving_share", measurement_json(st.mass.moving_share.value, st.mass.moving_share.error)},
-                       {"v_moving", measurement_json(st.mass.v_moving.value, st.mass.v_moving.error)},
-                       {"v_moving_along", measurement_json(st.mass.v_moving_along.value, st.mass.v_moving_along.error)},
-                       {"flux_share", measurement_json(st.mass.flux_share.value, st.mass.flux_share.error)},
-                       {"flier_share", measurement_json(st.mass.flier_share.value, st.mass.flier_share.error)},
-                       {"v_kinematic", measurement_json(st.mass.v_kinematic.value, st.mass.v_kinematic.error)},
-                       {"v_mass", measurement_json(st.mass.v_mass.value, st.mass.v_mass.error)}};
+  s["mass_balance"] = {
+      {"Q_nominal", st.mass.Q_nominal},
+      {"Q_fed", st.mass.Q_fed},
+      {"moving_share", measurement_json(st.mass.moving_share.value, st.mass.moving_share.error)},
+      {"v_moving", measurement_json(st.mass.v_moving.value, st.mass.v_moving.error)},
+      {"v_moving_along", measurement_json(st.mass.v_moving_along.value, st.mass.v_moving_along.error)},
+      {"flux_share", measurement_json(st.mass.flux_share.value, st.mass.flux_share.error)},
+      {"flier_share", measurement_json(st.mass.flier_share.value, st.mass.flier_share.error)},
+      {"v_kinematic", measurement_json(st.mass.v_kinematic.value, st.mass.v_kinematic.error)},
+      {"v_mass", measurement_json(st.mass.v_mass.value, st.mass.v_mass.error)}};
   ordered_json definitions = ordered_json::array();
   for (const compare::RDefinition& d : st.mass.definitions)
     definitions.push_back({{"R", d.name},

@@ -53,7 +53,8 @@ void write(const fs::path& file, const std::string& text) { std::ofstream(file, 
 fs::path copy_of_run(const fs::path& run, const std::string& name) {
   const fs::path dir = scratch_dir(name);
   fs::create_directories(dir);
-  for (const char* f : {"members.csv", "members-summary.csv", "reanalysis.json"}) fs::copy_file(run / f, dir / f);
+  for (const char* f : {"members.csv", "members-summary.csv", "reanalysis.json"})
+    fs::copy_file(run / f, dir / f);
   return dir;
 }
 
@@ -104,10 +105,12 @@ TEST_F(CompareCli, OtherVelocityFormsAreFittedOnRequest) {
   EXPECT_EQ(again["joint_fit"]["forms"][0]["model"], "constant");
   EXPECT_EQ(again["joint_fit"]["forms"][1]["model"], "paper");
   fs::remove_all(out);
-  const auto bad = run_silofill("compare " + run_dir().string() + " --out " + out.string() + " --forms linear");
+  const auto bad =
+      run_silofill("compare " + run_dir().string() + " --out " + out.string() + " --forms linear");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--forms linear: 'linear' is not one of them"), std::string::npos) << bad.err;
-  const auto badc = run_silofill("compare " + run_dir().string() + " --out " + out.string() + " --closures A,C");
+  const auto badc =
+      run_silofill("compare " + run_dir().string() + " --out " + out.string() + " --closures A,C");
   EXPECT_EQ(badc.exit_code, 2);
   EXPECT_NE(badc.err.find("'C' is not one of them"), std::string::npos) << badc.err;
   fs::remove_all(out);
@@ -176,7 +179,7 @@ TEST_F(CompareCli, BadInputIsRefusedWithTheFileNamed) {
   const auto c = run_silofill("compare " + no_column.string() + " --no-plot");
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find((no_column / "members-summary.csv").string() + ":1: the header has no column "
-                       "'window_steps'"),
+                                                                      "'window_steps'"),
             std::string::npos)
       << c.err;
 

@@ -5,13 +5,13 @@
 
 #include <gtest/gtest.h>
 
-#include "silofill/continuum/pde/profiles.hpp"
-#include "silofill/continuum/pde/steady.hpp"
-
 #include <array>
 #include <cmath>
 #include <map>
 #include <random>
+
+#include "silofill/continuum/pde/profiles.hpp"
+#include "silofill/continuum/pde/steady.hpp"
 
 namespace silofill::compare {
 namespace {
@@ -164,9 +164,8 @@ void expect_coverage(VelocityForm form, int members, int seeds, int need) {
     ASSERT_TRUE(f.ok) << f.note;
     if (!f.fit.ok()) continue;
     ++fitted;
-    const std::map<std::string, double> want{{"theta_rep", p.theta_rep}, {"gamma", p.gamma},
-                                             {"v0", p.v0},               {"q", p.q},
-                                             {"lambda", p.lambda}};
+    const std::map<std::string, double> want{
+        {"theta_rep", p.theta_rep}, {"gamma", p.gamma}, {"v0", p.v0}, {"q", p.q}, {"lambda", p.lambda}};
     for (const std::string& name : f.fit.names) {
       const Measurement m = f.parameter(name);
       if (std::abs(m.value - want.at(name)) <= 2 * m.error) ++inside[name];
@@ -184,12 +183,14 @@ TEST(JointFit, RecoversKnownParametersWithinTwoSigmaConstant) {
 TEST(JointFit, RecoversKnownParametersWithinTwoSigmaConservative) {
   expect_coverage(VelocityForm::conservative, 0, 50, 45);
 }
-TEST(JointFit, RecoversKnownParametersWithinTwoSigmaPaper) { expect_coverage(VelocityForm::paper, 0, 50, 45); }
-TEST(JointFit, RecoversKnownParametersWithinTwoSigmaMinus) { expect_coverage(VelocityForm::minus, 0, 50, 45); }
-// The members' covariance (the sandwich) with 20 members.
-TEST(JointFit, MembersCovarianceGivesCoverageToo) {
-  expect_coverage(VelocityForm::conservative, 20, 50, 43);
+TEST(JointFit, RecoversKnownParametersWithinTwoSigmaPaper) {
+  expect_coverage(VelocityForm::paper, 0, 50, 45);
 }
+TEST(JointFit, RecoversKnownParametersWithinTwoSigmaMinus) {
+  expect_coverage(VelocityForm::minus, 0, 50, 45);
+}
+// The members' covariance (the sandwich) with 20 members.
+TEST(JointFit, MembersCovarianceGivesCoverageToo) { expect_coverage(VelocityForm::conservative, 20, 50, 43); }
 // And with 8, the size of the runs in docs/compare.md. Student's t with 7 degrees of freedom covers 91.4 %
 // at 2 sigma; 84 of 100 fails a correct fit with probability 0.5 % per parameter. Without the averaged
 // weights (JointFitOptions::smooth_weights = 0) 80-83 of 100 were inside (rms pulls 1.6-1.8, against t's
@@ -314,7 +315,8 @@ void expect_mixture_coverage(MixtureClosure c, int seeds, int need) {
   std::map<std::string, int> inside;
   int fitted = 0;
   for (int seed = 0; seed < seeds; ++seed) {
-    const JointFit fit = fit_joint_mixture(synthetic_mixture(c, p, 500 + static_cast<std::uint64_t>(seed)), start, {c}, o);
+    const JointFit fit =
+        fit_joint_mixture(synthetic_mixture(c, p, 500 + static_cast<std::uint64_t>(seed)), start, {c}, o);
     const JointFormFit& f = fit.forms.front();
     ASSERT_TRUE(f.ok) << f.note;
     if (!f.fit.ok()) continue;
@@ -379,7 +381,8 @@ TEST(JointFit, TooFewMembersForTheSandwich) {
   EXPECT_EQ(fit.forms.front().errors_from.rfind("Jacobian", 0), 0u) << fit.forms.front().errors_from;
   EXPECT_NE(fit.forms.front().errors_from.find("5 members: too few"), std::string::npos);
   d = synthetic(VelocityForm::conservative, truth(VelocityForm::conservative), 5, 6);
-  EXPECT_EQ(fit_joint(d, truth(VelocityForm::conservative), o).forms.front().errors_from.rfind("members'", 0), 0u);
+  EXPECT_EQ(fit_joint(d, truth(VelocityForm::conservative), o).forms.front().errors_from.rfind("members'", 0),
+            0u);
 }
 
 TEST(JointFit, SelectsTheFormThatMadeTheData) {

@@ -100,12 +100,12 @@ struct JointFormFit {
   std::string errors_from;  // "members' covariance (sandwich), n members" or "Jacobian, (J^T W J)^-1"
   JointParams best;
   Measurement parameter(std::string_view which) const;  // value and error; NaN error when not fitted
-  JointModelProfiles model;                            // at every column
-  std::vector<double> pull_R, pull_theta, pull_J;      // (lattice - model)/sigma at every column
+  JointModelProfiles model;                             // at every column
+  std::vector<double> pull_R, pull_theta, pull_J;       // (lattice - model)/sigma at every column
   std::vector<double> pull_f, pull_phi;                 // two species
-  double chi2_R = 0, chi2_theta = 0, chi2_J = 0;       // the fitted points' contributions
+  double chi2_R = 0, chi2_theta = 0, chi2_J = 0;        // the fitted points' contributions
   double chi2_f = 0, chi2_phi = 0;
-  int solves = 0;                                      // model evaluations (continuum solves)
+  int solves = 0;  // model evaluations (continuum solves)
   double seconds = 0;
 };
 
@@ -119,7 +119,9 @@ struct JointFit {
   int best = -1;                    // index into forms (-1: none ran)
   int solves = 0;
   double seconds = 0;
-  const JointFormFit* best_fit() const { return best >= 0 ? &forms[static_cast<std::size_t>(best)] : nullptr; }
+  const JointFormFit* best_fit() const {
+    return best >= 0 ? &forms[static_cast<std::size_t>(best)] : nullptr;
+  }
 };
 
 // The step budget of a model solve whose Newton fails and falls back on the pseudo-transient and transient
@@ -152,10 +154,11 @@ JointModelProfiles joint_mixture_model(MixtureClosure closure, const JointParams
 // whose fit cannot run is kept with ok = false and a note.
 JointFit fit_joint(const JointFitData& data, const JointParams& start, const JointFitOptions& options = {});
 
-// Two species: theta_up, theta_dn, gamma, v0, q and lambda fitted to R, theta, J, f and Phi_dn for each closure
-// (f and Phi_dn on the window's columns where they have an error), AIC over the closures.
+// Two species: theta_up, theta_dn, gamma, v0, q and lambda fitted to R, theta, J, f and Phi_dn for each
+// closure (f and Phi_dn on the window's columns where they have an error), AIC over the closures.
 JointFit fit_joint_mixture(const JointFitData& data, const JointParams& start,
-                           const std::vector<MixtureClosure>& closures = {MixtureClosure::A, MixtureClosure::B},
+                           const std::vector<MixtureClosure>& closures = {MixtureClosure::A,
+                                                                          MixtureClosure::B},
                            const JointFitOptions& options = {});
 // The same with a start of its own for each closure (their steady states differ: closure A's theta does not
 // approach theta_a, so its angles and gamma start elsewhere).

@@ -53,8 +53,8 @@ struct StudyOptions {
   // profile window (joint_fit.hpp); its AIC-best model is the overlay (study_joint.cpp).
   bool joint_fit = true;
   int joint_cells_per_column = 2;
-  std::vector<VelocityForm> joint_forms{VelocityForm::constant, VelocityForm::conservative, VelocityForm::paper,
-                                        VelocityForm::minus};                  // one species
+  std::vector<VelocityForm> joint_forms{VelocityForm::constant, VelocityForm::conservative,
+                                        VelocityForm::paper, VelocityForm::minus};   // one species
   std::vector<MixtureClosure> joint_closures{MixtureClosure::A, MixtureClosure::B};  // two species
 };
 
@@ -66,8 +66,8 @@ struct OneSpeciesStudy {
   OuterAngleFit outer;
   Measurement v_outer;  // weighted mean of v over the outer region (for gamma = v/c)
   Measurement gamma;
-  LinearityFit linearity;       // R(x) on the profile window
-  VelocityFit velocity;         // v(x) = v0 - a/x
+  LinearityFit linearity;  // R(x) on the profile window
+  VelocityFit velocity;    // v(x) = v0 - a/x
   // theta = theta_rep - (Q/L)/(gamma R) over [0.1 L, 0.9 L] with the measured R (pile_exchange_law.hpp): the
   // continuum overlay's theta_rep and gamma where it fits, since the thin-flow steady state obeys it exactly.
   PileExchangeLaw law;
@@ -94,10 +94,10 @@ struct MixtureStudy {
   // Fig. 4a inset: J = v_up R_up + v_dn R_dn against R, both fitted by b x on the r range.
   LinearityFit flux_linearity, R_linearity;
   bool flux_ok = false;
-  // Is r(x) constant? The segment exponents over the profile window and their spread (exponent_constancy.hpp),
-  // from the first-pass logit profile (errors from the measured points), whether or not the r range was
-  // found. With the bootstrap: the standard errors over members of each segment's r and of the relative
-  // spread (which include the correlation of neighbouring columns); empty / NaN without.
+  // Is r(x) constant? The segment exponents over the profile window and their spread
+  // (exponent_constancy.hpp), from the first-pass logit profile (errors from the measured points), whether or
+  // not the r range was found. With the bootstrap: the standard errors over members of each segment's r and
+  // of the relative spread (which include the correlation of neighbouring columns); empty / NaN without.
   ExponentConstancy constancy;
   std::vector<double> constancy_r_boot;
   double relative_spread_boot = std::numeric_limits<double>::quiet_NaN();
@@ -133,7 +133,7 @@ struct RDefinition {
   Measurement v0{kNone, kNone}, a{kNone, kNone}, v0_along{kNone, kNone}, a_along{kNone, kNone};
   double proportional_chi2_per_dof = kNone;  // R_def = b x
   Measurement offset{kNone, kNone};          // c/b of R_def = b x + c (lattice constants)
-  std::string note;                        // why a fit did not run
+  std::string note;                          // why a fit did not run
 };
 
 struct MassBalance {
@@ -142,9 +142,9 @@ struct MassBalance {
   Measurement flier_share;  // the same for the fliers' flux JF (NaN when the lattice has no fliers)
   Measurement v_kinematic;  // weighted mean of J/R
   Measurement v_mass;       // weighted mean of Q_fed x/(L R): the speed the mass balance v R = Q x/L asks for
-  Measurement moving_share;  // weighted mean of R_moving/R: the movers among the grains R counts
-  Measurement v_moving;      // weighted mean of J/R_moving: the movers' horizontal speed
-  Measurement v_moving_along;  // the same along the surface, J/(R_moving cos theta)
+  Measurement moving_share;              // weighted mean of R_moving/R: the movers among the grains R counts
+  Measurement v_moving;                  // weighted mean of J/R_moving: the movers' horizontal speed
+  Measurement v_moving_along;            // the same along the surface, J/(R_moving cos theta)
   std::vector<RDefinition> definitions;  // R and R_moving against the paper's v0, a and R = b x
 };
 
@@ -156,11 +156,11 @@ struct Study {
   MixtureStudy mix;
   BootstrapResult bootstrap;  // estimates in headline_names() order (empty: not run)
   ContinuumOverlay overlay;
-  JointFit joint;                            // the continuum fitted to the lattice
-  JointFitData joint_data;                   // what it was fitted to (the members' values dropped)
-  std::string joint_note;                    // why there is no joint fit (empty when there is one)
+  JointFit joint;           // the continuum fitted to the lattice
+  JointFitData joint_data;  // what it was fitted to (the members' values dropped)
+  std::string joint_note;   // why there is no joint fit (empty when there is one)
   MassBalance mass;
-  std::vector<ConsistencyRow> consistency;   // the theory's relations, both estimates and the pull
+  std::vector<ConsistencyRow> consistency;  // the theory's relations, both estimates and the pull
 };
 
 // Throws std::invalid_argument for an ensemble without members or profiles of mismatched length. Fits that
