@@ -107,7 +107,10 @@ void BM_RunnersBySize(benchmark::State& s) {
   getrusage(RUSAGE_SELF, &u);
   s.counters["peak_rss_MiB"] = static_cast<double>(u.ru_maxrss) / 1024.0;
 }
-BENCHMARK(BM_RunnersBySize)->ArgsProduct({{100, 200, 400, 800}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_RunnersBySize)
+    ->ArgsProduct({{100, 200, 400, 800}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_MemberBySize(benchmark::State& s) { fill(s, mono(static_cast<int>(s.range(0)))); }
 BENCHMARK(BM_MemberBySize)->ArgsProduct({{100, 200, 400, 800}})->Unit(benchmark::kMillisecond)->Iterations(1);
