@@ -164,7 +164,7 @@ std::string mass_text(const compare::MassBalance& m) {
                     value_text(m.v_moving_along));
   md += definitions_text(m.definitions);
   md +=
-      "\nThe comparison uses today's R (every non-bulk grain of the rolling layer, resting ones included) "
+      "\nThe comparison uses R (every non-bulk grain of the rolling layer, resting ones included) "
       "and its flux J: the continuum's R is the rolling phase, whose grains all exchange with the pile, and "
       "the joint fit is fed with the flux that layer carries (q Q_fed), so R, J and θ are compared as the "
       "lattice measures them; the movers' R_moving is the paper's candidate for its R, held against its "
