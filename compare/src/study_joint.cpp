@@ -192,10 +192,10 @@ JointParams joint_mixture_start(const Study& st, const continuum::TheoryParams& 
 // straight line theta = a + psi f) and the exponent r of its f give psi, Delta, the angles and gamma; v0 is
 // the speed the mass balance asks for (R = q Q x/(L v0)), lambda starts at 0. Without a usable line or r,
 // the closures' common start.
-JointParams closure_a_start(const Study& st, const JointFitData& d, JointParams p) {
+JointParams closure_a_start(const Study& st, const JointFitData& d, double x_lo, double x_hi, JointParams p) {
   double sw = 0, sf = 0, st_ = 0, sff = 0, sft = 0;
   for (std::size_t b = 0; b < d.x.size(); ++b) {
-    if (d.x[b] < st.joint.x_lo || d.x[b] > st.joint.x_hi) continue;
+    if (d.x[b] < x_lo || d.x[b] > x_hi) continue;
     if (!(std::isfinite(d.f[b]) && std::isfinite(d.theta[b]) && d.theta_err[b] > 0)) continue;
     const double w = 1 / (d.theta_err[b] * d.theta_err[b]);
     sw += w;
@@ -357,11 +357,10 @@ void run_joint_fit(Study& st, const lattice::EnsembleProfiles& e, const MemberDa
       jo.cells_per_column = std::max(1, options.joint_cells_per_column / 2);
       add_mixture_data(d, e, *members.R_up, theory.mixture->Q_up / theory.Q);
       const JointParams common = joint_mixture_start(st, theory);
-      st.joint.x_lo = jo.lo * d.L;
-      st.joint.x_hi = jo.hi * d.L;
       std::vector<std::pair<MixtureClosure, JointParams>> starts;
       for (MixtureClosure c : options.joint_closures)
-        starts.emplace_back(c, c == MixtureClosure::A ? closure_a_start(st, d, common) : common);
+        starts.emplace_back(
+            c, c == MixtureClosure::A ? closure_a_start(st, d, jo.lo * d.L, jo.hi * d.L, common) : common);
       st.joint = fit_joint_mixture(d, starts, jo);
     }
     for (auto* m : {&d.R_members, &d.theta_members, &d.J_members, &d.f_members, &d.phi_dn_members})
