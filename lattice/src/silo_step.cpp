@@ -78,8 +78,7 @@ void step_with(Silo& s) {
       // Over the set channels in ascending order (a branch per mover, not six on random bits).
       for (unsigned movers = s.grid_[n].movers; movers != 0; movers &= movers - 1) {
         const int k = std::countr_zero(movers);
-        const auto t =
-            static_cast<NodeIndex>(static_cast<std::int64_t>(n) + offsets[static_cast<std::size_t>(k)]);
+        const NodeIndex t = Grid::along(n, offsets, k);
         if (!s.grid_.inside(t) || s.grid_[t].rest == 0) continue;
         Node& target = s.grid_[t];
         if (target.incoming++ == 0) s.touched_.push_back(t);

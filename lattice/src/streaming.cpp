@@ -33,8 +33,7 @@ void Silo::stream_with() {
     while (movers) {
       const int k = std::countr_zero(static_cast<unsigned>(movers));
       movers = static_cast<std::uint8_t>(movers & (movers - 1));
-      const auto t =
-          static_cast<NodeIndex>(static_cast<std::int64_t>(n) + offsets[static_cast<std::size_t>(k)]);
+      const NodeIndex t = Grid::along(n, offsets, k);
       ++moves;
       if (!grid_.inside(t)) {
         ++lost;

@@ -33,8 +33,7 @@ TEST(Grid, NeighbourOfAnIndexMatchesTheRowParity) {
       for (int k = 0; k < kDirections; ++k) {
         const Offset o = neighbour_offset(static_cast<Direction>(k), j & 1);
         EXPECT_EQ(g.neighbour(n, k), g.index(i + o.di, j + o.dj)) << i << "," << j << " k " << k;
-        EXPECT_EQ(static_cast<std::int64_t>(n) + g.offsets(n)[static_cast<std::size_t>(k)],
-                  static_cast<std::int64_t>(g.neighbour(n, k)));
+        EXPECT_EQ(Grid::along(n, g.offsets(n), k), g.neighbour(n, k));
       }
     }
 }

@@ -42,7 +42,12 @@ class Grid {
   // The six index offsets of n's row (n + offsets(n)[k] == neighbour(n, k)), for a loop over one node's
   // directions: the node stores in between are byte stores, which may alias the grid's own members, so the
   // compiler recomputes neighbour()'s row parity after each one unless the loop holds the offsets itself.
-  const std::array<std::int64_t, kDirections>& offsets(NodeIndex n) const { return delta_[row(n) & 1]; }
+  using Offsets = std::array<std::int64_t, kDirections>;
+  const Offsets& offsets(NodeIndex n) const { return delta_[row(n) & 1]; }
+  // The neighbour of n in direction k from n's offsets (offsets(n)).
+  static NodeIndex along(NodeIndex n, const Offsets& o, int k) {
+    return static_cast<NodeIndex>(static_cast<std::int64_t>(n) + o[static_cast<std::size_t>(k)]);
+  }
 
   Node& operator[](NodeIndex n) { return nodes_[n]; }
   const Node& operator[](NodeIndex n) const { return nodes_[n]; }

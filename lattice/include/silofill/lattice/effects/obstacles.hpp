@@ -55,9 +55,7 @@ void resolve_obstacles(Grid& grid, NodeIndex at, RandomStream& rng, const Rules&
   const bool stop_ends_loose = Erosion && rules.params.loose_until == LooseUntil::stop;
 
   const auto& offsets = grid.offsets(at);  // held here: the node stores below would make neighbour() redo it
-  auto neighbour = [&](int k) {
-    return static_cast<NodeIndex>(static_cast<std::int64_t>(at) + offsets[static_cast<std::size_t>(k)]);
-  };
+  auto neighbour = [&](int k) { return Grid::along(at, offsets, k); };
   // The pending channels in ascending order (pending only loses bits in the loop): a branch per mover, not
   // six on random bits.
   while (pending != 0) {
